@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# The one test command (README "Test"): installs what it needs, then runs every quality gate
+# and every test of the workspace. .ci/run calls exactly this script.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+step() { printf '\n==> %s\n' "$*"; }
+
+step "toolchain: rustfmt, clippy, thumbv7em-none-eabihf"
+rustup component add rustfmt clippy >/dev/null
+rustup target add thumbv7em-none-eabihf >/dev/null
+
+# One build job at a time shares the single target directory (two cores on CI).
+export CARGO_TERM_COLOR=never
+
+step "cargo fmt --check"
+cargo fmt --all --check
+
+step "cargo clippy --all-targets -- -D warnings"
+cargo clippy --workspace --all-targets -- -D warnings
+
+step "cargo test (all workspace crates)"
+cargo test --workspace
+
+step "no_std crates for the microcontroller (thumbv7em-none-eabihf, no default features)"
+for crate in $(scripts/no_std_crates.sh); do
+    cargo build -p "$crate" --no-default-features --target thumbv7em-none-eabihf
+done
+
+step "all gates passed"

@@ -1,0 +1,92 @@
+//! Command-line interface: subcommands, flags and validated value parsers.
+//!
+//! Every numeric flag goes through a parser that rejects NaN, infinities and values outside
+//! the documented range with a message naming the value and the range; clap adds the flag's
+//! name and exits with status 2.
+
+use clap::{Args, Parser, Subcommand};
+
+/// absrig: ABS laboratory rig simulation, road estimation and gain-scheduled slip control.
+#[derive(Debug, Parser)]
+#[command(name = "absrig", version, about, long_about = None)]
+pub struct Cli {
+    /// Subcommand; without one, the default demo runs.
+    #[command(subcommand)]
+    pub command: Option<Command>,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Print the steady-state mu-lambda curve of the LuGre model and its peak (Fig. 2).
+    Curves(CurvesArgs),
+}
+
+/// Arguments of `absrig curves`.
+#[derive(Debug, Args)]
+pub struct CurvesArgs {
+    /// Road parameter alpha (0.11 dry, 0.5 wet, 1.0 frozen), in [0.05, 2].
+    #[arg(long, allow_hyphen_values = true, value_parser = parse_alpha)]
+    pub alpha: f64,
+    /// Road speed r2*omega2 in km/h, in (0, 200].
+    #[arg(long = "speed-kmh", allow_hyphen_values = true, value_parser = parse_speed_kmh)]
+    pub speed_kmh: f64,
+    /// Number of slip points from 0 to 1 inclusive, in [2, 100001].
+    #[arg(long, default_value_t = 101, value_parser = clap::value_parser!(u32).range(2..=100_001))]
+    pub points: u32,
+    /// Print one JSON object instead of the table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Parse a finite `f64`, naming the problem.
+pub fn parse_finite(text: &str) -> Result<f64, String> {
+    let value: f64 = text
+        .trim()
+        .parse()
+        .map_err(|_| format!("'{text}' is not a number"))?;
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(format!("'{text}' is not a finite number"))
+    }
+}
+
+/// Parse a finite `f64` in `[lo, hi]` (`lo_open` excludes `lo`).
+pub fn parse_in_range(text: &str, lo: f64, lo_open: bool, hi: f64) -> Result<f64, String> {
+    let value = parse_finite(text)?;
+    let ok_lo = if lo_open { value > lo } else { value >= lo };
+    if ok_lo && value <= hi {
+        Ok(value)
+    } else {
+        let open = if lo_open { "(" } else { "[" };
+        Err(format!(
+            "{value} is outside the allowed range {open}{lo}, {hi}]"
+        ))
+    }
+}
+
+fn parse_alpha(text: &str) -> Result<f64, String> {
+    parse_in_range(text, lugre::ALPHA_MIN, false, lugre::ALPHA_MAX)
+}
+
+fn parse_speed_kmh(text: &str) -> Result<f64, String> {
+    parse_in_range(text, 0.0, true, 200.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parsers_reject_bad_numbers() {
+        assert!(parse_alpha("nan").unwrap_err().contains("not a finite"));
+        assert!(parse_alpha("inf").is_err());
+        assert!(parse_alpha("abc").unwrap_err().contains("not a number"));
+        assert!(parse_alpha("3").unwrap_err().contains("outside"));
+        assert_eq!(parse_alpha("0.5"), Ok(0.5));
+        assert!(parse_speed_kmh("-5").is_err());
+        assert!(parse_speed_kmh("0").is_err());
+        assert_eq!(parse_speed_kmh("50"), Ok(50.0));
+    }
+}
