@@ -84,11 +84,14 @@ impl DynamicModel {
         rim_speed_m_s: f64,
     ) -> f64 {
         let v_abs = libm::fabs(v_rel_m_s);
-        let sliding = if v_abs == 0.0 {
-            0.0
-        } else {
-            road_alpha * params.sigma0_per_m * v_abs / stribeck_g(params, v_rel_m_s)
-        };
+        if v_abs == 0.0 {
+            // w = 0: kappa = 2 / L
+            return match self {
+                Self::PointContact => 0.0,
+                Self::AverageLumped => 2.0 * libm::fabs(rim_speed_m_s) / params.patch_length_m,
+            };
+        }
+        let sliding = road_alpha * params.sigma0_per_m * v_abs / stribeck_g(params, v_rel_m_s);
         match self {
             Self::PointContact => sliding,
             Self::AverageLumped => {
@@ -96,7 +99,9 @@ impl DynamicModel {
                 if rim == 0.0 {
                     sliding
                 } else {
-                    sliding + kappa_per_m(params, road_alpha, v_rel_m_s, rim) * rim
+                    // w = alpha sigma0 L |v_rel| / (g |rim|) = sliding L / rim; one g evaluation
+                    let w = sliding * params.patch_length_m / rim;
+                    sliding + patch_kappa_factor(w) * rim / params.patch_length_m
                 }
             }
         }

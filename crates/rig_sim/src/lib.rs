@@ -1,0 +1,102 @@
+//! # Simulator of the two-wheel ABS laboratory rig
+//!
+//! A deterministic, sans-I/O simulation of the Inteco "ABS laboratory setup" of the seed
+//! paper (sections 2 and 3.2, Eq. 5-8): the upper (car) wheel with its disc brake, the lower
+//! (road) wheel with its drive motor, the balance lever, LuGre tire friction with a road
+//! parameter alpha, and the two encoders. Rig figures and pitfalls: `shared/seed/ERRATA.md`
+//! (the rig table, items 4, 8, 12, 13, 15, 16).
+//!
+//! * [`Simulator::step`] advances one control tick: `&Command -> Sample`, where the sample
+//!   separates what the rig measures ([`Measurement`]: encoder counts and differenced speeds)
+//!   from the simulator's truth ([`Truth`]).
+//! * [`PlantParams`] is the plant's own parameter set, kept apart from what estimators and
+//!   controllers carry. [`Scenario`] files (TOML) hold the initial speed, road profile, stop
+//!   conditions and plant overrides; [`Scenario::builtin`] gives `dry`, `wet`, `frozen`,
+//!   `wet-to-frozen` and `frozen-to-wet`.
+//! * [`run_open_loop`] brakes at a constant duty and summarizes the stop.
+//!
+//! Sign convention: that of `lugre` (`v_rel = r2 w2 - r1 w1 >= 0` and `mu >= 0` in braking),
+//! with Eq. (5), (6), (8) as printed (ERRATA 4).
+#![deny(missing_docs)]
+
+mod params;
+mod rng;
+mod road;
+mod run;
+mod scenario;
+mod sim;
+
+pub use params::{
+    ActuatorParams, DEFAULT_PERIOD_S, DEFAULT_SUBSTEPS, FrictionParams, NoiseParams, PlantParams,
+    RigParams, SensorParams,
+};
+pub use rng::SplitMix64;
+pub use road::{RoadChange, RoadProfile};
+pub use run::{OpenLoopRun, OpenLoopSummary, find_lock_threshold, run_open_loop};
+pub use scenario::{BUILTIN_SCENARIOS, Scenario, StopSpec};
+pub use sim::{
+    Command, Drive, FreeRolling, InitialState, Measurement, Sample, Simulator, StopConditions,
+    StopReason, Truth,
+};
+
+/// An unusable parameter or scenario. Messages name the key, the value and the allowed range.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ConfigError {
+    /// A number outside its allowed range (NaN and infinities included).
+    #[error("{key} = {value}: outside the allowed range {allowed}")]
+    OutOfRange {
+        /// Dotted key, e.g. `rig.upper_inertia_kg_m2`.
+        key: String,
+        /// Offending value.
+        value: f64,
+        /// Allowed range, e.g. `(0, 10]`.
+        allowed: String,
+    },
+    /// A key whose value is not allowed for another reason.
+    #[error("{key}: {message}")]
+    Invalid {
+        /// Dotted key.
+        key: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// The LuGre parameter set is invalid.
+    #[error("friction.lugre.{message}")]
+    Friction {
+        /// The LuGre crate's message (names the field).
+        message: String,
+    },
+    /// The lever angle makes Eq. (8) singular on the scenario's roads.
+    #[error(
+        "rig.lever_angle_deg = {angle_deg}: sin(phi) - mu cos(phi) must stay above 0.1 sin(phi) up to mu = {mu_max:.3} (the sliding friction of the grippiest road); allowed: tan(phi) >= {:.3}",
+        mu_max / 0.9
+    )]
+    LeverSingular {
+        /// Lever angle given (degrees).
+        angle_deg: f64,
+        /// Largest friction coefficient on the scenario's roads.
+        mu_max: f64,
+    },
+    /// The TOML text could not be parsed (unknown key, wrong type, syntax).
+    #[error("{path}: {message}")]
+    Toml {
+        /// File name (or `<string>`).
+        path: String,
+        /// The parser's message (names the key and the line).
+        message: String,
+    },
+    /// The file could not be read.
+    #[error("{path}: {message}")]
+    Io {
+        /// File name.
+        path: String,
+        /// The OS's message.
+        message: String,
+    },
+    /// Unknown built-in scenario name.
+    #[error("unknown scenario '{name}': use a built-in name ({}) or a .toml file", BUILTIN_SCENARIOS.join(", "))]
+    UnknownScenario {
+        /// The name given.
+        name: String,
+    },
+}

@@ -1,0 +1,236 @@
+//! Road profiles: alpha as a function of time or of distance travelled by the road surface.
+//!
+//! A road change is not a step under the tire (ERRATA 15): the boundary enters the contact
+//! patch at the leading edge and crosses it in `L_patch / v` (18 ms at 50 km/h). The plant
+//! therefore sees the patch-averaged road parameter
+//! `alpha_eff(s) = alpha_0 + sum_k (alpha_k - alpha_{k-1}) clamp((s - s_k) / L_patch, 0, 1)`,
+//! with `s` the distance the road surface has travelled (m) and `s_k` where boundary `k`
+//! entered the patch. A time-triggered change enters the patch at the distance reached at that
+//! time. Blending alpha linearly over the patch keeps `sigma1 dz/dt` bounded (a true step
+//! makes it spike toward the lever's singularity, `mu -> tan phi`).
+
+use serde::{Deserialize, Serialize};
+
+use crate::ConfigError;
+
+/// One change of road surface.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RoadChange {
+    /// Time after the start of the run (brake onset) at which the boundary reaches the
+    /// contact patch (s). Exactly one of `at_time_s` and `at_distance_m` is given.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub at_time_s: Option<f64>,
+    /// Road-surface distance from the start of the run at which the boundary reaches the
+    /// contact patch (m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub at_distance_m: Option<f64>,
+    /// Road parameter alpha after the change.
+    pub alpha: f64,
+}
+
+/// Road parameter alpha along the run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RoadProfile {
+    /// alpha at the start (0.11 dry, 0.5 wet, 1.0 frozen).
+    pub initial_alpha: f64,
+    /// Changes, in the order they occur.
+    #[serde(default)]
+    pub changes: Vec<RoadChange>,
+}
+
+impl RoadProfile {
+    /// A uniform road.
+    pub fn constant(alpha: f64) -> Self {
+        Self {
+            initial_alpha: alpha,
+            changes: Vec::new(),
+        }
+    }
+
+    /// One change at a time (s) after the start.
+    pub fn step_at_time(alpha_before: f64, time_s: f64, alpha_after: f64) -> Self {
+        Self {
+            initial_alpha: alpha_before,
+            changes: vec![RoadChange {
+                at_time_s: Some(time_s),
+                at_distance_m: None,
+                alpha: alpha_after,
+            }],
+        }
+    }
+
+    /// Smallest alpha on the profile (the grippiest road).
+    pub fn smallest_alpha(&self) -> f64 {
+        self.changes
+            .iter()
+            .map(|c| c.alpha)
+            .fold(self.initial_alpha, f64::min)
+    }
+
+    /// Check alphas and triggers; `table` prefixes key names in messages.
+    pub fn validate(&self, table: &str) -> Result<(), ConfigError> {
+        check_alpha(&format!("{table}.initial_alpha"), self.initial_alpha)?;
+        let mut last_time = 0.0f64;
+        let mut last_distance = 0.0f64;
+        for (i, c) in self.changes.iter().enumerate() {
+            let k = format!("{table}.changes[{i}]");
+            check_alpha(&format!("{k}.alpha"), c.alpha)?;
+            match (c.at_time_s, c.at_distance_m) {
+                (Some(t), None) => {
+                    if !t.is_finite() || t < last_time {
+                        return Err(ConfigError::OutOfRange {
+                            key: format!("{k}.at_time_s"),
+                            value: t,
+                            allowed: format!("finite and >= {last_time} (changes in time order)"),
+                        });
+                    }
+                    last_time = t;
+                }
+                (None, Some(d)) => {
+                    if !d.is_finite() || d < last_distance {
+                        return Err(ConfigError::OutOfRange {
+                            key: format!("{k}.at_distance_m"),
+                            value: d,
+                            allowed: format!("finite and >= {last_distance} (changes in order)"),
+                        });
+                    }
+                    last_distance = d;
+                }
+                _ => {
+                    return Err(ConfigError::Invalid {
+                        key: k,
+                        message: "give exactly one of at_time_s and at_distance_m".into(),
+                    });
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Times (s) of the time-triggered changes.
+    pub fn change_times(&self) -> impl Iterator<Item = f64> + '_ {
+        self.changes.iter().filter_map(|c| c.at_time_s)
+    }
+}
+
+fn check_alpha(key: &str, alpha: f64) -> Result<(), ConfigError> {
+    lugre::LugreParams::check_alpha(alpha)
+        .map(|_| ())
+        .map_err(|_| ConfigError::OutOfRange {
+            key: key.to_string(),
+            value: alpha,
+            allowed: format!("[{}, {}]", lugre::ALPHA_MIN, lugre::ALPHA_MAX),
+        })
+}
+
+/// Run-time state of a profile: where each boundary entered the patch.
+#[derive(Debug, Clone)]
+pub(crate) struct RoadState {
+    initial_alpha: f64,
+    /// (trigger, alpha after) per change, in order.
+    changes: Vec<RoadChange>,
+    /// `(distance where the boundary entered the patch, alpha step)` for the boundaries that
+    /// have entered; capacity reserved up front so the step path never allocates.
+    entered: Vec<(f64, f64)>,
+    next: usize,
+    last_alpha: f64,
+    patch_length_m: f64,
+}
+
+impl RoadState {
+    pub(crate) fn new(profile: &RoadProfile, patch_length_m: f64) -> Self {
+        Self {
+            initial_alpha: profile.initial_alpha,
+            changes: profile.changes.clone(),
+            entered: Vec::with_capacity(profile.changes.len()),
+            next: 0,
+            last_alpha: profile.initial_alpha,
+            patch_length_m,
+        }
+    }
+
+    /// Register the boundaries reached at time `t_s` and distance `s_m`.
+    pub(crate) fn advance_to(&mut self, t_s: f64, s_m: f64) {
+        while let Some(c) = self.changes.get(self.next) {
+            let entry = match (c.at_time_s, c.at_distance_m) {
+                (Some(t), _) if t_s >= t => s_m,
+                (None, Some(d)) if s_m >= d => d,
+                _ => break,
+            };
+            self.entered.push((entry, c.alpha - self.last_alpha));
+            self.last_alpha = c.alpha;
+            self.next += 1;
+        }
+    }
+
+    /// Patch-averaged alpha at road distance `s_m`.
+    pub(crate) fn alpha_at(&self, s_m: f64) -> f64 {
+        let mut alpha = self.initial_alpha;
+        for &(entry, delta) in &self.entered {
+            alpha += delta * ((s_m - entry) / self.patch_length_m).clamp(0.0, 1.0);
+        }
+        alpha
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn boundary_blends_over_the_patch() {
+        let profile = RoadProfile::step_at_time(0.5, 0.5, 1.0);
+        let mut st = RoadState::new(&profile, 0.25);
+        st.advance_to(0.4, 5.0);
+        assert_eq!(st.alpha_at(5.0), 0.5);
+        st.advance_to(0.5, 6.0);
+        assert_eq!(st.alpha_at(6.0), 0.5);
+        assert!((st.alpha_at(6.125) - 0.75).abs() < 1e-12);
+        assert_eq!(st.alpha_at(6.25), 1.0);
+        assert_eq!(st.alpha_at(100.0), 1.0);
+    }
+
+    #[test]
+    fn distance_trigger_uses_its_own_distance() {
+        let profile = RoadProfile {
+            initial_alpha: 1.0,
+            changes: vec![RoadChange {
+                at_time_s: None,
+                at_distance_m: Some(3.0),
+                alpha: 0.5,
+            }],
+        };
+        let mut st = RoadState::new(&profile, 0.25);
+        st.advance_to(0.1, 3.1);
+        assert!((st.alpha_at(3.1) - 0.8).abs() < 1e-12);
+    }
+
+    #[test]
+    fn validation() {
+        assert!(RoadProfile::constant(0.5).validate("road").is_ok());
+        let err = RoadProfile::constant(f64::NAN)
+            .validate("road")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("road.initial_alpha") && err.contains("NaN"),
+            "{err}"
+        );
+        let both = RoadProfile {
+            initial_alpha: 0.5,
+            changes: vec![RoadChange {
+                at_time_s: Some(1.0),
+                at_distance_m: Some(1.0),
+                alpha: 1.0,
+            }],
+        };
+        assert!(
+            both.validate("road")
+                .unwrap_err()
+                .to_string()
+                .contains("exactly one")
+        );
+    }
+}

@@ -1,0 +1,150 @@
+//! Open-loop braking runs: constant duty from brake onset to a stop condition.
+
+use serde::Serialize;
+
+use crate::scenario::Scenario;
+use crate::sim::{Command, Drive, InitialState, Sample, Simulator, StopReason};
+
+/// Summary of an open-loop run (times from brake onset).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct OpenLoopSummary {
+    /// Brake duty applied.
+    pub duty: f64,
+    /// Why the run ended.
+    pub stop_reason: &'static str,
+    /// Time from brake onset to the stop (s).
+    pub stop_time_s: f64,
+    /// Road-surface distance from brake onset to the stop (m).
+    pub stop_distance_m: f64,
+    /// Slip at the stop.
+    pub final_slip: f64,
+    /// Largest slip during the run.
+    pub max_slip: f64,
+    /// Time the wheel spent locked (s).
+    pub locked_s: f64,
+    /// First time the wheel locked (s), if it did.
+    pub lock_onset_s: Option<f64>,
+    /// Ticks simulated.
+    pub steps: u64,
+    /// Kinetic energy at brake onset (J).
+    pub initial_kinetic_energy_j: f64,
+    /// Kinetic energy lost minus the integrated dissipation, relative to the loss.
+    pub energy_balance_rel: f64,
+}
+
+/// A finished run: its summary and, if recorded, every sample.
+#[derive(Debug, Clone)]
+pub struct OpenLoopRun {
+    /// The summary.
+    pub summary: OpenLoopSummary,
+    /// Samples, one per tick (empty unless recording was asked for).
+    pub samples: Vec<Sample>,
+}
+
+/// Brake with constant `duty` from the free-rolling equilibrium at the scenario's initial
+/// speed (motor released at onset) until a stop condition holds. The scenario must be valid.
+pub fn run_open_loop(scenario: &Scenario, duty: f64, record: bool) -> OpenLoopRun {
+    let mut sim = Simulator::new(
+        scenario.plant,
+        &scenario.road,
+        InitialState::FreeRolling {
+            road_speed_m_s: scenario.initial_speed_m_s(),
+        },
+        scenario.stop_conditions(),
+    );
+    let command = Command {
+        brake_duty: duty,
+        drive: Drive::Released,
+    };
+    let period = scenario.plant.period_s;
+    let ke0 = sim.kinetic_energy_j();
+    let mut samples = Vec::new();
+    let mut max_slip: f64 = 0.0;
+    let mut locked_ticks = 0u64;
+    let mut lock_onset = None;
+    let mut first: Option<Sample> = None;
+    loop {
+        let sample = sim.step(&command);
+        let t = &sample.truth;
+        if first.is_none() {
+            first = Some(sample);
+        }
+        max_slip = max_slip.max(t.slip);
+        if t.locked {
+            locked_ticks += 1;
+            lock_onset.get_or_insert(t.time_s);
+        }
+        if record {
+            samples.push(sample);
+        }
+        if let Some(reason) = sample.stop {
+            return OpenLoopRun {
+                summary: summarize(
+                    duty,
+                    reason,
+                    &sample,
+                    max_slip,
+                    locked_ticks as f64 * period,
+                    lock_onset,
+                    sim.tick(),
+                    ke0,
+                ),
+                samples,
+            };
+        }
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn summarize(
+    duty: f64,
+    reason: StopReason,
+    last: &Sample,
+    max_slip: f64,
+    locked_s: f64,
+    lock_onset_s: Option<f64>,
+    steps: u64,
+    ke0: f64,
+) -> OpenLoopSummary {
+    let t = &last.truth;
+    let lost = ke0 - t.kinetic_energy_j;
+    let dissipated =
+        t.tire_dissipated_j + t.brake_dissipated_j + t.bearing_dissipated_j - t.motor_work_j;
+    OpenLoopSummary {
+        duty,
+        stop_reason: reason.name(),
+        stop_time_s: t.time_s,
+        stop_distance_m: t.road_distance_m,
+        final_slip: t.slip,
+        max_slip,
+        locked_s,
+        lock_onset_s,
+        steps,
+        initial_kinetic_energy_j: ke0,
+        energy_balance_rel: (lost - dissipated) / lost,
+    }
+}
+
+/// Smallest constant duty that locks the wheel before the stop speed, by bisection to
+/// `tolerance` in duty; `None` if even full duty does not lock it.
+pub fn find_lock_threshold(scenario: &Scenario, tolerance: f64) -> Option<f64> {
+    let locks = |duty: f64| {
+        run_open_loop(scenario, duty, false)
+            .summary
+            .lock_onset_s
+            .is_some()
+    };
+    if !locks(1.0) {
+        return None;
+    }
+    let (mut lo, mut hi) = (scenario.plant.actuator.threshold_duty, 1.0);
+    while hi - lo > tolerance {
+        let mid = 0.5 * (lo + hi);
+        if locks(mid) {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    Some(hi)
+}

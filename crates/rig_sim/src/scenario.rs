@@ -1,0 +1,273 @@
+//! Scenarios: initial speed, road profile, stop conditions and the plant's parameters.
+//!
+//! ## TOML schema (every key optional unless marked; unknown keys are rejected)
+//!
+//! ```toml
+//! name = "my-run"                 # label for reports (default: the file stem)
+//! initial_speed_kmh = 50.0        # road speed at brake onset (km/h), (stop speed, 200]
+//! rig_file = "my_rig.toml"        # optional plant parameter file (PlantParams schema),
+//!                                 # relative to this file; excludes [plant]
+//!
+//! [road]                          # required
+//! initial_alpha = 0.5             # required, [0.05, 2]
+//! [[road.changes]]                # zero or more, in order
+//! at_time_s = 0.5                 # after brake onset (s) ... or at_distance_m (m)
+//! alpha = 1.0
+//!
+//! [stop]
+//! speed_kmh = 10.0                # stop when r2 w2 falls below (km/h), [0.5, initial)
+//! time_limit_s = 10.0             # (0, 600]
+//! locked_for_s = 0.5              # optional: stop after this long locked (s)
+//!
+//! [plant]                         # overrides of the documented rig (see PlantParams):
+//! period_s = 0.001                # tables rig, actuator, sensors, friction, noise
+//! substeps = 4
+//! [plant.rig]
+//! upper_inertia_kg_m2 = 7.53e-3
+//! [plant.noise]
+//! seed = 1
+//! brake_torque_std_nm = 0.0
+//! ```
+//!
+//! Time 0 is brake onset: the run starts from the free-rolling equilibrium at
+//! `initial_speed_kmh`, and the drive motor is released.
+
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use crate::ConfigError;
+use crate::params::{PlantParams, in_range};
+use crate::road::RoadProfile;
+use crate::sim::StopConditions;
+
+/// Names of the built-in scenarios.
+pub const BUILTIN_SCENARIOS: [&str; 5] = ["dry", "wet", "frozen", "wet-to-frozen", "frozen-to-wet"];
+
+/// Stop conditions as written in a scenario (km/h at the interface).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct StopSpec {
+    /// Stop speed of the road surface (km/h). Default 10.
+    pub speed_kmh: f64,
+    /// Time limit (s). Default 10.
+    pub time_limit_s: f64,
+    /// Stop after the wheel has been locked this long (s). Default: never.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub locked_for_s: Option<f64>,
+}
+
+impl Default for StopSpec {
+    fn default() -> Self {
+        Self {
+            speed_kmh: 10.0,
+            time_limit_s: 10.0,
+            locked_for_s: None,
+        }
+    }
+}
+
+/// A braking scenario.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// Label.
+    #[serde(default)]
+    pub name: String,
+    /// Road speed at brake onset (km/h). Default 50.
+    #[serde(default = "default_speed_kmh")]
+    pub initial_speed_kmh: f64,
+    /// Road parameter along the run.
+    pub road: RoadProfile,
+    /// Stop conditions.
+    #[serde(default)]
+    pub stop: StopSpec,
+    /// Optional plant parameter file, relative to the scenario file.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rig_file: Option<String>,
+    /// The plant's parameters (defaults: the documented rig).
+    #[serde(default)]
+    pub plant: PlantParams,
+}
+
+fn default_speed_kmh() -> f64 {
+    50.0
+}
+
+impl Scenario {
+    /// A scenario with the documented rig at 50 km/h.
+    pub fn new(name: &str, road: RoadProfile) -> Self {
+        Self {
+            name: name.to_string(),
+            initial_speed_kmh: default_speed_kmh(),
+            road,
+            stop: StopSpec::default(),
+            rig_file: None,
+            plant: PlantParams::default(),
+        }
+    }
+
+    /// Built-in scenarios: `dry`, `wet`, `frozen` (uniform roads, alpha 0.11 / 0.5 / 1.0),
+    /// `wet-to-frozen` (alpha 0.5 -> 1.0 at 0.5 s after brake onset, the paper's Figs. 6-7)
+    /// and `frozen-to-wet` (1.0 -> 0.5 at 0.5 s). All start at 50 km/h and stop at 10 km/h.
+    pub fn builtin(name: &str) -> Option<Self> {
+        let road = match name {
+            "dry" => RoadProfile::constant(0.11),
+            "wet" => RoadProfile::constant(0.5),
+            "frozen" => RoadProfile::constant(1.0),
+            "wet-to-frozen" => RoadProfile::step_at_time(0.5, 0.5, 1.0),
+            "frozen-to-wet" => RoadProfile::step_at_time(1.0, 0.5, 0.5),
+            _ => return None,
+        };
+        Some(Self::new(name, road))
+    }
+
+    /// A built-in name, or else a path to a TOML file.
+    pub fn resolve(name_or_path: &str) -> Result<Self, ConfigError> {
+        if let Some(s) = Self::builtin(name_or_path) {
+            return Ok(s);
+        }
+        let path = Path::new(name_or_path);
+        if path.extension().is_some_and(|e| e == "toml") || path.exists() {
+            Self::from_file(path)
+        } else {
+            Err(ConfigError::UnknownScenario {
+                name: name_or_path.to_string(),
+            })
+        }
+    }
+
+    /// Read, parse and validate a scenario file.
+    pub fn from_file(path: &Path) -> Result<Self, ConfigError> {
+        let text = read(path)?;
+        let mut s = Self::from_toml_str(&text, &path.display().to_string(), false)?;
+        if let Some(rig_file) = s.rig_file.clone() {
+            let rig_path = path.parent().unwrap_or(Path::new(".")).join(&rig_file);
+            let rig_text = read(&rig_path)?;
+            s.plant = toml::from_str(&rig_text).map_err(|e| ConfigError::Toml {
+                path: rig_path.display().to_string(),
+                message: e.to_string(),
+            })?;
+        }
+        if s.name.is_empty() {
+            s.name = path
+                .file_stem()
+                .map_or_else(|| "scenario".into(), |n| n.to_string_lossy().into_owned());
+        }
+        s.validate()?;
+        Ok(s)
+    }
+
+    /// Parse (and, unless `rig_file` is set, validate) a scenario from TOML text.
+    pub fn from_toml_str(text: &str, origin: &str, validate: bool) -> Result<Self, ConfigError> {
+        let value: toml::Table = toml::from_str(text).map_err(|e| ConfigError::Toml {
+            path: origin.to_string(),
+            message: e.to_string(),
+        })?;
+        if value.contains_key("rig_file") && value.contains_key("plant") {
+            return Err(ConfigError::Invalid {
+                key: "rig_file".into(),
+                message: "give either rig_file or a [plant] table, not both".into(),
+            });
+        }
+        let s: Self = toml::from_str(text).map_err(|e| ConfigError::Toml {
+            path: origin.to_string(),
+            message: e.to_string(),
+        })?;
+        if validate {
+            s.validate()?;
+        }
+        Ok(s)
+    }
+
+    /// Check every value.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        self.road.validate("road")?;
+        in_range("stop", "speed_kmh", self.stop.speed_kmh, 0.5, 200.0)?;
+        if !(self.initial_speed_kmh.is_finite()
+            && self.initial_speed_kmh > self.stop.speed_kmh
+            && self.initial_speed_kmh <= 200.0)
+        {
+            return Err(ConfigError::OutOfRange {
+                key: "initial_speed_kmh".into(),
+                value: self.initial_speed_kmh,
+                allowed: format!("({}, 200] (above stop.speed_kmh)", self.stop.speed_kmh),
+            });
+        }
+        if !(self.stop.time_limit_s.is_finite()
+            && self.stop.time_limit_s > 0.0
+            && self.stop.time_limit_s <= 600.0)
+        {
+            return Err(ConfigError::OutOfRange {
+                key: "stop.time_limit_s".into(),
+                value: self.stop.time_limit_s,
+                allowed: "(0, 600]".into(),
+            });
+        }
+        if let Some(t) = self.stop.locked_for_s {
+            in_range("stop", "locked_for_s", t, 0.0, 600.0)?;
+        }
+        let prefix = |e: ConfigError| match e {
+            ConfigError::OutOfRange {
+                key,
+                value,
+                allowed,
+            } => ConfigError::OutOfRange {
+                key: format!("plant.{key}"),
+                value,
+                allowed,
+            },
+            other => other,
+        };
+        self.plant
+            .validate(self.road.smallest_alpha())
+            .map_err(prefix)
+    }
+
+    /// Road speed at brake onset (m/s).
+    pub fn initial_speed_m_s(&self) -> f64 {
+        self.initial_speed_kmh / 3.6
+    }
+
+    /// The simulator's stop conditions.
+    pub fn stop_conditions(&self) -> StopConditions {
+        StopConditions {
+            stop_speed_m_s: self.stop.speed_kmh / 3.6,
+            time_limit_s: self.stop.time_limit_s,
+            locked_for_s: self.stop.locked_for_s,
+        }
+    }
+}
+
+fn read(path: &Path) -> Result<String, ConfigError> {
+    std::fs::read_to_string(path).map_err(|e| ConfigError::Io {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn builtins_are_valid() {
+        for name in BUILTIN_SCENARIOS {
+            Scenario::builtin(name).unwrap().validate().unwrap();
+        }
+        assert!(Scenario::builtin("gravel").is_none());
+    }
+
+    #[test]
+    fn partial_plant_override_keeps_defaults() {
+        let s = Scenario::from_toml_str(
+            "[road]\ninitial_alpha = 0.5\n[plant.rig]\nupper_inertia_kg_m2 = 0.008\n",
+            "t",
+            true,
+        )
+        .unwrap();
+        assert_eq!(s.plant.rig.upper_inertia_kg_m2, 0.008);
+        assert_eq!(s.plant.rig.lower_inertia_kg_m2, 25.60e-3);
+        assert_eq!(s.initial_speed_kmh, 50.0);
+    }
+}

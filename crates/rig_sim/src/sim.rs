@@ -1,0 +1,673 @@
+//! The simulator: `Simulator::step(&Command) -> Sample`, one control tick per call.
+//!
+//! ## Equations (sign convention of `lugre`: `v_rel = r2 w2 - r1 w1 >= 0` in braking)
+//!
+//! * Eq. (5) with bearings: `J1 dw1/dt = Fn r1 mu - tau_brake - d1 w1 - M10`  (w1 > 0)
+//! * Eq. (6) with bearings: `J2 dw2/dt = -Fn r2 mu - d2 w2 - M20 + tau_motor` (w2 > 0)
+//! * Eq. (8): `Fn L (sin phi - mu cos phi) = Mg + tau_brake`, where `tau_brake` is the torque
+//!   the brake actually transmits (ERRATA 12).
+//! * LuGre friction: `lugre::DynamicModel` (average lumped by default), `mu` of Eq. (2).
+//! * Brake actuator: `dM/dt = c31 (b(u) - M)`; `M` is the brake's torque capacity.
+//!
+//! ## Brake stiction (ERRATA 12)
+//!
+//! The disc brake is a friction torque. While the upper wheel turns it transmits its capacity
+//! `M`. When the wheel reaches `w1 = 0` it locks: it stays still while the tire torque
+//! `Fn r1 mu` is at most `M + M10`, and the brake then transmits only the holding torque
+//! `Fn r1 mu - M10`; that holding torque, not the capacity, loads the lever in Eq. (8). The
+//! wheel never turns backwards. It unlocks when the tire torque exceeds the capacity.
+//!
+//! ## Numerics
+//!
+//! Each tick (period T) is split into `substeps` equal sub-steps. Over a sub-step the bristle
+//! state is advanced exactly for frozen speeds (`DynamicModel::advance`, stable at any
+//! stiffness, ERRATA 9) and the wheels by a second-order predictor-corrector on the exact mean
+//! friction of the sub-step; the brake actuator is integrated exactly. A sub-step in which the
+//! upper wheel would cross zero is split at the crossing. The dissipated energy is
+//! integrated independently (trapezoid rule on the instantaneous dissipated power), which the
+//! energy test compares with the kinetic energy lost.
+
+use crate::params::PlantParams;
+use crate::rng::SplitMix64;
+use crate::road::{RoadProfile, RoadState};
+use lugre::DynamicModel;
+
+/// What the drive motor of the road wheel does.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum Drive {
+    /// Motor off: the road wheel coasts (braking runs).
+    #[default]
+    Released,
+    /// The motor's speed loop drives the road wheel towards `target_rad_s` (first order,
+    /// 10 ms time constant, acceleration limited by `sensors.motor_max_accel_rad_s2`).
+    HoldSpeed {
+        /// Target road-wheel speed (rad/s).
+        target_rad_s: f64,
+    },
+}
+
+/// Time constant of the drive motor's speed loop (s).
+const MOTOR_LOOP_TIME_CONSTANT_S: f64 = 0.01;
+
+/// Input of one tick.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Command {
+    /// Brake PWM duty in `[0, 1]`; values outside are clamped; NaN is treated as 0 (brake
+    /// released) and flagged in `Truth::command_rejected`.
+    pub brake_duty: f64,
+    /// Drive motor.
+    pub drive: Drive,
+}
+
+/// What the rig measures at the end of a tick: what a controller may use.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Measurement {
+    /// Tick index (counts from 1 after the first `step`); time = `tick * T`.
+    pub tick: u64,
+    /// Upper-wheel encoder count (pulses, `floor(angle * counts_per_rev / 2 pi)`).
+    pub upper_counts: i64,
+    /// Lower-wheel encoder count.
+    pub lower_counts: i64,
+    /// Upper-wheel speed by differencing the counts over the tick (rad/s).
+    pub upper_speed_rad_s: f64,
+    /// Lower-wheel speed by differencing the counts over the tick (rad/s).
+    pub lower_speed_rad_s: f64,
+}
+
+/// The simulator's truth at the end of a tick (not available to a controller).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Truth {
+    /// Time since the start of the run (s).
+    pub time_s: f64,
+    /// Upper-wheel speed w1 (rad/s).
+    pub upper_omega_rad_s: f64,
+    /// Road-wheel speed w2 (rad/s).
+    pub lower_omega_rad_s: f64,
+    /// Upper-wheel angle (rad).
+    pub upper_angle_rad: f64,
+    /// Road-wheel angle (rad).
+    pub lower_angle_rad: f64,
+    /// Road speed `r2 w2` (m/s).
+    pub road_speed_m_s: f64,
+    /// Relative speed `r2 w2 - r1 w1` (m/s).
+    pub v_rel_m_s: f64,
+    /// Slip, Eq. (7); 0 when the road wheel stands still.
+    pub slip: f64,
+    /// Bristle deflection z (m).
+    pub bristle_z_m: f64,
+    /// Instantaneous friction coefficient, Eq. (2) / Fn.
+    pub mu: f64,
+    /// Normal force Fn, Eq. (8) (N).
+    pub normal_force_n: f64,
+    /// Brake torque capacity, the actuator state M (N m).
+    pub brake_capacity_nm: f64,
+    /// Brake torque actually transmitted (N m): the capacity while turning, the holding
+    /// torque while locked.
+    pub brake_torque_nm: f64,
+    /// Drive-motor torque (N m); 0 when released.
+    pub motor_torque_nm: f64,
+    /// Patch-averaged road parameter alpha.
+    pub road_alpha: f64,
+    /// Distance travelled by the road surface since the start (m).
+    pub road_distance_m: f64,
+    /// Upper wheel locked by the brake (w1 = 0, held).
+    pub locked: bool,
+    /// Kinetic energy of both wheels (J).
+    pub kinetic_energy_j: f64,
+    /// Energy dissipated by tire friction since the start (J).
+    pub tire_dissipated_j: f64,
+    /// Energy dissipated by the brake since the start (J).
+    pub brake_dissipated_j: f64,
+    /// Energy dissipated by both bearings since the start (J).
+    pub bearing_dissipated_j: f64,
+    /// Work done by the drive motor since the start (J).
+    pub motor_work_j: f64,
+    /// The command of this tick was not finite and was replaced by 0.
+    pub command_rejected: bool,
+    /// The lever denominator of Eq. (8) was clamped during this tick (should never happen).
+    pub lever_guard: bool,
+}
+
+/// Why a run stopped.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum StopReason {
+    /// Road speed fell below the stop speed.
+    BelowStopSpeed,
+    /// The wheel stayed locked for the configured time.
+    Locked,
+    /// Time limit reached.
+    TimeLimit,
+}
+
+impl StopReason {
+    /// Short name for reports.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::BelowStopSpeed => "below-stop-speed",
+            Self::Locked => "locked",
+            Self::TimeLimit => "time-limit",
+        }
+    }
+}
+
+/// Stop conditions, checked at the end of every tick.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StopConditions {
+    /// Stop when the road speed `r2 w2` falls below this (m/s). Default 10 km/h.
+    pub stop_speed_m_s: f64,
+    /// Stop at this time (s).
+    pub time_limit_s: f64,
+    /// Stop once the wheel has been locked this long (s); `None`: never.
+    pub locked_for_s: Option<f64>,
+}
+
+impl Default for StopConditions {
+    fn default() -> Self {
+        Self {
+            stop_speed_m_s: 10.0 / 3.6,
+            time_limit_s: 10.0,
+            locked_for_s: None,
+        }
+    }
+}
+
+/// Output of one tick.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample {
+    /// What the rig measures.
+    pub measured: Measurement,
+    /// What the simulator knows.
+    pub truth: Truth,
+    /// Set on the first tick at which a stop condition holds.
+    pub stop: Option<StopReason>,
+}
+
+/// Initial state of a run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum InitialState {
+    /// Both wheels in free-rolling equilibrium at this road speed (m/s): the motor holding
+    /// the road wheel, the upper wheel at the small slip that balances its bearing friction,
+    /// the bristle at its steady state, brake released.
+    FreeRolling {
+        /// Road speed `r2 w2` (m/s).
+        road_speed_m_s: f64,
+    },
+    /// Explicit state (the bristle starts undeflected, the brake released).
+    Explicit {
+        /// Upper-wheel speed (rad/s).
+        upper_omega_rad_s: f64,
+        /// Road-wheel speed (rad/s).
+        lower_omega_rad_s: f64,
+    },
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct State {
+    z: f64,
+    w1: f64,
+    w2: f64,
+    th1: f64,
+    th2: f64,
+    brake_m: f64,
+    locked: bool,
+    s_road: f64,
+    e_tire: f64,
+    e_brake: f64,
+    e_bearing: f64,
+    e_motor: f64,
+}
+
+/// Loads on the wheels for a given friction coefficient.
+#[derive(Debug, Clone, Copy)]
+struct Loads {
+    normal_n: f64,
+    brake_nm: f64,
+    motor_nm: f64,
+    w1_dot: f64,
+    w2_dot: f64,
+    /// Locked mode only: the brake can hold the wheel.
+    holds: bool,
+    guard: bool,
+}
+
+/// The rig simulator. Deterministic: the same parameters, scenario and commands give
+/// bit-identical samples.
+#[derive(Debug, Clone)]
+pub struct Simulator {
+    p: PlantParams,
+    model: DynamicModel,
+    sin_phi: f64,
+    cos_phi: f64,
+    stop: StopConditions,
+    road: RoadState,
+    rng: SplitMix64,
+    st: State,
+    tick: u64,
+    last_counts: (i64, i64),
+    locked_since_s: Option<f64>,
+    stopped: bool,
+    tick_guard: bool,
+    brake_noise_nm: f64,
+}
+
+impl Simulator {
+    /// New simulator. Parameters must have been validated (`PlantParams::validate`).
+    pub fn new(
+        params: PlantParams,
+        road: &RoadProfile,
+        initial: InitialState,
+        stop: StopConditions,
+    ) -> Self {
+        let (sin_phi, cos_phi) = params.rig.lever_sin_cos();
+        let mut sim = Self {
+            p: params,
+            model: params.friction.model,
+            sin_phi,
+            cos_phi,
+            stop,
+            road: RoadState::new(road, params.friction.lugre.patch_length_m),
+            rng: SplitMix64::new(params.noise.seed),
+            st: State {
+                z: 0.0,
+                w1: 0.0,
+                w2: 0.0,
+                th1: 0.0,
+                th2: 0.0,
+                brake_m: 0.0,
+                locked: false,
+                s_road: 0.0,
+                e_tire: 0.0,
+                e_brake: 0.0,
+                e_bearing: 0.0,
+                e_motor: 0.0,
+            },
+            tick: 0,
+            last_counts: (0, 0),
+            locked_since_s: None,
+            stopped: false,
+            tick_guard: false,
+            brake_noise_nm: 0.0,
+        };
+        sim.road.advance_to(0.0, 0.0);
+        match initial {
+            InitialState::FreeRolling { road_speed_m_s } => {
+                let eq = sim.free_rolling_equilibrium(road_speed_m_s);
+                sim.st.w2 = road_speed_m_s / params.rig.lower_radius_m;
+                sim.st.w1 = (1.0 - eq.slip) * road_speed_m_s / params.rig.upper_radius_m;
+                sim.st.z = eq.z_m;
+            }
+            InitialState::Explicit {
+                upper_omega_rad_s,
+                lower_omega_rad_s,
+            } => {
+                sim.st.w1 = upper_omega_rad_s.max(0.0);
+                sim.st.w2 = lower_omega_rad_s.max(0.0);
+            }
+        }
+        sim
+    }
+
+    /// The plant parameters.
+    pub fn params(&self) -> &PlantParams {
+        &self.p
+    }
+
+    /// Kinetic energy of both wheels now (J).
+    pub fn kinetic_energy_j(&self) -> f64 {
+        let rig = &self.p.rig;
+        0.5 * rig.upper_inertia_kg_m2 * self.st.w1 * self.st.w1
+            + 0.5 * rig.lower_inertia_kg_m2 * self.st.w2 * self.st.w2
+    }
+
+    /// Ticks simulated so far.
+    pub fn tick(&self) -> u64 {
+        self.tick
+    }
+
+    /// The free-rolling equilibrium at a road speed with the motor holding the road wheel:
+    /// `Fn r1 mu_ss(slip) = d1 w1 + M10` with `Fn` from Eq. (8) at zero brake torque.
+    pub fn free_rolling_equilibrium(&self, road_speed_m_s: f64) -> FreeRolling {
+        let r = &self.p.rig;
+        let lugre = &self.p.friction.lugre;
+        let alpha = self.road.alpha_at(0.0);
+        let residual = |slip: f64| {
+            let mu = self
+                .model
+                .steady_state_mu(lugre, alpha, slip, road_speed_m_s);
+            let fn_n = r.lever_torque_nm / (r.lever_length_m * (self.sin_phi - mu * self.cos_phi));
+            let w1 = (1.0 - slip) * road_speed_m_s / r.upper_radius_m;
+            fn_n * r.upper_radius_m * mu - r.upper_viscous_nm_s * w1 - r.upper_static_nm
+        };
+        // residual(0) < 0 (bearing drag, no friction); the friction slope makes it positive
+        // long before slip 0.05 on every road of the valid alpha range.
+        let (mut lo, mut hi) = (0.0, 0.05);
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if residual(mid) > 0.0 {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        let slip = 0.5 * (lo + hi);
+        let v_rel = slip * road_speed_m_s;
+        let z_m = v_rel
+            / self
+                .model
+                .relaxation_rate(lugre, alpha, v_rel, (1.0 - slip) * road_speed_m_s)
+                .max(f64::MIN_POSITIVE);
+        FreeRolling { slip, z_m }
+    }
+
+    /// Advance one tick with `command` held over it.
+    pub fn step(&mut self, command: &Command) -> Sample {
+        let command_rejected = !command.brake_duty.is_finite();
+        let duty = if command_rejected {
+            0.0
+        } else {
+            command.brake_duty
+        };
+        let drive = match command.drive {
+            Drive::HoldSpeed { target_rad_s } if target_rad_s.is_finite() => Drive::HoldSpeed {
+                target_rad_s: target_rad_s.max(0.0),
+            },
+            _ => Drive::Released,
+        };
+        let target_nm = self.p.actuator.static_torque_nm(duty);
+        self.brake_noise_nm = if self.p.noise.brake_torque_std_nm > 0.0 {
+            self.p.noise.brake_torque_std_nm * self.rng.next_gaussian()
+        } else {
+            0.0
+        };
+        self.tick_guard = false;
+        let period = self.p.period_s;
+        let h = period / f64::from(self.p.substeps);
+        let t0 = self.tick as f64 * period;
+        for k in 0..self.p.substeps {
+            self.road.advance_to(t0 + f64::from(k) * h, self.st.s_road);
+            self.integrate(h, target_nm, drive);
+        }
+        self.tick += 1;
+        let time_s = self.tick as f64 * period;
+        self.road.advance_to(time_s, self.st.s_road);
+        self.sample(time_s, command_rejected, drive)
+    }
+
+    /// Integrate over `h`, splitting at lock events.
+    fn integrate(&mut self, h: f64, target_nm: f64, drive: Drive) {
+        let mut remaining = h;
+        // at most: one lock event and one unlock per sub-step
+        for _ in 0..4 {
+            if remaining <= 0.0 {
+                return;
+            }
+            if self.st.locked {
+                if self.primitive(remaining, target_nm, drive, true) {
+                    return;
+                }
+                self.st.locked = false; // the brake cannot hold: continue turning
+                continue;
+            }
+            let before = self.st;
+            let _ = self.primitive(remaining, target_nm, drive, false);
+            if self.st.w1 >= 0.0 {
+                return;
+            }
+            if before.w1 <= 0.0 {
+                // Just unlocked but the mean friction still cannot turn it forward: hold at
+                // zero for this interval (the next one re-checks the lock).
+                self.st.w1 = 0.0;
+                return;
+            }
+            // The wheel would turn backwards: redo up to the crossing, then lock.
+            let w1_end = self.st.w1;
+            self.st = before;
+            let fraction = (before.w1 / (before.w1 - w1_end)).clamp(0.0, 1.0);
+            let part = fraction * remaining;
+            let _ = self.primitive(part, target_nm, drive, false);
+            self.st.w1 = 0.0;
+            self.st.locked = true;
+            remaining -= part;
+        }
+    }
+
+    /// One integration interval in one mode. Returns false (state untouched) if in locked
+    /// mode the brake cannot hold the wheel.
+    fn primitive(&mut self, h: f64, target_nm: f64, drive: Drive, locked: bool) -> bool {
+        let p = &self.p;
+        let lugre = p.friction.lugre;
+        let (r1, r2) = (p.rig.upper_radius_m, p.rig.lower_radius_m);
+        let s0 = self.st;
+        // Brake actuator, exact: M(t) = b + (M0 - b) e^{-c t}; its mean over h.
+        let c = p.actuator.rate_per_s;
+        let x = c * h;
+        let decay = (-x).exp();
+        let mean_factor = if x > 1e-12 { -(-x).exp_m1() / x } else { 1.0 };
+        let m_end = target_nm + (s0.brake_m - target_nm) * decay;
+        let cap_mean =
+            (target_nm + (s0.brake_m - target_nm) * mean_factor + self.brake_noise_nm).max(0.0);
+        let alpha = self.road.alpha_at(s0.s_road + 0.5 * h * r2 * s0.w2);
+
+        // Predictor with the start speeds, corrector with the predicted mid-interval speeds.
+        let mut w1_mid = s0.w1;
+        let mut w2_mid = s0.w2;
+        let mut result = None;
+        for _ in 0..2 {
+            let v_rel = r2 * w2_mid - r1 * w1_mid;
+            let bristle = self
+                .model
+                .advance(&lugre, alpha, s0.z, v_rel, r1 * w1_mid, h);
+            let loads = self.loads(bristle.mu_mean, w1_mid, w2_mid, cap_mean, locked, drive);
+            if locked && !loads.holds {
+                return false;
+            }
+            let w1_new = if locked {
+                0.0
+            } else {
+                s0.w1 + h * loads.w1_dot
+            };
+            let w2_new = (s0.w2 + h * loads.w2_dot).max(0.0);
+            result = Some((bristle, loads, v_rel, w1_mid, w2_mid, w1_new, w2_new));
+            w1_mid = 0.5 * (s0.w1 + w1_new);
+            w2_mid = 0.5 * (s0.w2 + w2_new);
+        }
+        let Some((bristle, loads, v_rel, w1_in, w2_in, w1_new, w2_new)) = result else {
+            return false;
+        };
+        self.tick_guard |= loads.guard;
+        // Dissipation of this interval from its mean friction and the speeds the wheels were
+        // integrated with (midpoint rule). The kinetic energy is computed independently from
+        // the final speeds; the energy test compares the two.
+        let rig = &self.p.rig;
+        let bearing = (rig.upper_viscous_nm_s * w1_in
+            + if w1_in > 0.0 {
+                rig.upper_static_nm
+            } else {
+                0.0
+            })
+            * w1_in
+            + (rig.lower_viscous_nm_s * w2_in
+                + if w2_in > 0.0 {
+                    rig.lower_static_nm
+                } else {
+                    0.0
+                })
+                * w2_in;
+        let st = &mut self.st;
+        st.e_tire += h * loads.normal_n * bristle.mu_mean * v_rel;
+        st.e_brake += h * loads.brake_nm * w1_in;
+        st.e_bearing += h * bearing;
+        st.e_motor += h * loads.motor_nm * w2_in;
+        st.z = bristle.z_end_m;
+        st.w1 = w1_new;
+        st.w2 = w2_new;
+        st.th1 += h * 0.5 * (s0.w1 + w1_new);
+        st.th2 += h * 0.5 * (s0.w2 + w2_new);
+        st.s_road += h * r2 * 0.5 * (s0.w2 + w2_new);
+        st.brake_m = m_end;
+        true
+    }
+
+    /// Wheel loads for a friction coefficient `mu` and brake capacity `cap_nm`.
+    fn loads(&self, mu: f64, w1: f64, w2: f64, cap_nm: f64, locked: bool, drive: Drive) -> Loads {
+        let rig = &self.p.rig;
+        let (r1, r2) = (rig.upper_radius_m, rig.lower_radius_m);
+        let lever = rig.lever_length_m;
+        let mut denom = lever * (self.sin_phi - mu * self.cos_phi);
+        let mut guard = false;
+        let min_denom = 0.05 * lever * self.sin_phi;
+        if denom.is_nan() || denom < min_denom {
+            denom = min_denom;
+            guard = true;
+        }
+        let (normal_n, brake_nm, holds) = if locked {
+            // Holding torque: Fn r1 mu - M10, and Fn from Eq. (8) loaded by it.
+            let free_fn = rig.lever_torque_nm / denom;
+            if free_fn * r1 * mu <= rig.upper_static_nm {
+                (free_fn, 0.0, true)
+            } else {
+                let mut d = denom - r1 * mu;
+                if d < min_denom {
+                    d = min_denom;
+                    guard = true;
+                }
+                let fn_n = (rig.lever_torque_nm - rig.upper_static_nm) / d;
+                let hold = fn_n * r1 * mu - rig.upper_static_nm;
+                (fn_n, hold, hold <= cap_nm)
+            }
+        } else {
+            ((rig.lever_torque_nm + cap_nm) / denom, cap_nm, false)
+        };
+        let w1_dot = if locked {
+            0.0
+        } else {
+            let bearing =
+                rig.upper_viscous_nm_s * w1 + if w1 > 0.0 { rig.upper_static_nm } else { 0.0 };
+            (normal_n * r1 * mu - brake_nm - bearing) / rig.upper_inertia_kg_m2
+        };
+        let road_load = normal_n * r2 * mu
+            + rig.lower_viscous_nm_s * w2
+            + if w2 > 0.0 { rig.lower_static_nm } else { 0.0 };
+        let (w2_dot, motor_nm) = match drive {
+            Drive::Released => (-road_load / rig.lower_inertia_kg_m2, 0.0),
+            Drive::HoldSpeed { target_rad_s } => {
+                let a_max = self.p.sensors.motor_max_accel_rad_s2;
+                let accel = ((target_rad_s - w2) / MOTOR_LOOP_TIME_CONSTANT_S).clamp(-a_max, a_max);
+                (accel, rig.lower_inertia_kg_m2 * accel + road_load)
+            }
+        };
+        Loads {
+            normal_n,
+            brake_nm,
+            motor_nm,
+            w1_dot,
+            w2_dot,
+            holds,
+            guard,
+        }
+    }
+
+    /// Instantaneous friction at a state.
+    fn instant_mu(&self, s: &State, alpha: f64) -> f64 {
+        let (r1, r2) = (self.p.rig.upper_radius_m, self.p.rig.lower_radius_m);
+        let v_rel = r2 * s.w2 - r1 * s.w1;
+        self.model
+            .mu(&self.p.friction.lugre, alpha, s.z, v_rel, r1 * s.w1)
+    }
+
+    fn sample(&mut self, time_s: f64, command_rejected: bool, drive: Drive) -> Sample {
+        let rig = self.p.rig;
+        let s = self.st;
+        let alpha = self.road.alpha_at(s.s_road);
+        let mu = self.instant_mu(&s, alpha);
+        let cap = (s.brake_m + self.brake_noise_nm).max(0.0);
+        let mut loads = self.loads(mu, s.w1, s.w2, cap, s.locked, drive);
+        if s.locked && !loads.holds {
+            loads = self.loads(mu, s.w1, s.w2, cap, false, drive);
+        }
+        let cpr = f64::from(self.p.sensors.encoder_counts_per_rev);
+        let counts = |angle: f64| (angle * cpr / core::f64::consts::TAU).floor() as i64;
+        let (c1, c2) = (counts(s.th1), counts(s.th2));
+        let per_count = core::f64::consts::TAU / cpr / self.p.period_s;
+        let measured = Measurement {
+            tick: self.tick,
+            upper_counts: c1,
+            lower_counts: c2,
+            upper_speed_rad_s: (c1 - self.last_counts.0) as f64 * per_count,
+            lower_speed_rad_s: (c2 - self.last_counts.1) as f64 * per_count,
+        };
+        self.last_counts = (c1, c2);
+        let road_speed = rig.lower_radius_m * s.w2;
+        let v_rel = road_speed - rig.upper_radius_m * s.w1;
+        let truth = Truth {
+            time_s,
+            upper_omega_rad_s: s.w1,
+            lower_omega_rad_s: s.w2,
+            upper_angle_rad: s.th1,
+            lower_angle_rad: s.th2,
+            road_speed_m_s: road_speed,
+            v_rel_m_s: v_rel,
+            slip: if road_speed > 0.0 {
+                v_rel / road_speed
+            } else {
+                0.0
+            },
+            bristle_z_m: s.z,
+            mu,
+            normal_force_n: loads.normal_n,
+            brake_capacity_nm: s.brake_m,
+            brake_torque_nm: loads.brake_nm,
+            motor_torque_nm: loads.motor_nm,
+            road_alpha: alpha,
+            road_distance_m: s.s_road,
+            locked: s.locked,
+            kinetic_energy_j: 0.5 * rig.upper_inertia_kg_m2 * s.w1 * s.w1
+                + 0.5 * rig.lower_inertia_kg_m2 * s.w2 * s.w2,
+            tire_dissipated_j: s.e_tire,
+            brake_dissipated_j: s.e_brake,
+            bearing_dissipated_j: s.e_bearing,
+            motor_work_j: s.e_motor,
+            command_rejected,
+            lever_guard: self.tick_guard || loads.guard,
+        };
+        let stop = self.check_stop(&truth);
+        Sample {
+            measured,
+            truth,
+            stop,
+        }
+    }
+
+    fn check_stop(&mut self, truth: &Truth) -> Option<StopReason> {
+        if truth.locked {
+            self.locked_since_s
+                .get_or_insert(truth.time_s - self.p.period_s);
+        } else {
+            self.locked_since_s = None;
+        }
+        if self.stopped {
+            return None;
+        }
+        let reason = if truth.road_speed_m_s < self.stop.stop_speed_m_s {
+            Some(StopReason::BelowStopSpeed)
+        } else if matches!((self.stop.locked_for_s, self.locked_since_s), (Some(limit), Some(since)) if truth.time_s - since >= limit)
+        {
+            Some(StopReason::Locked)
+        } else if truth.time_s >= self.stop.time_limit_s - 0.5 * self.p.period_s {
+            Some(StopReason::TimeLimit)
+        } else {
+            None
+        };
+        self.stopped = reason.is_some();
+        reason
+    }
+}
+
+/// The free-rolling equilibrium (see [`Simulator::free_rolling_equilibrium`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FreeRolling {
+    /// Slip that balances the upper wheel's bearing friction.
+    pub slip: f64,
+    /// Bristle deflection there (m).
+    pub z_m: f64,
+}
