@@ -1,0 +1,173 @@
+//! Small dense helpers on static matrices: Cholesky factor, triangular solves, checks.
+//!
+//! All loops run over the const dimensions, so no index can be out of range.
+
+use nalgebra::SMatrix;
+
+/// Lower Cholesky factor `L` (`L L^T = A`) computed from the UPPER triangle of `a`, i.e.
+/// `L = U^T` where `U` is LAPACK's `dpotrf('U')` / `scipy.linalg.cholesky(a)` upper factor.
+///
+/// Returns `None` if a pivot is not `> 0` (not positive definite, or NaN) or a result entry
+/// is not finite. The strictly lower triangle of `a` is never read.
+pub(crate) fn cholesky_lower<const D: usize>(a: &SMatrix<f64, D, D>) -> Option<SMatrix<f64, D, D>> {
+    let mut l = SMatrix::<f64, D, D>::zeros();
+    for j in 0..D {
+        let mut d = a[(j, j)];
+        for k in 0..j {
+            d -= l[(j, k)] * l[(j, k)];
+        }
+        // rejects d <= 0, NaN and +inf
+        if !positive_finite(d) {
+            return None;
+        }
+        let ljj = libm::sqrt(d);
+        l[(j, j)] = ljj;
+        for i in (j + 1)..D {
+            let mut s = a[(j, i)];
+            for k in 0..j {
+                s -= l[(i, k)] * l[(j, k)];
+            }
+            l[(i, j)] = s / ljj;
+        }
+    }
+    if all_finite(&l) { Some(l) } else { None }
+}
+
+/// Solves `L L^T X = B` for `X` given the lower Cholesky factor `L`.
+pub(crate) fn cholesky_solve<const D: usize, const C: usize>(
+    l: &SMatrix<f64, D, D>,
+    b: &SMatrix<f64, D, C>,
+) -> SMatrix<f64, D, C> {
+    let mut x = *b;
+    for c in 0..C {
+        // forward: L w = b
+        for i in 0..D {
+            let mut s = x[(i, c)];
+            for k in 0..i {
+                s -= l[(i, k)] * x[(k, c)];
+            }
+            x[(i, c)] = s / l[(i, i)];
+        }
+        // backward: L^T x = w
+        for i in (0..D).rev() {
+            let mut s = x[(i, c)];
+            for k in (i + 1)..D {
+                s -= l[(k, i)] * x[(k, c)];
+            }
+            x[(i, c)] = s / l[(i, i)];
+        }
+    }
+    x
+}
+
+/// `|L^-1 y|^2 = y^T (L L^T)^-1 y`, always `>= 0` (or NaN if the inputs are).
+pub(crate) fn quad_form_inv<const D: usize>(l: &SMatrix<f64, D, D>, y: &SMatrix<f64, D, 1>) -> f64 {
+    let mut w = *y;
+    let mut acc = 0.0;
+    for i in 0..D {
+        let mut s = w[i];
+        for k in 0..i {
+            s -= l[(i, k)] * w[k];
+        }
+        let wi = s / l[(i, i)];
+        w[i] = wi;
+        acc += wi * wi;
+    }
+    acc
+}
+
+/// `v > 0` and finite (false for NaN).
+pub(crate) fn positive_finite(v: f64) -> bool {
+    v > 0.0 && v.is_finite()
+}
+
+/// All entries finite.
+pub(crate) fn all_finite<const R: usize, const C: usize>(a: &SMatrix<f64, R, C>) -> bool {
+    a.iter().all(|v| v.is_finite())
+}
+
+/// Largest absolute entry (0 for an empty matrix).
+pub(crate) fn max_abs<const R: usize, const C: usize>(a: &SMatrix<f64, R, C>) -> f64 {
+    a.iter().fold(0.0, |m, v| {
+        let av = libm::fabs(*v);
+        if av > m { av } else { m }
+    })
+}
+
+/// Symmetric to `rel_tol` relative to the largest absolute entry.
+pub(crate) fn is_symmetric<const D: usize>(a: &SMatrix<f64, D, D>, rel_tol: f64) -> bool {
+    let tol = rel_tol * max_abs(a);
+    for i in 0..D {
+        for j in (i + 1)..D {
+            // written so that a NaN difference counts as asymmetric
+            let within = libm::fabs(a[(i, j)] - a[(j, i)]) <= tol;
+            if !within {
+                return false;
+            }
+        }
+    }
+    true
+}
+
+/// `(A + A^T) / 2`.
+pub(crate) fn symmetrized<const D: usize>(a: &SMatrix<f64, D, D>) -> SMatrix<f64, D, D> {
+    (a + a.transpose()) * 0.5
+}
+
+/// Finite, symmetric (1e-9 relative), non-negative diagonal and `A + delta I` positive
+/// definite with `delta = 1e-9 max(max|A|, 1e-300)`: "positive semidefinite up to roundoff".
+pub(crate) fn is_psd_ish<const D: usize>(a: &SMatrix<f64, D, D>) -> bool {
+    if !all_finite(a) || !is_symmetric(a, 1e-9) {
+        return false;
+    }
+    if !(0..D).all(|i| a[(i, i)] >= 0.0) {
+        return false;
+    }
+    let m = max_abs(a);
+    let delta = 1e-9 * if m > 1e-300 { m } else { 1e-300 };
+    let shifted = a + SMatrix::<f64, D, D>::identity() * delta;
+    cholesky_lower(&shifted).is_some()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::{Matrix3, Vector3};
+
+    #[test]
+    fn cholesky_matches_hand_factor_and_solves() {
+        let a = Matrix3::new(4.0, 2.0, 0.4, 2.0, 5.0, 1.0, 0.4, 1.0, 3.0);
+        let l = cholesky_lower(&a).unwrap();
+        assert!((l * l.transpose() - a).abs().max() < 1e-14);
+        assert_eq!(l[(0, 1)], 0.0);
+        let b = Vector3::new(1.0, -2.0, 0.5);
+        let x = cholesky_solve(&l, &b);
+        assert!((a * x - b).abs().max() < 1e-14);
+        let q = quad_form_inv(&l, &b);
+        assert!((q - b.dot(&x)).abs() < 1e-14);
+    }
+
+    #[test]
+    fn cholesky_rejects_indefinite_and_nan() {
+        let a = Matrix3::new(1.0, 2.0, 0.0, 2.0, 1.0, 0.0, 0.0, 0.0, 1.0);
+        assert!(cholesky_lower(&a).is_none());
+        let mut b = Matrix3::<f64>::identity();
+        b[(1, 1)] = f64::NAN;
+        assert!(cholesky_lower(&b).is_none());
+        assert!(cholesky_lower(&Matrix3::<f64>::zeros()).is_none());
+    }
+
+    #[test]
+    fn psd_ish() {
+        assert!(is_psd_ish(&Matrix3::<f64>::zeros()));
+        assert!(is_psd_ish(&Matrix3::new(
+            1.0, 1.0, 0.0, 1.0, 1.0, 0.0, 0.0, 0.0, 0.0
+        )));
+        assert!(!is_psd_ish(&Matrix3::new(
+            1.0, 2.0, 0.0, 2.0, 1.0, 0.0, 0.0, 0.0, 1.0
+        )));
+        assert!(!is_psd_ish(&Matrix3::new(
+            1.0, 0.5, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0
+        )));
+    }
+}
