@@ -20,6 +20,25 @@ pub struct Cli {
 pub enum Command {
     /// Print the steady-state mu-lambda curve of the LuGre model and its peak (Fig. 2).
     Curves(CurvesArgs),
+    /// Brake the simulated rig with a constant PWM duty and summarize the stop.
+    OpenLoop(OpenLoopArgs),
+}
+
+/// Arguments of `absrig open-loop`.
+#[derive(Debug, Args)]
+pub struct OpenLoopArgs {
+    /// Built-in scenario (dry, wet, frozen, wet-to-frozen, frozen-to-wet) or a scenario TOML file.
+    #[arg(long, default_value = "wet")]
+    pub scenario: String,
+    /// Brake PWM duty in [0, 1] (the brake has a dead zone below 0.415).
+    #[arg(long, allow_hyphen_values = true, value_parser = parse_duty)]
+    pub duty: f64,
+    /// Print one JSON object instead of the text summary.
+    #[arg(long)]
+    pub json: bool,
+    /// Write the trajectory (one row per tick) to this CSV file.
+    #[arg(long)]
+    pub csv: Option<std::path::PathBuf>,
 }
 
 /// Arguments of `absrig curves`.
@@ -68,6 +87,10 @@ pub fn parse_in_range(text: &str, lo: f64, lo_open: bool, hi: f64) -> Result<f64
 
 fn parse_alpha(text: &str) -> Result<f64, String> {
     parse_in_range(text, lugre::ALPHA_MIN, false, lugre::ALPHA_MAX)
+}
+
+fn parse_duty(text: &str) -> Result<f64, String> {
+    parse_in_range(text, 0.0, false, 1.0)
 }
 
 fn parse_speed_kmh(text: &str) -> Result<f64, String> {

@@ -1,7 +1,7 @@
 //! The `absrig` command-line program. See the README for the subcommands.
 
 use absrig::cli::{Cli, Command};
-use absrig::commands::curves;
+use absrig::commands::{curves, open_loop};
 use absrig::report::print_json;
 use clap::Parser;
 use std::process::ExitCode;
@@ -28,17 +28,29 @@ fn dispatch(cli: Cli) -> anyhow::Result<()> {
                 Ok(())
             }
         }
+        Some(Command::OpenLoop(args)) => {
+            let report = open_loop::run(&args.scenario, args.duty, args.csv.as_deref())?;
+            if args.json {
+                print_json(&report)
+            } else {
+                open_loop::print_text(&report);
+                Ok(())
+            }
+        }
         None => {
-            println!("absrig: no subcommand given; printing the wet-road curve at 50 km/h.");
-            println!("(The closed-loop demo will replace this once the simulator exists.)\n");
-            let args = absrig::cli::CurvesArgs {
-                alpha: lugre::RoadPreset::Wet.alpha(),
-                speed_kmh: 50.0,
-                points: 21,
-                json: false,
-            };
-            curves::print_text(&curves::run(&args)?);
+            println!("absrig: no subcommand given, so running the default demo.");
+            println!("The closed-loop ABS controller does not exist yet: this is the wet open-loop demo");
+            println!("(constant brake duty {DEMO_DUTY}, below the wet lock threshold of about 0.515).");
+            println!("Trajectory: {DEMO_CSV}\n");
+            std::fs::create_dir_all("out")?;
+            let report = open_loop::run("wet", DEMO_DUTY, Some(std::path::Path::new(DEMO_CSV)))?;
+            open_loop::print_text(&report);
             Ok(())
         }
     }
 }
+
+/// Duty of the default demo.
+const DEMO_DUTY: f64 = 0.5;
+/// Trajectory file of the default demo.
+const DEMO_CSV: &str = "out/demo-wet-open-loop.csv";

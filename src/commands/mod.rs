@@ -1,3 +1,4 @@
 //! One module per subcommand.
 
 pub mod curves;
+pub mod open_loop;

@@ -1,7 +1,7 @@
 //! Dynamic LuGre models: the point-contact model of Eq. (1)-(2) and Canudas-de-Wit's average
 //! lumped model (ERRATA 3), with an exact exponential bristle update.
 
-use crate::patch::{decay_mean, patch_fill_over_w};
+use crate::patch::decay_terms;
 use crate::{LugreParams, patch_kappa_factor, patch_number, steady_state_mu, stribeck_g};
 
 /// Which bristle dynamics to use.
@@ -173,10 +173,11 @@ impl DynamicModel {
     ) -> BristleStep {
         let a = self.relaxation_rate(params, road_alpha, v_rel_m_s, rim_speed_m_s);
         let x = a * dt_s;
-        let q = decay_mean(x); // (1 - e^-x) / x
-        let z_end = z0_m * (1.0 - x * q) + v_rel_m_s * dt_s * q;
+        // q = (1 - e^-x) / x, fill_over_x = (1 - q) / x
+        let (q, fill_over_x, decay) = decay_terms(x);
+        let z_end = z0_m * decay + v_rel_m_s * dt_s * q;
         // (1/dt) * integral of z: z0 q + v_rel dt (1 - q) / x
-        let z_mean = z0_m * q + v_rel_m_s * dt_s * patch_fill_over_w(x);
+        let z_mean = z0_m * q + v_rel_m_s * dt_s * fill_over_x;
         let z_dot_mean = if dt_s > 0.0 {
             (z_end - z0_m) / dt_s
         } else {

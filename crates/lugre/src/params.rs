@@ -11,7 +11,9 @@ pub const ALPHA_MAX: f64 = 2.0;
 /// road and that the estimator tracks, so every function takes it separately.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+/// In serde formats every field is optional (defaults: [`LugreParams::RIG`]); unknown fields
+/// are rejected.
+#[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
 pub struct LugreParams {
     /// sigma0, rubber longitudinal lumped stiffness (1/m).
     pub sigma0_per_m: f64,

@@ -30,12 +30,16 @@ pub fn patch_fill(w: f64) -> f64 {
     }
 }
 
-/// `patch_fill(w) / w`, with the limit 1/2 at `w = 0`.
-pub(crate) fn patch_fill_over_w(w: f64) -> f64 {
+/// `((1 - e^-w) / w, patch_fill(w) / w, e^-w)` with a single `expm1` (the bristle step's
+/// hot path).
+pub(crate) fn decay_terms(w: f64) -> (f64, f64, f64) {
     if w < SERIES_BELOW {
-        patch_fill_over_w_series(w)
+        let q = alternating_series(w, 2);
+        (q, patch_fill_over_w_series(w), 1.0 - w * q)
     } else {
-        patch_fill(w) / w
+        let em = libm::expm1(-w);
+        let q = -em / w;
+        (q, (1.0 - q) / w, 1.0 + em)
     }
 }
 
@@ -62,7 +66,8 @@ pub fn patch_kappa_factor(w: f64) -> f64 {
     if w < SERIES_BELOW {
         decay_mean(w) / patch_fill_over_w_series(w)
     } else {
-        -libm::expm1(-w) / patch_fill(w)
+        let em = libm::expm1(-w);
+        -em / (1.0 + em / w)
     }
 }
 

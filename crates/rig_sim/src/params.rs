@@ -235,7 +235,7 @@ pub struct PlantParams {
 pub const DEFAULT_PERIOD_S: f64 = 1e-3;
 
 /// Default number of integration sub-steps per tick.
-pub const DEFAULT_SUBSTEPS: u32 = 4;
+pub const DEFAULT_SUBSTEPS: u32 = 2;
 
 impl Default for PlantParams {
     fn default() -> Self {

@@ -21,7 +21,7 @@
 //!
 //! [plant]                         # overrides of the documented rig (see PlantParams):
 //! period_s = 0.001                # tables rig, actuator, sensors, friction, noise
-//! substeps = 4
+//! substeps = 2
 //! [plant.rig]
 //! upper_inertia_kg_m2 = 7.53e-3
 //! [plant.noise]

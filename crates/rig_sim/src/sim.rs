@@ -248,6 +248,8 @@ pub struct Simulator {
     stopped: bool,
     tick_guard: bool,
     brake_noise_nm: f64,
+    /// `(h, exp(-c31 h), (1 - exp(-c31 h)) / (c31 h))` of the last sub-step length.
+    actuator_cache: (f64, f64, f64),
 }
 
 impl Simulator {
@@ -287,6 +289,7 @@ impl Simulator {
             stopped: false,
             tick_guard: false,
             brake_noise_nm: 0.0,
+            actuator_cache: (f64::NAN, 1.0, 1.0),
         };
         sim.road.advance_to(0.0, 0.0);
         match initial {
@@ -439,10 +442,14 @@ impl Simulator {
         let (r1, r2) = (p.rig.upper_radius_m, p.rig.lower_radius_m);
         let s0 = self.st;
         // Brake actuator, exact: M(t) = b + (M0 - b) e^{-c t}; its mean over h.
-        let c = p.actuator.rate_per_s;
-        let x = c * h;
-        let decay = (-x).exp();
-        let mean_factor = if x > 1e-12 { -(-x).exp_m1() / x } else { 1.0 };
+        let (decay, mean_factor) = if h == self.actuator_cache.0 {
+            (self.actuator_cache.1, self.actuator_cache.2)
+        } else {
+            let x = p.actuator.rate_per_s * h;
+            let factors = ((-x).exp(), if x > 1e-12 { -(-x).exp_m1() / x } else { 1.0 });
+            self.actuator_cache = (h, factors.0, factors.1);
+            factors
+        };
         let m_end = target_nm + (s0.brake_m - target_nm) * decay;
         let cap_mean =
             (target_nm + (s0.brake_m - target_nm) * mean_factor + self.brake_noise_nm).max(0.0);

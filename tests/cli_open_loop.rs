@@ -1,0 +1,105 @@
+//! `absrig open-loop` and the default run: output keys, CSV, and bad input.
+
+use std::process::Command;
+
+fn absrig(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_absrig"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+#[test]
+fn json_summary_and_csv() {
+    let dir = std::env::temp_dir().join(format!("absrig-open-loop-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let csv = dir.join("run.csv");
+    let out = absrig(&[
+        "open-loop",
+        "--scenario",
+        "frozen",
+        "--duty",
+        "0.6",
+        "--json",
+        "--csv",
+        csv.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for key in [
+        "version",
+        "schema_version",
+        "scenario",
+        "duty",
+        "stop_reason",
+        "stop_time_s",
+        "stop_distance_m",
+        "final_slip",
+        "max_slip",
+        "locked_s",
+        "lock_onset_s",
+        "steps",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}");
+    }
+    assert_eq!(v["stop_reason"], "below-stop-speed");
+    assert_eq!(v["final_slip"], 1.0, "0.6 locks the wheel on frozen");
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    assert!(lines.next().unwrap().starts_with("time_s,duty,"));
+    assert_eq!(lines.count() as u64, v["steps"].as_u64().unwrap());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn scenario_file_is_accepted() {
+    let file = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/wet-to-frozen.toml");
+    let out = absrig(&["open-loop", "--scenario", file, "--duty", "0.48"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(String::from_utf8_lossy(&out.stdout).contains("stop distance"));
+}
+
+fn assert_rejected(args: &[&str], needles: &[&str]) {
+    let out = absrig(args);
+    assert!(!out.status.success(), "{args:?} was accepted");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!err.contains("panicked"), "{args:?} panicked: {err}");
+    for needle in needles {
+        assert!(err.contains(needle), "{args:?}: '{needle}' not in: {err}");
+    }
+}
+
+#[test]
+fn bad_input_is_rejected() {
+    assert_rejected(&["open-loop", "--duty", "nan"], &["--duty", "nan"]);
+    assert_rejected(&["open-loop", "--duty", "1.5"], &["--duty", "1.5", "outside"]);
+    assert_rejected(&["open-loop", "--duty", "-0.1"], &["--duty", "-0.1"]);
+    assert_rejected(&["open-loop"], &["--duty"]);
+    assert_rejected(&["open-loop", "--duty", "0.5", "--scenario", "gravel"], &["gravel"]);
+    assert_rejected(&["open-loop", "--duty", "0.5", "--scenario", "missing.toml"], &["missing.toml"]);
+    assert_rejected(&["open-loop", "--duty", "0.5", "--speed", "3"], &["--speed"]);
+    let dir = std::env::temp_dir().join(format!("absrig-bad-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let bad = dir.join("bad.toml");
+    std::fs::write(&bad, "[road]\ninitial_alpha = 0.5\n[plant.rig]\nupper_inertia_kg_m2 = -1.0\n").unwrap();
+    assert_rejected(
+        &["open-loop", "--duty", "0.5", "--scenario", bad.to_str().unwrap()],
+        &["plant.rig.upper_inertia_kg_m2", "-1"],
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn default_run_says_what_it_does() {
+    let dir = std::env::temp_dir().join(format!("absrig-default-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_absrig"))
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("wet open-loop demo") && text.contains("stop distance"), "{text}");
+    assert!(dir.join("out/demo-wet-open-loop.csv").exists());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
