@@ -39,8 +39,12 @@ fn dispatch(cli: Cli) -> anyhow::Result<()> {
         }
         None => {
             println!("absrig: no subcommand given, so running the default demo.");
-            println!("The closed-loop ABS controller does not exist yet: this is the wet open-loop demo");
-            println!("(constant brake duty {DEMO_DUTY}, below the wet lock threshold of about 0.515).");
+            println!(
+                "The closed-loop ABS controller does not exist yet: this is the wet open-loop demo"
+            );
+            println!(
+                "(constant brake duty {DEMO_DUTY}, below the wet lock threshold of about 0.515)."
+            );
             println!("Trajectory: {DEMO_CSV}\n");
             std::fs::create_dir_all("out")?;
             let report = open_loop::run("wet", DEMO_DUTY, Some(std::path::Path::new(DEMO_CSV)))?;

@@ -24,7 +24,11 @@ fn json_summary_and_csv() {
         "--csv",
         csv.to_str().unwrap(),
     ]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     for key in [
         "version",
@@ -55,7 +59,11 @@ fn json_summary_and_csv() {
 fn scenario_file_is_accepted() {
     let file = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/wet-to-frozen.toml");
     let out = absrig(&["open-loop", "--scenario", file, "--duty", "0.48"]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     assert!(String::from_utf8_lossy(&out.stdout).contains("stop distance"));
 }
 
@@ -72,18 +80,40 @@ fn assert_rejected(args: &[&str], needles: &[&str]) {
 #[test]
 fn bad_input_is_rejected() {
     assert_rejected(&["open-loop", "--duty", "nan"], &["--duty", "nan"]);
-    assert_rejected(&["open-loop", "--duty", "1.5"], &["--duty", "1.5", "outside"]);
+    assert_rejected(
+        &["open-loop", "--duty", "1.5"],
+        &["--duty", "1.5", "outside"],
+    );
     assert_rejected(&["open-loop", "--duty", "-0.1"], &["--duty", "-0.1"]);
     assert_rejected(&["open-loop"], &["--duty"]);
-    assert_rejected(&["open-loop", "--duty", "0.5", "--scenario", "gravel"], &["gravel"]);
-    assert_rejected(&["open-loop", "--duty", "0.5", "--scenario", "missing.toml"], &["missing.toml"]);
-    assert_rejected(&["open-loop", "--duty", "0.5", "--speed", "3"], &["--speed"]);
+    assert_rejected(
+        &["open-loop", "--duty", "0.5", "--scenario", "gravel"],
+        &["gravel"],
+    );
+    assert_rejected(
+        &["open-loop", "--duty", "0.5", "--scenario", "missing.toml"],
+        &["missing.toml"],
+    );
+    assert_rejected(
+        &["open-loop", "--duty", "0.5", "--speed", "3"],
+        &["--speed"],
+    );
     let dir = std::env::temp_dir().join(format!("absrig-bad-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let bad = dir.join("bad.toml");
-    std::fs::write(&bad, "[road]\ninitial_alpha = 0.5\n[plant.rig]\nupper_inertia_kg_m2 = -1.0\n").unwrap();
+    std::fs::write(
+        &bad,
+        "[road]\ninitial_alpha = 0.5\n[plant.rig]\nupper_inertia_kg_m2 = -1.0\n",
+    )
+    .unwrap();
     assert_rejected(
-        &["open-loop", "--duty", "0.5", "--scenario", bad.to_str().unwrap()],
+        &[
+            "open-loop",
+            "--duty",
+            "0.5",
+            "--scenario",
+            bad.to_str().unwrap(),
+        ],
         &["plant.rig.upper_inertia_kg_m2", "-1"],
     );
     std::fs::remove_dir_all(&dir).unwrap();
@@ -97,9 +127,16 @@ fn default_run_says_what_it_does() {
         .current_dir(&dir)
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let text = String::from_utf8_lossy(&out.stdout);
-    assert!(text.contains("wet open-loop demo") && text.contains("stop distance"), "{text}");
+    assert!(
+        text.contains("wet open-loop demo") && text.contains("stop distance"),
+        "{text}"
+    );
     assert!(dir.join("out/demo-wet-open-loop.csv").exists());
     std::fs::remove_dir_all(&dir).unwrap();
 }

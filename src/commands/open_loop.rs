@@ -87,10 +87,22 @@ fn write_csv(path: &Path, duty: f64, samples: &[Sample]) -> anyhow::Result<()> {
 /// Human-readable summary.
 pub fn print_text(r: &OpenLoopReport) {
     let s = &r.summary;
-    println!("open-loop braking, scenario '{}', constant duty {}", r.scenario, s.duty);
-    println!("  stop:            {} after {:.3} s", s.stop_reason, s.stop_time_s);
-    println!("  stop distance:   {:.3} m (road surface, brake onset to stop)", s.stop_distance_m);
-    println!("  final slip:      {:.4}  (max {:.4})", s.final_slip, s.max_slip);
+    println!(
+        "open-loop braking, scenario '{}', constant duty {}",
+        r.scenario, s.duty
+    );
+    println!(
+        "  stop:            {} after {:.3} s",
+        s.stop_reason, s.stop_time_s
+    );
+    println!(
+        "  stop distance:   {:.3} m (road surface, brake onset to stop)",
+        s.stop_distance_m
+    );
+    println!(
+        "  final slip:      {:.4}  (max {:.4})",
+        s.final_slip, s.max_slip
+    );
     match s.lock_onset_s {
         Some(t) => println!("  wheel locked:    at {t:.3} s, {:.3} s in all", s.locked_s),
         None => println!("  wheel locked:    never"),

@@ -7,12 +7,18 @@ use std::hint::black_box;
 
 fn braking_runs(c: &mut Criterion) {
     let mut group = c.benchmark_group("braking_run");
-    for (name, duty) in [("dry", 1.0), ("wet", 0.5), ("frozen", 0.45), ("wet-to-frozen", 0.48)] {
+    for (name, duty) in [
+        ("dry", 1.0),
+        ("wet", 0.5),
+        ("frozen", 0.45),
+        ("wet-to-frozen", 0.48),
+    ] {
         let scenario = Scenario::builtin(name).unwrap();
         let simulated_s = run_open_loop(&scenario, duty, false).summary.stop_time_s;
-        group.bench_function(format!("{name}_duty{duty}_{simulated_s:.3}s_simulated"), |b| {
-            b.iter(|| run_open_loop(black_box(&scenario), black_box(duty), false))
-        });
+        group.bench_function(
+            format!("{name}_duty{duty}_{simulated_s:.3}s_simulated"),
+            |b| b.iter(|| run_open_loop(black_box(&scenario), black_box(duty), false)),
+        );
     }
     group.finish();
 }

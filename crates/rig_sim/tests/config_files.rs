@@ -5,7 +5,9 @@ use rig_sim::{PlantParams, Scenario};
 use std::path::Path;
 
 fn repo_file(name: &str) -> std::path::PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios").join(name)
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../scenarios")
+        .join(name)
 }
 
 #[test]
@@ -20,7 +22,10 @@ fn shipped_files_match_the_builtins() {
     assert_eq!(rig.sensors, d.sensors);
     assert_eq!(rig.noise, d.noise);
     let (a, b) = (rig.friction.lugre, d.friction.lugre);
-    assert!((a.sigma1_s_per_m - b.sigma1_s_per_m).abs() < 1e-8 && (a.sigma2_s_per_m - b.sigma2_s_per_m).abs() < 1e-12);
+    assert!(
+        (a.sigma1_s_per_m - b.sigma1_s_per_m).abs() < 1e-8
+            && (a.sigma2_s_per_m - b.sigma2_s_per_m).abs() < 1e-12
+    );
     assert!((a.mu_static - b.mu_static).abs() < 1e-12 && a.sigma0_per_m == b.sigma0_per_m);
 }
 
@@ -28,8 +33,16 @@ fn shipped_files_match_the_builtins() {
 fn rig_file_reference_is_resolved_relative_to_the_scenario() {
     let dir = std::env::temp_dir().join(format!("absrig-rigfile-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    std::fs::write(dir.join("rig.toml"), "[rig]\nupper_inertia_kg_m2 = 0.0083\n").unwrap();
-    std::fs::write(dir.join("s.toml"), "rig_file = \"rig.toml\"\n[road]\ninitial_alpha = 1.0\n").unwrap();
+    std::fs::write(
+        dir.join("rig.toml"),
+        "[rig]\nupper_inertia_kg_m2 = 0.0083\n",
+    )
+    .unwrap();
+    std::fs::write(
+        dir.join("s.toml"),
+        "rig_file = \"rig.toml\"\n[road]\ninitial_alpha = 1.0\n",
+    )
+    .unwrap();
     let s = Scenario::from_file(&dir.join("s.toml")).unwrap();
     assert_eq!(s.plant.rig.upper_inertia_kg_m2, 0.0083);
     assert_eq!(s.name, "s");
@@ -46,11 +59,23 @@ fn rejected(text: &str) -> String {
 #[test]
 fn invalid_files_name_the_key_value_and_range() {
     let cases: &[(&str, &[&str])] = &[
-        ("[road]\ninitial_alpha = 0.5\nbogus_key = 1\n", &["bogus_key"]),
+        (
+            "[road]\ninitial_alpha = 0.5\nbogus_key = 1\n",
+            &["bogus_key"],
+        ),
         ("[road]\ninitial_alpha = \"wet\"\n", &["initial_alpha"]),
-        ("[road]\ninitial_alpha = nan\n", &["road.initial_alpha", "NaN", "[0.05, 2]"]),
-        ("[road]\ninitial_alpha = 3.0\n", &["road.initial_alpha", "3", "[0.05, 2]"]),
-        ("initial_speed_kmh = -5.0\n[road]\ninitial_alpha = 0.5\n", &["initial_speed_kmh", "-5"]),
+        (
+            "[road]\ninitial_alpha = nan\n",
+            &["road.initial_alpha", "NaN", "[0.05, 2]"],
+        ),
+        (
+            "[road]\ninitial_alpha = 3.0\n",
+            &["road.initial_alpha", "3", "[0.05, 2]"],
+        ),
+        (
+            "initial_speed_kmh = -5.0\n[road]\ninitial_alpha = 0.5\n",
+            &["initial_speed_kmh", "-5"],
+        ),
         (
             "[road]\ninitial_alpha = 0.5\n[plant.rig]\nupper_inertia_kg_m2 = -0.01\n",
             &["plant.rig.upper_inertia_kg_m2", "-0.01", "(0, 10]"],
@@ -67,27 +92,44 @@ fn invalid_files_name_the_key_value_and_range() {
             "[road]\ninitial_alpha = 0.5\n[plant.friction.lugre]\nsigma0_per_m = -1.0\n",
             &["sigma0_per_m", "-1"],
         ),
-        ("[road]\ninitial_alpha = 0.5\n[plant]\nsubsteps = 0\n", &["substeps", "0"]),
+        (
+            "[road]\ninitial_alpha = 0.5\n[plant]\nsubsteps = 0\n",
+            &["substeps", "0"],
+        ),
         (
             "[road]\ninitial_alpha = 0.5\n[[road.changes]]\nalpha = 1.0\n",
             &["road.changes[0]", "exactly one"],
         ),
-        ("[road]\ninitial_alpha = 0.5\n[stop]\nspeed_kmh = inf\n", &["stop.speed_kmh", "inf"]),
-        ("[road]\ninitial_alpha = 0.5\n[plant.friction]\nmodel = \"magic\"\n", &["model", "magic"]),
+        (
+            "[road]\ninitial_alpha = 0.5\n[stop]\nspeed_kmh = inf\n",
+            &["stop.speed_kmh", "inf"],
+        ),
+        (
+            "[road]\ninitial_alpha = 0.5\n[plant.friction]\nmodel = \"magic\"\n",
+            &["model", "magic"],
+        ),
         ("initial_speed_kmh = 50\n", &["road"]),
-        ("rig_file = \"x.toml\"\n[plant]\nsubsteps = 2\n[road]\ninitial_alpha = 0.5\n", &["rig_file", "not both"]),
+        (
+            "rig_file = \"x.toml\"\n[plant]\nsubsteps = 2\n[road]\ninitial_alpha = 0.5\n",
+            &["rig_file", "not both"],
+        ),
     ];
     for (text, needles) in cases {
         let msg = rejected(text);
         for needle in *needles {
-            assert!(msg.contains(needle), "'{needle}' not in: {msg}\nfor: {text}");
+            assert!(
+                msg.contains(needle),
+                "'{needle}' not in: {msg}\nfor: {text}"
+            );
         }
     }
 }
 
 #[test]
 fn missing_file_and_unknown_name() {
-    let e = Scenario::resolve("no-such-dir/none.toml").unwrap_err().to_string();
+    let e = Scenario::resolve("no-such-dir/none.toml")
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("none.toml"), "{e}");
     let e = Scenario::resolve("gravel").unwrap_err().to_string();
     assert!(e.contains("gravel") && e.contains("wet-to-frozen"), "{e}");

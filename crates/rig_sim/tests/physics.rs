@@ -174,7 +174,12 @@ fn halving_the_internal_step_changes_little() {
                         .max((x.truth.lower_omega_rad_s - y.truth.lower_omega_rad_s).abs())
                 })
                 .fold(0.0, f64::max);
-            eprintln!("{name} duty {duty}: worst speed change {:.2e} of w2(0), stop ticks {} / {}", worst / w0, a.len(), b.len());
+            eprintln!(
+                "{name} duty {duty}: worst speed change {:.2e} of w2(0), stop ticks {} / {}",
+                worst / w0,
+                a.len(),
+                b.len()
+            );
             for (x, y) in a.iter().zip(&b) {
                 let d1 = (x.truth.upper_omega_rad_s - y.truth.upper_omega_rad_s).abs();
                 let d2 = (x.truth.lower_omega_rad_s - y.truth.lower_omega_rad_s).abs();
