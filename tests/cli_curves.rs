@@ -1,13 +1,7 @@
 //! `absrig curves`: output keys, agreement with the library, and bad input.
 
-use std::process::Command;
-
-fn absrig(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_absrig"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
+mod common;
+use common::{absrig, assert_rejected};
 
 #[test]
 fn json_has_the_documented_keys_and_table2_value() {
@@ -56,17 +50,6 @@ fn text_output_names_the_peak() {
     assert!(out.status.success());
     let text = String::from_utf8(out.stdout).unwrap();
     assert!(text.contains("peak: mu ="), "{text}");
-}
-
-fn assert_rejected(args: &[&str], needles: &[&str]) {
-    let out = absrig(args);
-    assert!(!out.status.success(), "{args:?} was accepted");
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(!err.contains("panicked"), "{args:?} panicked: {err}");
-    for needle in needles {
-        assert!(err.contains(needle), "{args:?}: '{needle}' not in: {err}");
-    }
-    assert!(out.stdout.is_empty(), "{args:?} printed to stdout");
 }
 
 #[test]

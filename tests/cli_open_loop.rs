@@ -1,13 +1,8 @@
 //! `absrig open-loop` and the default run: output keys, CSV, and bad input.
 
+mod common;
+use common::{absrig, assert_rejected};
 use std::process::Command;
-
-fn absrig(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_absrig"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
 
 #[test]
 fn json_summary_and_csv() {
@@ -65,16 +60,6 @@ fn scenario_file_is_accepted() {
         String::from_utf8_lossy(&out.stderr)
     );
     assert!(String::from_utf8_lossy(&out.stdout).contains("stop distance"));
-}
-
-fn assert_rejected(args: &[&str], needles: &[&str]) {
-    let out = absrig(args);
-    assert!(!out.status.success(), "{args:?} was accepted");
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(!err.contains("panicked"), "{args:?} panicked: {err}");
-    for needle in needles {
-        assert!(err.contains(needle), "{args:?}: '{needle}' not in: {err}");
-    }
 }
 
 #[test]

@@ -3,7 +3,7 @@
 use serde::Serialize;
 
 use crate::scenario::Scenario;
-use crate::sim::{Command, Drive, InitialState, Sample, Simulator, StopReason};
+use crate::sim::{Command, Drive, Sample, StopReason};
 
 /// Summary of an open-loop run (times from brake onset).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -44,14 +44,7 @@ pub struct OpenLoopRun {
 /// Brake with constant `duty` from the free-rolling equilibrium at the scenario's initial
 /// speed (motor released at onset) until a stop condition holds. The scenario must be valid.
 pub fn run_open_loop(scenario: &Scenario, duty: f64, record: bool) -> OpenLoopRun {
-    let mut sim = Simulator::new(
-        scenario.plant,
-        &scenario.road,
-        InitialState::FreeRolling {
-            road_speed_m_s: scenario.initial_speed_m_s(),
-        },
-        scenario.stop_conditions(),
-    );
+    let mut sim = scenario.simulator();
     let command = Command {
         brake_duty: duty,
         drive: Drive::Released,

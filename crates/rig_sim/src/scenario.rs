@@ -39,7 +39,7 @@ use serde::{Deserialize, Serialize};
 use crate::ConfigError;
 use crate::params::{PlantParams, in_range};
 use crate::road::RoadProfile;
-use crate::sim::StopConditions;
+use crate::sim::{InitialState, Simulator, StopConditions};
 
 /// Names of the built-in scenarios.
 pub const BUILTIN_SCENARIOS: [&str; 5] = ["dry", "wet", "frozen", "wet-to-frozen", "frozen-to-wet"];
@@ -227,6 +227,18 @@ impl Scenario {
     /// Road speed at brake onset (m/s).
     pub fn initial_speed_m_s(&self) -> f64 {
         self.initial_speed_kmh / 3.6
+    }
+
+    /// A simulator at brake onset: the free-rolling equilibrium at the initial speed.
+    pub fn simulator(&self) -> Simulator {
+        Simulator::new(
+            self.plant,
+            &self.road,
+            InitialState::FreeRolling {
+                road_speed_m_s: self.initial_speed_m_s(),
+            },
+            self.stop_conditions(),
+        )
     }
 
     /// The simulator's stop conditions.

@@ -258,14 +258,7 @@ fn same_seed_is_bit_identical_and_another_seed_differs() {
 #[test]
 fn non_finite_duty_is_rejected_and_flagged() {
     let scenario = Scenario::builtin("wet").unwrap();
-    let mut sim = Simulator::new(
-        scenario.plant,
-        &scenario.road,
-        InitialState::FreeRolling {
-            road_speed_m_s: scenario.initial_speed_m_s(),
-        },
-        scenario.stop_conditions(),
-    );
+    let mut sim = scenario.simulator();
     for duty in [f64::NAN, f64::INFINITY, -3.0, 7.0] {
         let s = sim.step(&Command {
             brake_duty: duty,
