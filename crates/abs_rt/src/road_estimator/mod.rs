@@ -1,0 +1,571 @@
+//! Road estimator: an unscented Kalman filter on the rig model that identifies the LuGre road
+//! parameter alpha from the brake duty command and the wheel encoders (section 3.4 of the
+//! paper, Eq. 21-27, with the corrections of ERRATA 3, 4, 9, 12, 13, 14).
+//!
+//! ## Design
+//!
+//! * **State** (Eq. 21, extended): `[z, omega1, omega2, alpha, M, theta1, theta2]`. The
+//!   brake torque `M` is a state propagated by the actuator model from the commanded duty
+//!   (ERRATA 13: the torque is not measured), with process noise to absorb actuator
+//!   mismatch. The wheel angles are states so that the encoder counts can be used as they
+//!   come (see below).
+//! * **Input**: the commanded PWM duty `u` of the tick that just ended (not the torque of
+//!   Eq. 22).
+//! * **Measurement**: wheel angles `theta_i = (counts_i + 1/2) 2 pi / N_counts` (the centre of
+//!   the quantization cell of `floor`), both encoders by default or the upper one only (the
+//!   paper's Eq. 22 measures `omega1`; its integral carries the same information without the
+//!   differencing). Why angles and not differenced speeds: a differenced speed has the
+//!   quantum `2 pi / 4096 / 1 ms = 1.53 rad/s` and its errors are those of two angles, so
+//!   they are strongly (negatively) correlated from one tick to the next; the angle error is
+//!   a single, bounded quantization error of `q / sqrt(12) = 4.4e-4 rad`, and the filter
+//!   integrates the speed information over many ticks itself. `R = (q^2 / 12) I` (default;
+//!   see [`NoiseTuning`]).
+//! * **Friction**: [`lugre::DynamicModel::AverageLumped`] (default, the plant's model) or
+//!   [`lugre::DynamicModel::PointContact`] (Eq. 23; biased, ERRATA 3).
+//! * **Discretization** (ERRATA 9): exact exponential bristle update with frozen speeds,
+//!   explicit midpoint on the wheels, exact actuator lag, stiction clamp `omega1 >= 0`
+//!   (ERRATA 12). The paper's forward Euler (Eq. 27) is unstable at T = 1 ms where
+//!   `T a > 2` (see the README table and `tests/discretization.rs`).
+//! * **Constraints**: alpha is boxed into `[alpha_min, alpha_max]` (UKF box constraint on
+//!   the mean); speeds and torque are boxed to `>= 0`.
+//!
+//! ## Outputs ([`EstimatorOutput`])
+//!
+//! `alpha_hat`; the scheduling friction `mu_hat = lugre::steady_state_mu(alpha_hat,
+//! lambda*, r2 omega2_hat)` at the target slip `lambda* = 0.2`; the instantaneous friction
+//! `mu = sigma0 z + sigma1 z' + sigma2 v_rel` (Eq. 2) of the estimated state; the slip
+//! estimate (Eq. 7); state, covariance, NIS and [`EstimatorHealth`] flags.
+//!
+//! ## Settling time (definition used by the tests and the README)
+//!
+//! `alpha_settle_s` is the time from brake onset after which
+//! `|alpha_hat - alpha| / alpha <= 5 %` holds at every tick until the stop; see
+//! [`AlphaSettle`].
+//!
+//! ## Failure handling
+//!
+//! `step` never panics. A non-finite duty rejects the whole tick (state unchanged,
+//! [`EstimatorHealth::input_rejected`]). An implausible encoder jump skips the measurement
+//! update. A failed UKF stage is retried with a symmetrized/jittered covariance; if it still
+//! fails the state is kept and the covariance is reset to its initial value
+//! ([`EstimatorHealth::covariance_reset`]).
+
+mod model;
+mod params;
+mod settle;
+
+pub use model::{
+    IDX_ALPHA, IDX_TH1, IDX_TH2, IDX_TORQUE, IDX_W1, IDX_W2, IDX_Z, ProcessModel, STATE_DIM,
+    StateMatrix, StateVector, WheelLoads,
+};
+pub use params::{
+    BrakeActuator, Discretization, EstimatorParams, MeasurementMode, NoiseTuning, RigMechanics,
+};
+pub use settle::AlphaSettle;
+
+use nalgebra::{SMatrix, SVector};
+use ukf::{RecoveryPolicy, Ukf, UkfError};
+
+/// Why an estimator could not be built.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum EstimatorError {
+    /// A parameter is out of range (field name and value).
+    InvalidParameter {
+        /// Dotted field name in [`EstimatorParams`].
+        field: &'static str,
+        /// Offending value.
+        value: f64,
+    },
+    /// The LuGre set is invalid.
+    Friction(lugre::ParamError),
+    /// The UKF rejected the noise matrices or the initial covariance.
+    Filter(UkfError),
+}
+
+impl core::fmt::Display for EstimatorError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            Self::InvalidParameter { field, value } => {
+                write!(f, "estimator parameter {field} = {value} is out of range")
+            }
+            Self::Friction(e) => write!(f, "estimator LuGre parameters: {e}"),
+            Self::Filter(e) => write!(f, "estimator filter setup: {e}"),
+        }
+    }
+}
+
+impl core::error::Error for EstimatorError {}
+
+/// What the controller knows at the end of a tick.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EstimatorInput {
+    /// Commanded brake PWM duty in `[0, 1]` that was applied over the tick just ended.
+    pub duty: f64,
+    /// Upper wheel encoder count at the end of the tick.
+    pub upper_counts: i64,
+    /// Lower wheel encoder count at the end of the tick.
+    pub lower_counts: i64,
+}
+
+/// Health flags of one step. All `false` / `0` on a normal step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct EstimatorHealth {
+    /// The filter is not running yet (first tick: counts latched; the second tick sets the
+    /// speeds from the count differences).
+    pub initializing: bool,
+    /// The input was rejected (non-finite duty): nothing was done, state unchanged.
+    pub input_rejected: bool,
+    /// The measurement update was skipped (implausible count jump) or gated out (NIS).
+    pub measurement_rejected: bool,
+    /// The predict step failed even after covariance repair (state kept).
+    pub predict_failed: bool,
+    /// The update step failed even after covariance repair (prior kept).
+    pub update_failed: bool,
+    /// A covariance needed symmetrization or jitter.
+    pub covariance_repaired: bool,
+    /// The covariance was reset to its initial value after a failure.
+    pub covariance_reset: bool,
+    /// alpha_hat sits on one of its box bounds.
+    pub alpha_at_bound: bool,
+    /// The estimated upper wheel is locked (`omega1_hat = 0`).
+    pub wheel_locked: bool,
+}
+
+impl EstimatorHealth {
+    /// `true` if anything went wrong on this step (initializing and lock do not count).
+    pub fn degraded(&self) -> bool {
+        self.input_rejected
+            || self.measurement_rejected
+            || self.predict_failed
+            || self.update_failed
+            || self.covariance_reset
+    }
+}
+
+/// Named view of the state vector.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EstimatedState {
+    /// Bristle deflection z (m).
+    pub bristle_z_m: f64,
+    /// Upper wheel speed omega1 (rad/s).
+    pub upper_omega_rad_s: f64,
+    /// Lower wheel speed omega2 (rad/s).
+    pub lower_omega_rad_s: f64,
+    /// Road parameter alpha.
+    pub road_alpha: f64,
+    /// Brake torque capacity M (N m).
+    pub brake_torque_nm: f64,
+    /// Upper wheel angle (rad).
+    pub upper_angle_rad: f64,
+    /// Lower wheel angle (rad).
+    pub lower_angle_rad: f64,
+}
+
+impl EstimatedState {
+    /// From the state vector.
+    pub fn from_vector(x: &StateVector) -> Self {
+        Self {
+            bristle_z_m: x[IDX_Z],
+            upper_omega_rad_s: x[IDX_W1],
+            lower_omega_rad_s: x[IDX_W2],
+            road_alpha: x[IDX_ALPHA],
+            brake_torque_nm: x[IDX_TORQUE],
+            upper_angle_rad: x[IDX_TH1],
+            lower_angle_rad: x[IDX_TH2],
+        }
+    }
+}
+
+/// Result of one estimator step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EstimatorOutput {
+    /// Road parameter estimate alpha_hat.
+    pub road_alpha: f64,
+    /// Its standard deviation (from the covariance).
+    pub road_alpha_std: f64,
+    /// Scheduling friction `mu_hat = lugre::steady_state_mu(alpha_hat, lambda*, r2 omega2_hat)`
+    /// at the target slip `lambda* = EstimatorParams::scheduling_slip` (distributed steady
+    /// state, ERRATA 1; Table 2 values at 50 km/h).
+    pub scheduling_mu: f64,
+    /// Instantaneous friction of the estimated state, Eq. (2).
+    pub instantaneous_mu: f64,
+    /// Slip estimate, Eq. (7): `(r2 w2 - r1 w1) / (r2 w2)`, 0 if `w2 = 0`.
+    pub slip: f64,
+    /// Normal force of the estimated state, Eq. (8) (N).
+    pub normal_force_n: f64,
+    /// The state.
+    pub state: EstimatedState,
+    /// The state covariance.
+    pub covariance: StateMatrix,
+    /// NIS of the last measurement update (`None` if there was none this step).
+    pub nis: Option<f64>,
+    /// Health flags.
+    pub health: EstimatorHealth,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Filter {
+    Both(Ukf<STATE_DIM, 2>),
+    Upper(Ukf<STATE_DIM, 1>),
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Phase {
+    /// Nothing seen yet.
+    Empty,
+    /// First counts latched.
+    Latched { upper: i64, lower: i64 },
+    /// Filter running.
+    Running,
+}
+
+/// Jitter of the automatic covariance repair (absolute, added to the diagonal).
+const REPAIR_JITTER: f64 = 1e-14;
+
+/// The road estimator. Plain `Copy` data, no allocation, no panics on the step path.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RoadEstimator {
+    model: ProcessModel,
+    filter: Filter,
+    p0: StateMatrix,
+    phase: Phase,
+    last_counts: (i64, i64),
+    count_rad: f64,
+    max_count_jump: f64,
+    last_output: EstimatorOutput,
+}
+
+impl RoadEstimator {
+    /// Builds the estimator. The filter starts at the second [`RoadEstimator::step`] (the
+    /// first latches the counts, the second sets the speeds from their differences).
+    pub fn new(params: EstimatorParams) -> Result<Self, EstimatorError> {
+        params.validate()?;
+        let model = ProcessModel::new(&params);
+        let n = &params.noise;
+        let q = SMatrix::<f64, STATE_DIM, STATE_DIM>::from_diagonal(&SVector::from([
+            n.bristle_z_m * n.bristle_z_m,
+            n.upper_omega_rad_s * n.upper_omega_rad_s,
+            n.lower_omega_rad_s * n.lower_omega_rad_s,
+            n.road_alpha * n.road_alpha,
+            n.brake_torque_nm * n.brake_torque_nm,
+            n.angle_rad * n.angle_rad,
+            n.angle_rad * n.angle_rad,
+        ]));
+        let count_rad = core::f64::consts::TAU / f64::from(params.encoder_counts_per_rev);
+        let speed_quantum = count_rad / params.period_s;
+        let p0 = SMatrix::<f64, STATE_DIM, STATE_DIM>::from_diagonal(&SVector::from([
+            // mu up to 0.1 from z: 2 mm
+            2e-3 * 2e-3,
+            // one count per tick
+            speed_quantum * speed_quantum,
+            speed_quantum * speed_quantum,
+            params.initial_alpha_std * params.initial_alpha_std,
+            0.1 * 0.1,
+            count_rad * count_rad / 12.0,
+            count_rad * count_rad / 12.0,
+        ]));
+        let x0 = SVector::from([
+            0.0,
+            0.0,
+            0.0,
+            params.initial_alpha,
+            params.initial_brake_torque_nm,
+            0.0,
+            0.0,
+        ]);
+        let rv = n.angle_measurement_rad * n.angle_measurement_rad;
+        let filter = match params.measurement {
+            MeasurementMode::BothEncoders => Filter::Both(setup(
+                Ukf::new(
+                    x0,
+                    p0,
+                    q,
+                    SMatrix::<f64, 2, 2>::identity() * rv,
+                    params.merwe,
+                ),
+                &params,
+            )?),
+            MeasurementMode::UpperEncoderOnly => Filter::Upper(setup(
+                Ukf::new(
+                    x0,
+                    p0,
+                    q,
+                    SMatrix::<f64, 1, 1>::identity() * rv,
+                    params.merwe,
+                ),
+                &params,
+            )?),
+        };
+        let mut est = Self {
+            model,
+            filter,
+            p0,
+            phase: Phase::Empty,
+            last_counts: (0, 0),
+            count_rad,
+            max_count_jump: params.max_wheel_speed_rad_s * params.period_s / count_rad + 2.0,
+            last_output: EstimatorOutput {
+                road_alpha: params.initial_alpha,
+                road_alpha_std: params.initial_alpha_std,
+                scheduling_mu: 0.0,
+                instantaneous_mu: 0.0,
+                slip: 0.0,
+                normal_force_n: 0.0,
+                state: EstimatedState::from_vector(&x0),
+                covariance: p0,
+                nis: None,
+                health: EstimatorHealth {
+                    initializing: true,
+                    ..EstimatorHealth::default()
+                },
+            },
+        };
+        est.last_output = est.output(None, est.last_output.health);
+        Ok(est)
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &EstimatorParams {
+        self.model.params()
+    }
+
+    /// The process model (for analysis).
+    pub fn model(&self) -> &ProcessModel {
+        &self.model
+    }
+
+    /// The last output.
+    pub fn last_output(&self) -> &EstimatorOutput {
+        &self.last_output
+    }
+
+    /// Current state vector.
+    pub fn state(&self) -> StateVector {
+        match &self.filter {
+            Filter::Both(f) => *f.x(),
+            Filter::Upper(f) => *f.x(),
+        }
+    }
+
+    /// Current covariance.
+    pub fn covariance(&self) -> StateMatrix {
+        match &self.filter {
+            Filter::Both(f) => *f.p(),
+            Filter::Upper(f) => *f.p(),
+        }
+    }
+
+    fn angle(&self, counts: i64) -> f64 {
+        (counts as f64 + 0.5) * self.count_rad
+    }
+
+    /// One tick: predict over T with the duty, update with the encoder counts.
+    pub fn step(&mut self, input: &EstimatorInput) -> EstimatorOutput {
+        let mut health = EstimatorHealth::default();
+        if !input.duty.is_finite() {
+            health.input_rejected = true;
+            health.initializing = self.phase != Phase::Running;
+            let mut out = self.last_output;
+            out.nis = None;
+            out.health = health;
+            return out;
+        }
+        let (c1, c2) = (input.upper_counts, input.lower_counts);
+        match self.phase {
+            Phase::Empty => {
+                self.phase = Phase::Latched {
+                    upper: c1,
+                    lower: c2,
+                };
+                self.last_counts = (c1, c2);
+                health.initializing = true;
+                let out = self.output(None, health);
+                self.last_output = out;
+                return out;
+            }
+            Phase::Latched { upper, lower } => {
+                let d1 = c1.wrapping_sub(upper) as f64;
+                let d2 = c2.wrapping_sub(lower) as f64;
+                if libm::fabs(d1) > self.max_count_jump || libm::fabs(d2) > self.max_count_jump {
+                    // implausible: latch again
+                    self.phase = Phase::Latched {
+                        upper: c1,
+                        lower: c2,
+                    };
+                    health.initializing = true;
+                    health.measurement_rejected = true;
+                    let out = self.output(None, health);
+                    self.last_output = out;
+                    return out;
+                }
+                let scale = self.count_rad / self.params().period_s;
+                let mut x = self.state();
+                x[IDX_W1] = if d1 > 0.0 { d1 * scale } else { 0.0 };
+                x[IDX_W2] = if d2 > 0.0 { d2 * scale } else { 0.0 };
+                x[IDX_TH1] = self.angle(c1);
+                x[IDX_TH2] = self.angle(c2);
+                x[IDX_TORQUE] = self.params().initial_brake_torque_nm;
+                let ok = match &mut self.filter {
+                    Filter::Both(f) => f.set_state(x).is_ok(),
+                    Filter::Upper(f) => f.set_state(x).is_ok(),
+                };
+                if !ok {
+                    health.initializing = true;
+                    health.update_failed = true;
+                    let out = self.output(None, health);
+                    self.last_output = out;
+                    return out;
+                }
+                self.phase = Phase::Running;
+                self.last_counts = (c1, c2);
+                let out = self.output(None, health);
+                self.last_output = out;
+                return out;
+            }
+            Phase::Running => {}
+        }
+
+        let jump1 = libm::fabs(c1.wrapping_sub(self.last_counts.0) as f64);
+        let jump2 = libm::fabs(c2.wrapping_sub(self.last_counts.1) as f64);
+        let plausible = jump1 <= self.max_count_jump && jump2 <= self.max_count_jump;
+        self.last_counts = (c1, c2);
+        let z = (self.angle(c1), self.angle(c2));
+        let dt = self.params().period_s;
+        let model = self.model;
+        let gate = self.params().nis_gate;
+        let p0 = self.p0;
+        let nis = match &mut self.filter {
+            Filter::Both(f) => run_step(
+                f,
+                &model,
+                input.duty,
+                dt,
+                plausible.then(|| SVector::<f64, 2>::new(z.0, z.1)),
+                &p0,
+                gate.is_some(),
+                &mut health,
+            ),
+            Filter::Upper(f) => run_step(
+                f,
+                &model,
+                input.duty,
+                dt,
+                plausible.then(|| SVector::<f64, 1>::new(z.0)),
+                &p0,
+                gate.is_some(),
+                &mut health,
+            ),
+        };
+        if !plausible {
+            health.measurement_rejected = true;
+        }
+        let out = self.output(nis, health);
+        self.last_output = out;
+        out
+    }
+
+    fn output(&self, nis: Option<f64>, mut health: EstimatorHealth) -> EstimatorOutput {
+        let x = self.state();
+        let p = self.covariance();
+        let prm = self.params();
+        let r = &prm.rig;
+        let alpha = x[IDX_ALPHA];
+        let w1 = if x[IDX_W1] > 0.0 { x[IDX_W1] } else { 0.0 };
+        let w2 = if x[IDX_W2] > 0.0 { x[IDX_W2] } else { 0.0 };
+        let v = r.lower_radius_m * w2;
+        let slip = if v > 0.0 {
+            (v - r.upper_radius_m * w1) / v
+        } else {
+            0.0
+        };
+        let alpha_mu = if alpha < prm.alpha_min {
+            prm.alpha_min
+        } else if alpha > prm.alpha_max {
+            prm.alpha_max
+        } else {
+            alpha
+        };
+        health.alpha_at_bound = alpha <= prm.alpha_min || alpha >= prm.alpha_max;
+        health.wheel_locked = self.phase == Phase::Running && w1 == 0.0;
+        let var_alpha = p[(IDX_ALPHA, IDX_ALPHA)];
+        EstimatorOutput {
+            road_alpha: alpha,
+            road_alpha_std: if var_alpha > 0.0 {
+                libm::sqrt(var_alpha)
+            } else {
+                0.0
+            },
+            scheduling_mu: lugre::steady_state_mu(&prm.lugre, alpha_mu, prm.scheduling_slip, v),
+            instantaneous_mu: self.model.instantaneous_mu(&x),
+            slip,
+            normal_force_n: self.model.loads_at(&x).normal_force_n,
+            state: EstimatedState::from_vector(&x),
+            covariance: p,
+            nis,
+            health,
+        }
+    }
+}
+
+fn setup<const M: usize>(
+    f: Result<Ukf<STATE_DIM, M>, UkfError>,
+    params: &EstimatorParams,
+) -> Result<Ukf<STATE_DIM, M>, EstimatorError> {
+    let mut f = f.map_err(EstimatorError::Filter)?;
+    let inf = f64::INFINITY;
+    let lower = SVector::from([-inf, 0.0, 0.0, params.alpha_min, 0.0, -inf, -inf]);
+    let upper = SVector::from([inf, inf, inf, params.alpha_max, inf, inf, inf]);
+    f.set_state_bounds(lower, upper)
+        .map_err(EstimatorError::Filter)?;
+    f.set_nis_gate(params.nis_gate)
+        .map_err(EstimatorError::Filter)?;
+    f.set_recovery_policy(RecoveryPolicy::SymmetrizeAndJitter {
+        jitter: REPAIR_JITTER,
+    })
+    .map_err(EstimatorError::Filter)?;
+    Ok(f)
+}
+
+/// Predict and (if `z` is given) update, with the fallback policy of the module docs.
+#[allow(clippy::too_many_arguments)]
+fn run_step<const M: usize>(
+    f: &mut Ukf<STATE_DIM, M>,
+    model: &ProcessModel,
+    duty: f64,
+    dt: f64,
+    z: Option<SVector<f64, M>>,
+    p0: &StateMatrix,
+    gated: bool,
+    health: &mut EstimatorHealth,
+) -> Option<f64>
+where
+    ProcessModel: ukf::UkfModel<STATE_DIM, M, Input = f64>,
+{
+    match f.predict(model, &duty, dt) {
+        Ok(rep) => health.covariance_repaired |= rep.recovery != ukf::Recovery::None,
+        Err(_) => {
+            health.predict_failed = true;
+            if f.reset_covariance(*p0).is_ok() {
+                health.covariance_reset = true;
+            }
+            return None;
+        }
+    }
+    let z = z?;
+    match f.update(model, &z) {
+        Ok(rep) => {
+            health.covariance_repaired |= rep.recovery != ukf::Recovery::None;
+            if gated && !rep.accepted {
+                health.measurement_rejected = true;
+            }
+            Some(rep.nis)
+        }
+        Err(_) => {
+            health.update_failed = true;
+            if f.reset_covariance(*p0).is_ok() {
+                health.covariance_reset = true;
+            }
+            None
+        }
+    }
+}

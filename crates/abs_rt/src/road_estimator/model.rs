@@ -1,0 +1,324 @@
+//! The estimator's process model `f` and measurement model `h`.
+//!
+//! State (Eq. 21 extended): `x = [z, omega1, omega2, alpha, M, theta1, theta2]`:
+//! bristle deflection (m), upper and lower wheel speeds (rad/s), road parameter alpha, brake
+//! torque capacity M (N m, ERRATA 13), upper and lower wheel angles (rad).
+//!
+//! Continuous dynamics (sign convention of `lugre`, ERRATA 4:
+//! `v_rel = r2 omega2 - r1 omega1 >= 0` in braking, `mu >= 0`):
+//!
+//! * Eq. (1)/(23) or the average lumped model (ERRATA 3): `dz/dt = v_rel - a(v_rel, r1 w1) z`;
+//! * Eq. (2): `mu = sigma0 z + sigma1 dz/dt + sigma2 v_rel`;
+//! * Eq. (5)/(24) with bearings, `tau_1` in place of the misprinted `tau_b` (ERRATA 4):
+//!   `J1 dw1/dt = Fn r1 mu - tau_1 - d1 w1 - M10`;
+//! * Eq. (6)/(25) with bearings: `J2 dw2/dt = -Fn r2 mu - d2 w2 - M20`;
+//! * Eq. (8): `Fn L (sin phi - mu cos phi) = Mg + tau_1`, `tau_1` the torque the brake
+//!   transmits (ERRATA 12: the capacity `M` while the wheel turns, the holding torque
+//!   `Fn r1 mu - M10` while it is locked);
+//! * Eq. (26): `d alpha/dt = 0` (plus process noise: random walk);
+//! * actuator (ERRATA 13): `dM/dt = c31 (b(u) - M)`, `u` the commanded duty;
+//! * `d theta_i / dt = omega_i`.
+//!
+//! Discretization (ERRATA 9, default [`Discretization::ExactBristleMidpoint`]): the bristle
+//! state is advanced exactly for speeds frozen over the step ([`DynamicModel::advance`]);
+//! the wheels by a two-pass predictor-corrector (explicit midpoint) driven by the exact mean
+//! friction of the step; the actuator exactly; the angles by the trapezoid rule. Stiction:
+//! `omega1` never goes below 0; when a step would take it below 0 the wheel stops and the
+//! brake holds (if it can: holding torque `<= M`). The paper's Eq. (27) (forward Euler on
+//! everything) is available as [`Discretization::ForwardEuler`] only to show its instability.
+
+use lugre::DynamicModel;
+use nalgebra::{SMatrix, SVector};
+use ukf::UkfModel;
+
+use super::params::{Discretization, EstimatorParams};
+
+/// Number of states.
+pub const STATE_DIM: usize = 7;
+/// Index of the bristle deflection z (m).
+pub const IDX_Z: usize = 0;
+/// Index of the upper wheel speed omega1 (rad/s).
+pub const IDX_W1: usize = 1;
+/// Index of the lower wheel speed omega2 (rad/s).
+pub const IDX_W2: usize = 2;
+/// Index of the road parameter alpha.
+pub const IDX_ALPHA: usize = 3;
+/// Index of the brake torque capacity M (N m).
+pub const IDX_TORQUE: usize = 4;
+/// Index of the upper wheel angle theta1 (rad).
+pub const IDX_TH1: usize = 5;
+/// Index of the lower wheel angle theta2 (rad).
+pub const IDX_TH2: usize = 6;
+
+/// State vector `[z, omega1, omega2, alpha, M, theta1, theta2]`.
+pub type StateVector = SVector<f64, STATE_DIM>;
+/// State covariance.
+pub type StateMatrix = SMatrix<f64, STATE_DIM, STATE_DIM>;
+
+/// Normal force, transmitted brake torque and wheel accelerations for one friction value.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WheelLoads {
+    /// Fn from Eq. (8) (N).
+    pub normal_force_n: f64,
+    /// Brake torque transmitted, tau_1 (N m).
+    pub brake_torque_nm: f64,
+    /// d omega1 / dt (rad/s^2).
+    pub upper_accel_rad_s2: f64,
+    /// d omega2 / dt (rad/s^2).
+    pub lower_accel_rad_s2: f64,
+}
+
+/// The discrete-time process model at period T, with precomputed constants. `Copy`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ProcessModel {
+    p: EstimatorParams,
+    sin_phi: f64,
+    cos_phi: f64,
+    /// `exp(-c31 T)`.
+    act_decay: f64,
+    /// `(1 - exp(-c31 T)) / (c31 T)`: mean of the lag's step response over T.
+    act_mean: f64,
+    /// Smallest lever denominator `L (sin phi - mu cos phi)` accepted (guard, ERRATA 15).
+    min_denom: f64,
+}
+
+impl ProcessModel {
+    /// Precomputes the constants. `params` should be validated.
+    pub fn new(params: &EstimatorParams) -> Self {
+        let phi = params.rig.lever_angle_rad;
+        let x = params.actuator.rate_per_s * params.period_s;
+        let act_decay = libm::exp(-x);
+        let act_mean = if x > 1e-12 { -libm::expm1(-x) / x } else { 1.0 };
+        let sin_phi = libm::sin(phi);
+        Self {
+            p: *params,
+            sin_phi,
+            cos_phi: libm::cos(phi),
+            act_decay,
+            act_mean,
+            min_denom: 0.05 * params.rig.lever_length_m * sin_phi,
+        }
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &EstimatorParams {
+        &self.p
+    }
+
+    /// The road parameter used in the friction law: the state clamped into the box bounds
+    /// (sigma points may lie outside them).
+    fn friction_alpha(&self, alpha: f64) -> f64 {
+        if alpha < self.p.alpha_min {
+            self.p.alpha_min
+        } else if alpha > self.p.alpha_max {
+            self.p.alpha_max
+        } else {
+            alpha
+        }
+    }
+
+    fn lever_denominator(&self, mu: f64) -> f64 {
+        let d = self.p.rig.lever_length_m * (self.sin_phi - mu * self.cos_phi);
+        if d.is_nan() || d < self.min_denom {
+            self.min_denom
+        } else {
+            d
+        }
+    }
+
+    /// Loads while the upper wheel turns: the brake transmits its capacity `cap_nm`.
+    pub fn turning_loads(&self, mu: f64, w1: f64, w2: f64, cap_nm: f64) -> WheelLoads {
+        let r = &self.p.rig;
+        let fn_n = (r.lever_torque_nm + cap_nm) / self.lever_denominator(mu);
+        let b1 = r.upper_viscous_nm_s * w1 + if w1 > 0.0 { r.upper_static_nm } else { 0.0 };
+        WheelLoads {
+            normal_force_n: fn_n,
+            brake_torque_nm: cap_nm,
+            upper_accel_rad_s2: (fn_n * r.upper_radius_m * mu - cap_nm - b1)
+                / r.upper_inertia_kg_m2,
+            lower_accel_rad_s2: self.lower_accel(fn_n, mu, w2),
+        }
+    }
+
+    /// Loads while the brake holds the upper wheel still (ERRATA 12): the brake transmits the
+    /// holding torque `Fn r1 mu - M10`, and that loads the lever of Eq. (8):
+    /// `Fn (L (sin phi - mu cos phi) - r1 mu) = Mg - M10`. Returns `None` if the holding
+    /// torque exceeds the capacity (the brake slips).
+    pub fn locked_loads(&self, mu: f64, w2: f64, cap_nm: f64) -> Option<WheelLoads> {
+        let r = &self.p.rig;
+        let denom = self.lever_denominator(mu);
+        let free_fn = r.lever_torque_nm / denom;
+        let (fn_n, hold) = if free_fn * r.upper_radius_m * mu <= r.upper_static_nm {
+            (free_fn, 0.0)
+        } else {
+            let mut d = denom - r.upper_radius_m * mu;
+            if d < self.min_denom {
+                d = self.min_denom;
+            }
+            let fn_n = (r.lever_torque_nm - r.upper_static_nm) / d;
+            (fn_n, fn_n * r.upper_radius_m * mu - r.upper_static_nm)
+        };
+        (hold <= cap_nm).then(|| WheelLoads {
+            normal_force_n: fn_n,
+            brake_torque_nm: hold,
+            upper_accel_rad_s2: 0.0,
+            lower_accel_rad_s2: self.lower_accel(fn_n, mu, w2),
+        })
+    }
+
+    fn lower_accel(&self, fn_n: f64, mu: f64, w2: f64) -> f64 {
+        let r = &self.p.rig;
+        let b2 = r.lower_viscous_nm_s * w2 + if w2 > 0.0 { r.lower_static_nm } else { 0.0 };
+        -(fn_n * r.lower_radius_m * mu + b2) / r.lower_inertia_kg_m2
+    }
+
+    /// Instantaneous friction of Eq. (2) at a state (`mu = sigma0 z + sigma1 z' + sigma2 v_r`).
+    pub fn instantaneous_mu(&self, x: &StateVector) -> f64 {
+        let r = &self.p.rig;
+        let w1 = nonneg(x[IDX_W1]);
+        let w2 = nonneg(x[IDX_W2]);
+        let v_rel = r.lower_radius_m * w2 - r.upper_radius_m * w1;
+        self.p.friction_model.mu(
+            &self.p.lugre,
+            self.friction_alpha(x[IDX_ALPHA]),
+            x[IDX_Z],
+            v_rel,
+            r.upper_radius_m * w1,
+        )
+    }
+
+    /// Loads at a state (instantaneous friction; locked when `omega1 = 0` and the brake holds).
+    pub fn loads_at(&self, x: &StateVector) -> WheelLoads {
+        let mu = self.instantaneous_mu(x);
+        let w1 = nonneg(x[IDX_W1]);
+        let w2 = nonneg(x[IDX_W2]);
+        let cap = nonneg(x[IDX_TORQUE]);
+        if w1 == 0.0
+            && let Some(l) = self.locked_loads(mu, w2, cap)
+        {
+            return l;
+        }
+        self.turning_loads(mu, w1, w2, cap)
+    }
+
+    /// One step of T with the commanded duty held over it.
+    pub fn transition(&self, x: &StateVector, duty: f64) -> StateVector {
+        match self.p.discretization {
+            Discretization::ExactBristleMidpoint => self.step_exact(x, duty),
+            Discretization::ForwardEuler => self.step_euler(x, duty),
+        }
+    }
+
+    fn step_exact(&self, x: &StateVector, duty: f64) -> StateVector {
+        let p = &self.p;
+        let r = &p.rig;
+        let dt = p.period_s;
+        let model: DynamicModel = p.friction_model;
+        let alpha = self.friction_alpha(x[IDX_ALPHA]);
+        let z0 = x[IDX_Z];
+        let w1_0 = nonneg(x[IDX_W1]);
+        let w2_0 = nonneg(x[IDX_W2]);
+        // actuator, exact
+        let target = p.actuator.static_torque_nm(duty);
+        let m0 = x[IDX_TORQUE];
+        let m_end = target + (m0 - target) * self.act_decay;
+        let cap_mean = nonneg(target + (m0 - target) * self.act_mean);
+
+        let mut w1_mid = w1_0;
+        let mut w2_mid = w2_0;
+        let mut z_end = z0;
+        let mut w1_new = w1_0;
+        let mut w2_new = w2_0;
+        for _ in 0..2 {
+            let v_rel = r.lower_radius_m * w2_mid - r.upper_radius_m * w1_mid;
+            let bristle = model.advance(&p.lugre, alpha, z0, v_rel, r.upper_radius_m * w1_mid, dt);
+            let mu = bristle.mu_mean;
+            let held = if w1_0 == 0.0 {
+                self.locked_loads(mu, w2_mid, cap_mean)
+            } else {
+                None
+            };
+            let (w1n, loads) = match held {
+                Some(l) => (0.0, l),
+                None => {
+                    let l = self.turning_loads(mu, w1_mid, w2_mid, cap_mean);
+                    let w1n = w1_0 + dt * l.upper_accel_rad_s2;
+                    if w1n < 0.0 {
+                        // stiction: the wheel stops within the step and the brake holds it
+                        let l2 = self.locked_loads(mu, w2_mid, cap_mean).unwrap_or(l);
+                        (0.0, l2)
+                    } else {
+                        (w1n, l)
+                    }
+                }
+            };
+            z_end = bristle.z_end_m;
+            w1_new = w1n;
+            w2_new = nonneg(w2_0 + dt * loads.lower_accel_rad_s2);
+            w1_mid = 0.5 * (w1_0 + w1_new);
+            w2_mid = 0.5 * (w2_0 + w2_new);
+        }
+        let mut out = *x;
+        out[IDX_Z] = z_end;
+        out[IDX_W1] = w1_new;
+        out[IDX_W2] = w2_new;
+        out[IDX_TORQUE] = m_end;
+        out[IDX_TH1] = x[IDX_TH1] + dt * 0.5 * (w1_0 + w1_new);
+        out[IDX_TH2] = x[IDX_TH2] + dt * 0.5 * (w2_0 + w2_new);
+        out
+    }
+
+    /// Eq. (27): forward Euler (with the same stiction clamp and the actuator in Euler form).
+    fn step_euler(&self, x: &StateVector, duty: f64) -> StateVector {
+        let p = &self.p;
+        let r = &p.rig;
+        let dt = p.period_s;
+        let alpha = self.friction_alpha(x[IDX_ALPHA]);
+        let w1 = nonneg(x[IDX_W1]);
+        let w2 = nonneg(x[IDX_W2]);
+        let v_rel = r.lower_radius_m * w2 - r.upper_radius_m * w1;
+        let z = x[IDX_Z];
+        let z_dot = p
+            .friction_model
+            .z_dot(&p.lugre, alpha, z, v_rel, r.upper_radius_m * w1);
+        let mu = lugre::friction_mu(&p.lugre, z, z_dot, v_rel);
+        let cap = nonneg(x[IDX_TORQUE]);
+        let loads = self.turning_loads(mu, w1, w2, cap);
+        let target = p.actuator.static_torque_nm(duty);
+        let mut out = *x;
+        out[IDX_Z] = z + dt * z_dot;
+        out[IDX_W1] = nonneg(w1 + dt * loads.upper_accel_rad_s2);
+        out[IDX_W2] = nonneg(w2 + dt * loads.lower_accel_rad_s2);
+        out[IDX_TORQUE] = x[IDX_TORQUE] + dt * p.actuator.rate_per_s * (target - x[IDX_TORQUE]);
+        out[IDX_TH1] = x[IDX_TH1] + dt * w1;
+        out[IDX_TH2] = x[IDX_TH2] + dt * w2;
+        out
+    }
+}
+
+/// `max(v, 0)` that maps NaN to NaN (so that the filter detects it) and never panics.
+fn nonneg(v: f64) -> f64 {
+    if v < 0.0 { 0.0 } else { v }
+}
+
+impl UkfModel<STATE_DIM, 2> for ProcessModel {
+    type Input = f64;
+    fn f(&self, x: &StateVector, duty: &f64, _dt: f64) -> StateVector {
+        self.transition(x, *duty)
+    }
+    /// Both encoders: `y = [theta1, theta2]`.
+    fn h(&self, x: &StateVector) -> SVector<f64, 2> {
+        SVector::<f64, 2>::new(x[IDX_TH1], x[IDX_TH2])
+    }
+}
+
+impl UkfModel<STATE_DIM, 1> for ProcessModel {
+    type Input = f64;
+    fn f(&self, x: &StateVector, duty: &f64, _dt: f64) -> StateVector {
+        self.transition(x, *duty)
+    }
+    /// Upper encoder only (Eq. 22): `y = theta1`.
+    fn h(&self, x: &StateVector) -> SVector<f64, 1> {
+        SVector::<f64, 1>::new(x[IDX_TH1])
+    }
+}

@@ -1,0 +1,148 @@
+//! Shared helpers: estimator parameters from the plant's (tests only: `abs_rt` does not
+//! depend on `rig_sim`), and a closed run of plant + estimator.
+#![allow(dead_code)]
+
+use abs_rt::road_estimator::{BrakeActuator, RigMechanics};
+use abs_rt::{AlphaSettle, EstimatorInput, EstimatorParams, RoadEstimator};
+use rig_sim::{Command, Drive, InitialState, PlantParams, Scenario, Simulator};
+
+/// The estimator's parameters equal to a plant's (no mismatch).
+pub fn params_from_plant(plant: &PlantParams) -> EstimatorParams {
+    let r = &plant.rig;
+    let a = &plant.actuator;
+    EstimatorParams {
+        rig: RigMechanics {
+            upper_radius_m: r.upper_radius_m,
+            lower_radius_m: r.lower_radius_m,
+            upper_inertia_kg_m2: r.upper_inertia_kg_m2,
+            lower_inertia_kg_m2: r.lower_inertia_kg_m2,
+            upper_viscous_nm_s: r.upper_viscous_nm_s,
+            lower_viscous_nm_s: r.lower_viscous_nm_s,
+            upper_static_nm: r.upper_static_nm,
+            lower_static_nm: r.lower_static_nm,
+            lever_torque_nm: r.lever_torque_nm,
+            lever_length_m: r.lever_length_m,
+            lever_angle_rad: r.lever_angle_deg.to_radians(),
+        },
+        actuator: BrakeActuator {
+            rate_per_s: a.rate_per_s,
+            gain_nm: a.gain_nm,
+            offset_nm: a.offset_nm,
+            threshold_duty: a.threshold_duty,
+        },
+        lugre: plant.friction.lugre,
+        friction_model: plant.friction.model,
+        encoder_counts_per_rev: plant.sensors.encoder_counts_per_rev,
+        period_s: plant.period_s,
+        ..EstimatorParams::DEFAULT
+    }
+}
+
+/// Result of one open-loop braking run with the estimator attached.
+#[derive(Debug, Clone, Copy)]
+pub struct RunFigures {
+    /// alpha_settle_s (None: not within 5 % at the stop).
+    pub settle_s: Option<f64>,
+    /// alpha_hat at the stop.
+    pub final_alpha: f64,
+    /// True alpha at the stop.
+    pub true_alpha: f64,
+    /// Mean alpha_hat over the last half of the run.
+    pub mean_alpha_late: f64,
+    /// Stop time (s).
+    pub stop_s: f64,
+    /// Mean true slip over the run.
+    pub mean_slip: f64,
+    /// Largest |slip_hat - slip|.
+    pub max_slip_err: f64,
+    /// Mean NIS.
+    pub mean_nis: f64,
+    /// Ticks with any degraded health flag.
+    pub degraded_ticks: u64,
+    /// alpha_hat at 0.1 / 0.2 / 0.3 s.
+    pub alpha_at: [f64; 3],
+}
+
+/// Brake at constant `duty` from free rolling (plant `scenario.plant`), feeding the measured
+/// counts and the duty to an estimator built from `est_params`.
+pub fn run(scenario: &Scenario, duty: f64, est_params: EstimatorParams) -> RunFigures {
+    run_traced(scenario, duty, est_params, |_, _, _| {})
+}
+
+/// As [`run`], calling `trace(time, sample, output)` every tick.
+pub fn run_traced(
+    scenario: &Scenario,
+    duty: f64,
+    est_params: EstimatorParams,
+    mut trace: impl FnMut(f64, &rig_sim::Sample, &abs_rt::EstimatorOutput),
+) -> RunFigures {
+    let mut sim = Simulator::new(
+        scenario.plant,
+        &scenario.road,
+        InitialState::FreeRolling {
+            road_speed_m_s: scenario.initial_speed_m_s(),
+        },
+        scenario.stop_conditions(),
+    );
+    let mut est = RoadEstimator::new(est_params).unwrap();
+    let cmd = Command {
+        brake_duty: duty,
+        drive: Drive::Released,
+    };
+    let mut settle = AlphaSettle::default();
+    let mut samples: Vec<(f64, f64, f64)> = Vec::new();
+    let mut slip_sum = 0.0;
+    let mut max_slip_err: f64 = 0.0;
+    let mut nis_sum = 0.0;
+    let mut nis_n = 0u64;
+    let mut degraded = 0u64;
+    let mut alpha_at = [f64::NAN; 3];
+    loop {
+        let s = sim.step(&cmd);
+        let out = est.step(&EstimatorInput {
+            duty,
+            upper_counts: s.measured.upper_counts,
+            lower_counts: s.measured.lower_counts,
+        });
+        let t = s.truth.time_s;
+        trace(t, &s, &out);
+        settle.record(t, out.road_alpha, s.truth.road_alpha);
+        samples.push((t, out.road_alpha, s.truth.road_alpha));
+        slip_sum += s.truth.slip;
+        if !out.health.initializing {
+            max_slip_err = max_slip_err.max((out.slip - s.truth.slip).abs());
+        }
+        if let Some(n) = out.nis {
+            nis_sum += n;
+            nis_n += 1;
+        }
+        if out.health.degraded() {
+            degraded += 1;
+        }
+        for (i, at) in [0.1, 0.2, 0.3].iter().enumerate() {
+            if (t - at).abs() < 0.5e-3 {
+                alpha_at[i] = out.road_alpha;
+            }
+        }
+        if s.stop.is_some() {
+            let half = samples.len() / 2;
+            let late: f64 =
+                samples[half..].iter().map(|x| x.1).sum::<f64>() / (samples.len() - half) as f64;
+            return RunFigures {
+                settle_s: settle.settle_time_s(),
+                final_alpha: out.road_alpha,
+                true_alpha: s.truth.road_alpha,
+                mean_alpha_late: late,
+                stop_s: t,
+                mean_slip: slip_sum / samples.len() as f64,
+                max_slip_err,
+                mean_nis: nis_sum / nis_n.max(1) as f64,
+                degraded_ticks: degraded,
+                alpha_at,
+            };
+        }
+    }
+}
+
+/// The three roads with their duties.
+pub const ROADS: [(&str, f64); 3] = [("dry", 1.0), ("wet", 0.48), ("frozen", 0.44)];
