@@ -74,14 +74,11 @@ impl BrakeActuator {
 
     /// Static map `b(u)` (N m), `u` clamped to `[0, 1]`, NaN treated as 0.
     pub fn static_torque_nm(&self, duty: f64) -> f64 {
+        // NaN -> 0 (brake released); clamp is panic-free for finite bounds 0 <= 1
         let u = if duty.is_nan() {
             0.0
-        } else if duty < 0.0 {
-            0.0
-        } else if duty > 1.0 {
-            1.0
         } else {
-            duty
+            duty.clamp(0.0, 1.0)
         };
         if u >= self.threshold_duty {
             let b = self.gain_nm * u - self.offset_nm;
@@ -219,7 +216,7 @@ impl EstimatorParams {
         period_s: 1e-3,
         noise: NoiseTuning::DEFAULT,
         initial_alpha: 0.5,
-        initial_alpha_std: 0.3,
+        initial_alpha_std: 0.5,
         alpha_min: 0.05,
         alpha_max: 2.0,
         initial_brake_torque_nm: 0.0,
@@ -317,7 +314,7 @@ impl EstimatorParams {
             });
         }
         if let Some(g) = self.nis_gate
-            && !(g > 0.0)
+            && (g.is_nan() || g <= 0.0)
         {
             return Err(EstimatorError::InvalidParameter {
                 field: "nis_gate",

@@ -1,0 +1,110 @@
+//! No panics, non-finite inputs rejected, encoder glitches skipped, parameter validation.
+
+use abs_rt::road_estimator::{IDX_ALPHA, MeasurementMode};
+use abs_rt::{EstimatorError, EstimatorInput, EstimatorParams, RoadEstimator};
+use proptest::prelude::*;
+
+fn input(duty: f64, c1: i64, c2: i64) -> EstimatorInput {
+    EstimatorInput {
+        duty,
+        upper_counts: c1,
+        lower_counts: c2,
+    }
+}
+
+/// 100 ticks of a wheel pair at about 140 rad/s.
+fn running() -> (RoadEstimator, i64, i64) {
+    let mut est = RoadEstimator::new(EstimatorParams::DEFAULT).unwrap();
+    let (mut c1, mut c2) = (0i64, 0i64);
+    for _ in 0..100 {
+        c1 += 91;
+        c2 += 92;
+        est.step(&input(0.0, c1, c2));
+    }
+    (est, c1, c2)
+}
+
+#[test]
+fn first_two_ticks_initialize() {
+    let mut est = RoadEstimator::new(EstimatorParams::DEFAULT).unwrap();
+    assert!(est.step(&input(0.0, 0, 0)).health.initializing);
+    let out = est.step(&input(0.0, 91, 92));
+    assert!(!out.health.initializing);
+    assert!((out.state.upper_omega_rad_s - 91.0 * core::f64::consts::TAU / 4.096).abs() < 1e-9);
+    assert_eq!(out.road_alpha, 0.5);
+}
+
+#[test]
+fn non_finite_duty_is_rejected_and_state_kept() {
+    let (mut est, c1, c2) = running();
+    let before = est.state();
+    for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        let out = est.step(&input(bad, c1 + 91, c2 + 92));
+        assert!(out.health.input_rejected);
+        assert_eq!(est.state(), before);
+    }
+    let out = est.step(&input(0.5, c1 + 91, c2 + 92));
+    assert!(!out.health.degraded(), "{:?}", out.health);
+}
+
+#[test]
+fn encoder_glitch_skips_the_update() {
+    let (mut est, c1, c2) = running();
+    let out = est.step(&input(0.0, c1 + 1_000_000, c2 + 92));
+    assert!(out.health.measurement_rejected);
+    assert!(out.nis.is_none());
+    assert!(out.road_alpha.is_finite());
+}
+
+#[test]
+fn bad_parameters_are_named() {
+    let p = EstimatorParams {
+        period_s: 0.0,
+        ..EstimatorParams::DEFAULT
+    };
+    assert!(matches!(
+        RoadEstimator::new(p),
+        Err(EstimatorError::InvalidParameter {
+            field: "period_s",
+            ..
+        })
+    ));
+    let p = EstimatorParams {
+        initial_alpha: 3.0,
+        ..EstimatorParams::DEFAULT
+    };
+    assert!(RoadEstimator::new(p).is_err());
+    let mut p = EstimatorParams::DEFAULT;
+    p.lugre.sigma0_per_m = f64::NAN;
+    assert!(matches!(
+        RoadEstimator::new(p),
+        Err(EstimatorError::Friction(_))
+    ));
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 64, failure_persistence: None, ..ProptestConfig::default() })]
+
+    /// Arbitrary duties (including NaN) and count increments: never panics, alpha stays in
+    /// its box and finite.
+    #[test]
+    fn arbitrary_inputs_never_panic(
+        upper_only in any::<bool>(),
+        steps in proptest::collection::vec((prop_oneof![Just(f64::NAN), -1.0f64..2.0], -5i64..200, -5i64..200), 1..300)
+    ) {
+        let params = EstimatorParams {
+            measurement: if upper_only { MeasurementMode::UpperEncoderOnly } else { MeasurementMode::BothEncoders },
+            ..EstimatorParams::DEFAULT
+        };
+        let mut est = RoadEstimator::new(params).unwrap();
+        let (mut c1, mut c2) = (0i64, 0i64);
+        for (duty, d1, d2) in steps {
+            c1 += d1;
+            c2 += d2;
+            let out = est.step(&input(duty, c1, c2));
+            prop_assert!(out.road_alpha.is_finite());
+            prop_assert!(out.road_alpha >= 0.05 && out.road_alpha <= 2.0);
+            prop_assert!(est.state()[IDX_ALPHA].is_finite());
+        }
+    }
+}
