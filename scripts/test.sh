@@ -10,8 +10,19 @@ step "toolchain: rustfmt, clippy, thumbv7em-none-eabihf"
 rustup component add rustfmt clippy >/dev/null
 rustup target add thumbv7em-none-eabihf >/dev/null
 
+step "system libraries: OpenBLAS for lmi_offline's Clarabel SDP solver"
+if ! ldconfig -p 2>/dev/null | grep -q 'libopenblas\.so'; then
+    if [ "$(id -u)" = 0 ]; then
+        apt-get update -q && DEBIAN_FRONTEND=noninteractive apt-get install -y -q libopenblas-dev
+    else
+        sudo apt-get update -q && sudo DEBIAN_FRONTEND=noninteractive apt-get install -y -q libopenblas-dev
+    fi
+fi
+
 # One build job at a time shares the single target directory (two cores on CI).
 export CARGO_TERM_COLOR=never
+# Single-threaded BLAS: the gain synthesis is reproducible bit for bit.
+export OPENBLAS_NUM_THREADS=1
 
 step "cargo fmt --check"
 cargo fmt --all --check

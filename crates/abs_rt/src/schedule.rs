@@ -1,0 +1,218 @@
+//! Run-time gain schedule (no_std, no alloc): multi-affine vertex weights of the scheduling
+//! point, interpolated decision matrices of the offline LMI ([`crate::gain_table`]), and the
+//! gain from a 3x3 Cholesky solve, `K = Y1(theta) X11(theta)^-1`.
+//!
+//! Interpolating the decision matrices, not per-vertex gains, is what the LMI proof covers
+//! (`crates/lmi_offline/README.md`): the Lyapunov matrix at the point is `X11(theta)` itself.
+//!
+//! The gain acts on `[integral of (lambda - lambda*) (s), lambda - lambda*, brake torque
+//! deviation tau - tau* (N m)]` and returns the commanded torque deviation `u` (N m):
+//! `u = K x`.
+
+use nalgebra::{Matrix3, RowVector3};
+
+use crate::gain_table;
+
+/// Number of vertices of the parameter box.
+pub const VERTICES: usize = 64;
+
+/// A scheduling point: theta1..theta6 of section 5.1 (theta3 = omega2 g*(S), ERRATA 7).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SchedulePoint {
+    /// theta1..theta6.
+    pub theta: [f64; 6],
+}
+
+/// The schedule's output at a point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ScheduledGain {
+    /// `K` (N m per unit state) on `[integral of slip error, slip error, torque deviation]`.
+    pub gain: [f64; 3],
+    /// Some parameter was outside the box and was clamped to it.
+    pub clamped: bool,
+    /// Which of theta1..theta6 were clamped (bit i = theta_(i+1)).
+    pub clamped_mask: u8,
+}
+
+/// Why no gain could be computed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ScheduleError {
+    /// A parameter is NaN or infinite.
+    NonFinite,
+    /// The interpolated `X11` is not positive definite (cannot happen for a verified table).
+    NotPositiveDefinite,
+}
+
+/// Eq. (13): `S(mu) = mu / (L (sin phi - mu cos phi))` with the design's lever; `None` where
+/// the denominator is not positive or mu is not finite.
+pub fn s_of_mu(mu: f64) -> Option<f64> {
+    let phi = gain_table::LEVER_ANGLE_DEG.to_radians();
+    let d = gain_table::LEVER_LENGTH_M * (libm::sin(phi) - mu * libm::cos(phi));
+    (mu.is_finite() && d > 0.0).then(|| mu / d)
+}
+
+/// `g*(S) = C3 S + C4` (Eq. 12 at lambda*), the input gain of Eq. (17) times omega2.
+pub fn input_gain(s: f64) -> f64 {
+    let [_, c3, c4] = gain_table::SLIP_CONSTANTS;
+    c3 * s + c4
+}
+
+/// The scheduling point for a road-wheel speed (rad/s), a friction coefficient, and the rates
+/// of omega2 (rad/s^2), S (1/s) and theta3. `None` if S(mu) is undefined.
+pub fn schedule_point(
+    omega2_rad_s: f64,
+    mu: f64,
+    omega2_rate: f64,
+    s_rate: f64,
+    theta3_rate: f64,
+) -> Option<SchedulePoint> {
+    let s = s_of_mu(mu)?;
+    Some(SchedulePoint {
+        theta: [
+            omega2_rad_s,
+            s,
+            omega2_rad_s * input_gain(s),
+            omega2_rate,
+            s_rate,
+            theta3_rate,
+        ],
+    })
+}
+
+/// Clamp a point into the box; returns the clamped point and the mask of clamped parameters.
+pub fn clamp_to_box(point: &SchedulePoint) -> (SchedulePoint, u8) {
+    let mut out = *point;
+    let mut mask = 0u8;
+    for (i, (v, [lo, hi])) in out.theta.iter_mut().zip(gain_table::BOUNDS).enumerate() {
+        let c = v.clamp(lo, hi);
+        if c != *v {
+            mask |= 1 << i;
+        }
+        *v = c;
+    }
+    (out, mask)
+}
+
+/// The 64 multi-affine weights of a point inside the box: `w_p = prod_i (1 +- rho_i) / 2`,
+/// with `rho_i` the normalized parameter and `+` where bit `i` of `p` is set. Non-negative,
+/// summing to 1, exact for every multi-affine function of the parameters.
+pub fn vertex_weights(point: &SchedulePoint) -> [f64; VERTICES] {
+    let mut upper = [0.0; 6];
+    for (u, (v, [lo, hi])) in upper
+        .iter_mut()
+        .zip(point.theta.iter().zip(gain_table::BOUNDS))
+    {
+        // fraction towards the upper end, 0..1 (degenerate interval: 0.5)
+        *u = if hi > lo {
+            ((v - lo) / (hi - lo)).clamp(0.0, 1.0)
+        } else {
+            0.5
+        };
+    }
+    let mut w = [1.0; VERTICES];
+    for (p, wp) in w.iter_mut().enumerate() {
+        for (i, u) in upper.iter().enumerate() {
+            *wp *= if (p >> i) & 1 == 1 { *u } else { 1.0 - u };
+        }
+    }
+    w
+}
+
+/// Interpolated physical decision matrices `(X11, Y1)` at a point inside the box.
+pub fn decision_at(weights: &[f64; VERTICES]) -> (Matrix3<f64>, RowVector3<f64>) {
+    let mut x = [0.0; 9];
+    let mut y = [0.0; 3];
+    for (p, w) in weights.iter().enumerate() {
+        if *w == 0.0 {
+            continue;
+        }
+        for (acc, v) in x.iter_mut().zip(gain_table::X11[p]) {
+            *acc += w * v;
+        }
+        for (acc, v) in y.iter_mut().zip(gain_table::Y1[p]) {
+            *acc += w * v;
+        }
+    }
+    (Matrix3::from_row_slice(&x), RowVector3::from_row_slice(&y))
+}
+
+/// The scheduled gain at `point` (clamped into the box first, with a flag).
+pub fn scheduled_gain(point: &SchedulePoint) -> Result<ScheduledGain, ScheduleError> {
+    if point.theta.iter().any(|v| !v.is_finite()) {
+        return Err(ScheduleError::NonFinite);
+    }
+    let (inside, mask) = clamp_to_box(point);
+    let weights = vertex_weights(&inside);
+    let (x11, y1) = decision_at(&weights);
+    let chol = x11.cholesky().ok_or(ScheduleError::NotPositiveDefinite)?;
+    let k = chol.solve(&y1.transpose());
+    let gain = [k[0], k[1], k[2]];
+    if gain.iter().any(|g| !g.is_finite()) {
+        return Err(ScheduleError::NonFinite);
+    }
+    Ok(ScheduledGain {
+        gain,
+        clamped: mask != 0,
+        clamped_mask: mask,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn weights_are_a_partition_of_unity_and_exact_at_vertices() {
+        let p = schedule_point(80.0, 0.3, -100.0, 0.0, 0.0).unwrap();
+        let w = vertex_weights(&p);
+        let sum: f64 = w.iter().sum();
+        assert!((sum - 1.0).abs() < 1e-12);
+        assert!(w.iter().all(|x| *x >= 0.0));
+        for v in [0usize, 5, 63] {
+            let theta = core::array::from_fn(|i| gain_table::BOUNDS[i][(v >> i) & 1]);
+            let w = vertex_weights(&SchedulePoint { theta });
+            assert_eq!(w[v], 1.0);
+            let (x, _) = decision_at(&w);
+            assert_eq!(x.as_slice()[0], gain_table::X11[v][0]);
+        }
+    }
+
+    #[test]
+    fn interpolation_reproduces_the_multi_affine_decision() {
+        // X11 is affine in theta1: its value at the midpoint is the mean of the two ends
+        let b = gain_table::BOUNDS;
+        let mid = SchedulePoint {
+            theta: core::array::from_fn(|i| 0.5 * (b[i][0] + b[i][1])),
+        };
+        let (x, _) = decision_at(&vertex_weights(&mid));
+        let lo = gain_table::X11[0];
+        let hi = gain_table::X11[1]; // only theta1 at its upper end
+        for k in 0..9 {
+            assert!((x.as_slice()[k] - x.transpose().as_slice()[k]).abs() < 1e-9 * lo[0].abs());
+        }
+        let x_lo = Matrix3::from_row_slice(&lo);
+        let x_hi = Matrix3::from_row_slice(&hi);
+        let expect = (x_lo + x_hi) * 0.5;
+        assert!((x - expect).norm() < 1e-9 * expect.norm());
+    }
+
+    #[test]
+    fn clamping_is_flagged_and_bad_points_are_errors() {
+        let fast = schedule_point(300.0, 0.3, 0.0, 0.0, 0.0).unwrap();
+        let g = scheduled_gain(&fast).unwrap();
+        assert!(g.clamped && g.clamped_mask & 1 == 1);
+        let inside = schedule_point(80.0, 0.3, -10.0, 0.0, 0.0).unwrap();
+        let g = scheduled_gain(&inside).unwrap();
+        assert!(!g.clamped);
+        assert!(
+            g.gain.iter().all(|k| k.is_finite() && *k < 0.0),
+            "{:?}",
+            g.gain
+        );
+        let nan = SchedulePoint {
+            theta: [f64::NAN; 6],
+        };
+        assert_eq!(scheduled_gain(&nan), Err(ScheduleError::NonFinite));
+        assert!(s_of_mu(5.0).is_none());
+    }
+}

@@ -1,0 +1,282 @@
+//! The guaranteed-cost LMI of section 5.2 (Eq. 30-33) at the 64 vertices, solved with
+//! Clarabel.
+//!
+//! Decision variables (scaled coordinates, normalized parameters `rho = (theta - mid) / half`
+//! in `[-1, 1]`):
+//! * `X11(rho1) = Xc + rho1 Xd` (3x3 symmetric): the Lyapunov block, depending on omega2 only;
+//! * `X21` (2x3), `X22` (2x2): constant slack blocks of `X~ = [[X11, 0], [X21, X22]]`;
+//! * `Y1(rho1, rho3) = Y0 + rho1 Ya + rho3 Yb + rho1 rho3 Yab` (1x3), `Y~ = [Y1, 0]`: the gain
+//!   block, independent of theta2;
+//! * `W` (3x3 symmetric), with `gamma = trace(W)`.
+//!
+//! At vertex `p` (ERRATA 7 explains why these conditions cover the whole box):
+//! * (31) `[[He(A X~ + B Y~) - diag(dX11/dt, 0), X~' Q^1/2, Y~' R^1/2], [Q^1/2 X~, -I, 0],
+//!   [R^1/2 Y~, 0, -I]] <= -eps I` with `dX11/dt = (theta4 / half1) Xd`;
+//! * (30) `X11 >= eps I`;
+//! * (32) `[[W, I], [I, X11]] >= eps I`;
+//! * (33) minimize `trace(W)`.
+//!
+//! [`Mode::Quadratic`] fixes `Xd = Ya = Yb = Yab = 0`: one Lyapunov matrix and one gain for
+//! the whole box (quadratic stability), for comparison.
+
+use clarabel::algebra::CscMatrix;
+use clarabel::solver::{
+    DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
+    SupportedConeT::PSDTriangleConeT, SupportedConeT::ZeroConeT,
+};
+use nalgebra::{DMatrix, Matrix2, Matrix2x3, Matrix3, RowVector3};
+use serde::Serialize;
+
+use crate::SynthesisError;
+use crate::descriptor::{Descriptor, INPUT_SCALE, N_DESC, N_PHYS, STATE_SCALE};
+use crate::model::{DesignConfig, DesignModel};
+use crate::svec::{svec_into, svec_len};
+
+/// Scheduled (parameter-dependent) or quadratic (constant) design.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Mode {
+    /// `X11(theta1)`, `Y1(theta1, theta3)`.
+    Scheduled,
+    /// Constant `X11`, `Y1`.
+    Quadratic,
+}
+
+/// Number of scalar decision variables.
+pub const N_VARS: usize = 6 + 6 + 6 + 4 + 4 * 3 + 6;
+
+/// Decision matrices (scaled coordinates).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Decision {
+    /// `Xc` of `X11 = Xc + rho1 Xd`.
+    pub xc: Matrix3<f64>,
+    /// `Xd`.
+    pub xd: Matrix3<f64>,
+    /// Slack `X21`.
+    pub x21: Matrix2x3<f64>,
+    /// Slack `X22`.
+    pub x22: Matrix2<f64>,
+    /// `[Y0, Ya, Yb, Yab]` of `Y1 = Y0 + rho1 Ya + rho3 Yb + rho1 rho3 Yab`.
+    pub y: [RowVector3<f64>; 4],
+    /// `W`.
+    pub w: Matrix3<f64>,
+}
+
+fn sym3(v: &[f64]) -> Matrix3<f64> {
+    Matrix3::new(v[0], v[1], v[3], v[1], v[2], v[4], v[3], v[4], v[5])
+}
+
+impl Decision {
+    /// From the flat variable vector.
+    pub fn unpack(v: &[f64]) -> Self {
+        let y = |k: usize| RowVector3::new(v[22 + 3 * k], v[23 + 3 * k], v[24 + 3 * k]);
+        Self {
+            xc: sym3(&v[0..6]),
+            xd: sym3(&v[6..12]),
+            x21: Matrix2x3::new(v[12], v[13], v[14], v[15], v[16], v[17]),
+            x22: Matrix2::new(v[18], v[19], v[20], v[21]),
+            y: [y(0), y(1), y(2), y(3)],
+            w: sym3(&v[34..40]),
+        }
+    }
+
+    /// Scaled `X11` at normalized rho1.
+    pub fn x11(&self, rho1: f64) -> Matrix3<f64> {
+        self.xc + self.xd * rho1
+    }
+
+    /// Scaled `Y1` at normalized (rho1, rho3).
+    pub fn y1(&self, rho1: f64, rho3: f64) -> RowVector3<f64> {
+        self.y[0] + self.y[1] * rho1 + self.y[2] * rho3 + self.y[3] * (rho1 * rho3)
+    }
+}
+
+/// `(mid, half)` of an interval.
+pub(crate) fn mid_half(iv: [f64; 2]) -> (f64, f64) {
+    (0.5 * (iv[0] + iv[1]), 0.5 * (iv[1] - iv[0]))
+}
+
+/// Normalized parameter in `[-1, 1]`.
+pub(crate) fn normalized(value: f64, iv: [f64; 2]) -> f64 {
+    let (m, h) = mid_half(iv);
+    (value - m) / h
+}
+
+/// The three LMIs at a vertex as matrices that must be `>= 0` (margins included):
+/// `[-(31) - eps I, (30) - eps I, (32) - eps I]`. `eps = 0` gives the raw LMIs.
+pub(crate) fn vertex_lmis(
+    model: &DesignModel,
+    config: &DesignConfig,
+    d: &Decision,
+    vertex: &[f64; 6],
+    eps: f64,
+) -> [DMatrix<f64>; 3] {
+    let b = &model.bounds;
+    let (rho1, rho3) = (
+        normalized(vertex[0], b.theta1),
+        normalized(vertex[2], b.theta3),
+    );
+    let (_, half1) = mid_half(b.theta1);
+    let desc = Descriptor::scaled(model, vertex[1], vertex[2]);
+    let x11 = d.x11(rho1);
+    let mut x = DMatrix::zeros(N_DESC, N_DESC);
+    x.view_mut((0, 0), (3, 3)).copy_from(&x11);
+    x.view_mut((3, 0), (2, 3)).copy_from(&d.x21);
+    x.view_mut((3, 3), (2, 2)).copy_from(&d.x22);
+    let mut y = DMatrix::zeros(1, N_DESC);
+    y.view_mut((0, 0), (1, 3)).copy_from(&d.y1(rho1, rho3));
+    let ax_by = &desc.a * &x + &desc.b * &y;
+    let mut m = &ax_by + ax_by.transpose();
+    let x11_dot = d.xd * (vertex[3] / half1);
+    let mut md = m.view_mut((0, 0), (3, 3));
+    md -= x11_dot;
+    // cost rows: Q^1/2 on [x1, x2, x_tau, x3] (scaled: t_i sqrt(q_i)), R^1/2 (scaled: s_u sqrt(r))
+    let q = config.weights.q_diag;
+    let rows: Vec<usize> = (0..4).filter(|&i| q[i] > 0.0).collect();
+    let nq = rows.len();
+    let n = N_DESC + nq + 1;
+    let mut l = DMatrix::zeros(n, n);
+    l.view_mut((0, 0), (N_DESC, N_DESC)).copy_from(&m);
+    for (k, &i) in rows.iter().enumerate() {
+        let qs = STATE_SCALE[i] * q[i].sqrt();
+        let row = x.row(i) * qs;
+        l.view_mut((N_DESC + k, 0), (1, N_DESC)).copy_from(&row);
+        l.view_mut((0, N_DESC + k), (N_DESC, 1))
+            .copy_from(&row.transpose());
+        l[(N_DESC + k, N_DESC + k)] = -1.0;
+    }
+    let rs = INPUT_SCALE * config.weights.r.sqrt();
+    let yr = &y * rs;
+    l.view_mut((n - 1, 0), (1, N_DESC)).copy_from(&yr);
+    l.view_mut((0, n - 1), (N_DESC, 1))
+        .copy_from(&yr.transpose());
+    l[(n - 1, n - 1)] = -1.0;
+    let f31 = -l - DMatrix::identity(n, n) * eps;
+    let f30 = DMatrix::from_fn(N_PHYS, N_PHYS, |i, j| x11[(i, j)])
+        - DMatrix::identity(N_PHYS, N_PHYS) * eps;
+    let mut f32m = DMatrix::zeros(2 * N_PHYS, 2 * N_PHYS);
+    f32m.view_mut((0, 0), (3, 3)).copy_from(&d.w);
+    f32m.view_mut((3, 3), (3, 3)).copy_from(&x11);
+    for i in 0..N_PHYS {
+        f32m[(i, 3 + i)] = 1.0;
+        f32m[(3 + i, i)] = 1.0;
+    }
+    let f32m = f32m - DMatrix::identity(2 * N_PHYS, 2 * N_PHYS) * eps;
+    [f31, f30, f32m]
+}
+
+/// Result of one synthesis.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Synthesis {
+    /// Design mode.
+    pub mode: Mode,
+    /// The decision matrices.
+    pub decision: Decision,
+    /// `gamma = trace(W)`.
+    pub gamma: f64,
+    /// Clarabel's status.
+    pub status: String,
+    /// Interior-point iterations.
+    pub iterations: u32,
+    /// Solver time (s).
+    pub solve_s: f64,
+    /// The margin the LMIs were imposed with in the solver (slightly above `eps`, so that
+    /// the recomputed margins stay at or below `-eps` despite the solver's tolerance).
+    pub eps_imposed: f64,
+}
+
+/// Solve the LMI for `mode`. The config must be valid (`DesignConfig::model`).
+pub fn synthesize(config: &DesignConfig, mode: Mode) -> Result<Synthesis, SynthesisError> {
+    let model = config.model()?;
+    let eps = config.weights.eps * (1.0 + 1e-2) + 1e-9;
+    let zero = vec![0.0; N_VARS];
+    let mut cols: Vec<Vec<(usize, f64)>> = vec![Vec::new(); N_VARS];
+    let mut b = Vec::new();
+    let mut cones: Vec<SupportedConeT<f64>> = Vec::new();
+    // Quadratic mode: Xd = Ya = Yb = Yab = 0 as equality rows (Clarabel's zero cone).
+    if mode == Mode::Quadratic {
+        let fixed: Vec<usize> = (6..12).chain(25..34).collect();
+        for (row, &k) in fixed.iter().enumerate() {
+            cols[k].push((row, 1.0));
+            b.push(0.0);
+        }
+        cones.push(ZeroConeT(fixed.len()));
+    }
+    for p in 0..64 {
+        let vertex = model.bounds.vertex(p);
+        let base = vertex_lmis(&model, config, &Decision::unpack(&zero), &vertex, eps);
+        let mut unit = zero.clone();
+        let mut per_var: Vec<[DMatrix<f64>; 3]> = Vec::with_capacity(N_VARS);
+        for k in 0..N_VARS {
+            unit[k] = 1.0;
+            per_var.push(vertex_lmis(
+                &model,
+                config,
+                &Decision::unpack(&unit),
+                &vertex,
+                eps,
+            ));
+            unit[k] = 0.0;
+        }
+        for (which, f0) in base.iter().enumerate() {
+            let n = f0.nrows();
+            let row0 = b.len();
+            svec_into(f0, &mut b);
+            for (k, fk) in per_var.iter().enumerate() {
+                let mut packed = Vec::with_capacity(svec_len(n));
+                svec_into(&(&fk[which] - f0), &mut packed);
+                for (i, v) in packed.into_iter().enumerate() {
+                    if v != 0.0 {
+                        cols[k].push((row0 + i, -v));
+                    }
+                }
+            }
+            cones.push(PSDTriangleConeT(n));
+        }
+    }
+    let m = b.len();
+    let mut colptr = vec![0usize];
+    let mut rowval = Vec::new();
+    let mut nzval = Vec::new();
+    for col in &cols {
+        for &(r, v) in col {
+            rowval.push(r);
+            nzval.push(v);
+        }
+        colptr.push(rowval.len());
+    }
+    let a = CscMatrix::new(m, N_VARS, colptr, rowval, nzval);
+    let p = CscMatrix::zeros((N_VARS, N_VARS));
+    let mut q = vec![0.0; N_VARS];
+    for k in [34, 36, 39] {
+        q[k] = 1.0; // trace(W): diagonal entries of the packed W
+    }
+    let settings = DefaultSettingsBuilder::default()
+        .verbose(false)
+        .max_iter(config.solver.max_iter)
+        .build()
+        .map_err(|e| SynthesisError::Setup(format!("{e:?}")))?;
+    let mut solver = DefaultSolver::new(&p, &q, &a, &b, &cones, settings)
+        .map_err(|e| SynthesisError::Setup(format!("{e:?}")))?;
+    solver.solve();
+    let status = solver.solution.status;
+    let iterations = solver.solution.iterations;
+    let accepted = matches!(status, SolverStatus::Solved)
+        || (config.solver.accept_almost_solved && matches!(status, SolverStatus::AlmostSolved));
+    if !accepted {
+        return Err(SynthesisError::NotSolved {
+            status: format!("{status:?}"),
+            iterations,
+        });
+    }
+    let decision = Decision::unpack(&solver.solution.x);
+    Ok(Synthesis {
+        mode,
+        gamma: decision.w.trace(),
+        decision,
+        status: format!("{status:?}"),
+        iterations,
+        solve_s: solver.solution.solve_time,
+        eps_imposed: eps,
+    })
+}

@@ -1,0 +1,253 @@
+//! The versioned gain table: a JSON export with everything, and the Rust source that
+//! `abs_rt` includes at compile time (no build script runs the solver).
+
+use std::fmt::Write as _;
+
+use nalgebra::{DMatrix, Matrix3, RowVector3};
+use serde::Serialize;
+
+use crate::descriptor::Descriptor;
+use crate::model::{DesignConfig, DesignModel};
+use crate::solve::{Decision, Synthesis};
+use crate::verify::{Verification, physical_decision};
+
+/// Version of the table's layout (bumped when a field changes meaning).
+pub const TABLE_FORMAT_VERSION: u32 = 1;
+
+/// FNV-1a (64 bit) of the canonical JSON of the parsed config: identifies the inputs.
+pub fn config_hash(config: &DesignConfig) -> String {
+    let text = serde_json::to_string(config).unwrap_or_default();
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for byte in text.bytes() {
+        h ^= u64::from(byte);
+        h = h.wrapping_mul(0x0100_0000_01b3);
+    }
+    format!("{h:016x}")
+}
+
+/// One vertex of the table.
+#[derive(Debug, Clone, Serialize)]
+pub struct VertexEntry {
+    /// theta1..theta6 at the vertex.
+    pub theta: [f64; 6],
+    /// Unscaled descriptor matrix `A~` (5x5, row-major) at the vertex.
+    pub a_descriptor: Vec<f64>,
+    /// Unscaled `B~` (5x1).
+    pub b_descriptor: Vec<f64>,
+    /// Physical Lyapunov block `X11` (3x3, row-major).
+    pub x11: [f64; 9],
+    /// Physical gain block `Y1` (1x3).
+    pub y1: [f64; 3],
+    /// The gain `K = Y1 X11^-1` at the vertex (for reference; the runtime interpolates X11 and
+    /// Y1, not K).
+    pub gain: [f64; 3],
+}
+
+/// The gain table.
+#[derive(Debug, Clone, Serialize)]
+pub struct GainTable {
+    /// Layout version.
+    pub format_version: u32,
+    /// lmi_offline version.
+    pub generator_version: &'static str,
+    /// Hash of the parsed inputs.
+    pub config_hash: String,
+    /// The parsed inputs.
+    pub config: DesignConfig,
+    /// Constants and box.
+    pub model: DesignModel,
+    /// Number of vertices (64).
+    pub vertices: usize,
+    /// Per-vertex data.
+    pub vertex_data: Vec<VertexEntry>,
+    /// Scaled decision matrices as solved.
+    pub decision_scaled: Decision,
+    /// gamma of the scheduled design.
+    pub gamma: f64,
+    /// gamma of the quadratic-stability (constant) design.
+    pub gamma_quadratic: Option<f64>,
+    /// Solver status.
+    pub status: String,
+    /// Iterations.
+    pub iterations: u32,
+    /// Solver time (s).
+    pub solve_s: f64,
+    /// Margin requested (`weights.eps`).
+    pub eps: f64,
+    /// Margin imposed in the solver.
+    pub eps_imposed: f64,
+    /// The checks.
+    pub verification: Verification,
+}
+
+fn flat(m: &DMatrix<f64>) -> Vec<f64> {
+    (0..m.nrows())
+        .flat_map(|i| (0..m.ncols()).map(move |j| m[(i, j)]))
+        .collect()
+}
+
+fn flat3(m: &Matrix3<f64>) -> [f64; 9] {
+    core::array::from_fn(|k| m[(k / 3, k % 3)])
+}
+
+fn flat_row(m: &RowVector3<f64>) -> [f64; 3] {
+    [m[0], m[1], m[2]]
+}
+
+impl GainTable {
+    /// Assemble the table.
+    pub fn new(
+        config: &DesignConfig,
+        synthesis: &Synthesis,
+        quadratic: Option<&Synthesis>,
+        verification: Verification,
+    ) -> Self {
+        let model = config.model().expect("validated before synthesis");
+        let vertex_data = (0..64)
+            .map(|p| {
+                let theta = model.bounds.vertex(p);
+                let (a, b) = Descriptor::unscaled(&model, theta[1], theta[2]);
+                let (x11, y1) = physical_decision(synthesis, &model, theta[0], theta[2]);
+                let k = crate::descriptor::gain(&x11, &y1)
+                    .unwrap_or_else(|| RowVector3::repeat(f64::NAN));
+                VertexEntry {
+                    theta,
+                    a_descriptor: flat(&a),
+                    b_descriptor: flat(&b),
+                    x11: flat3(&x11),
+                    y1: flat_row(&y1),
+                    gain: flat_row(&k),
+                }
+            })
+            .collect();
+        Self {
+            format_version: TABLE_FORMAT_VERSION,
+            generator_version: env!("CARGO_PKG_VERSION"),
+            config_hash: config_hash(config),
+            config: config.clone(),
+            model,
+            vertices: 64,
+            vertex_data,
+            decision_scaled: synthesis.decision,
+            gamma: synthesis.gamma,
+            gamma_quadratic: quadratic.map(|q| q.gamma),
+            status: synthesis.status.clone(),
+            iterations: synthesis.iterations,
+            solve_s: synthesis.solve_s,
+            eps: config.weights.eps,
+            eps_imposed: synthesis.eps_imposed,
+            verification,
+        }
+    }
+
+    /// The Rust source included by `abs_rt` (`crates/abs_rt/src/gain_table.rs`).
+    pub fn rust_source(&self) -> String {
+        let b = &self.model.bounds;
+        let c = &self.model.constants;
+        let mut s = String::new();
+        let _ = writeln!(
+            s,
+            "// @generated by `cargo run --release -p lmi_offline` from crates/lmi_offline/config/default.toml."
+        );
+        let _ = writeln!(
+            s,
+            "// Do not edit: regenerate instead (see crates/lmi_offline/README.md)."
+        );
+        let _ = writeln!(
+            s,
+            "//! Gain table of the gain-scheduled slip controller (format {}).",
+            self.format_version
+        );
+        let _ = writeln!(s, "//!");
+        let _ = writeln!(
+            s,
+            "//! Per vertex `p` of the 64-vertex box: the physical Lyapunov block `X11` (3x3, row-major, on"
+        );
+        let _ = writeln!(
+            s,
+            "//! `[integral of slip error (s), slip error, brake torque deviation (N m)]`) and the gain block"
+        );
+        let _ = writeln!(
+            s,
+            "//! `Y1` (1x3); at run time `X11(theta)` and `Y1(theta)` are interpolated with the multi-affine"
+        );
+        let _ = writeln!(
+            s,
+            "//! vertex weights and the gain is `K = Y1 X11^-1`. Vertex `p`: bit `i` selects the upper end"
+        );
+        let _ = writeln!(s, "//! of theta_(i+1).");
+        let _ = writeln!(
+            s,
+            "#![allow(clippy::unreadable_literal, clippy::excessive_precision)]\n"
+        );
+        let _ = writeln!(
+            s,
+            "/// Layout version of this table.\npub const FORMAT_VERSION: u32 = {};",
+            self.format_version
+        );
+        let _ = writeln!(
+            s,
+            "/// Hash of the parsed synthesis inputs.\npub const CONFIG_HASH: &str = \"{}\";",
+            self.config_hash
+        );
+        let _ = writeln!(
+            s,
+            "/// gamma = trace(W) of the scheduled design.\npub const GAMMA: f64 = {:e};",
+            self.gamma
+        );
+        let _ = writeln!(
+            s,
+            "/// Target slip lambda*.\npub const TARGET_SLIP: f64 = {:e};",
+            self.config.polytope.target_slip
+        );
+        let _ = writeln!(
+            s,
+            "/// Constants of Eq. (17): C1, C3, C4.\npub const SLIP_CONSTANTS: [f64; 3] = [{:e}, {:e}, {:e}];",
+            c.c1, c.c3, c.c4
+        );
+        let _ = writeln!(
+            s,
+            "/// Brake actuator rate c31 of the design model (1/s).\npub const ACTUATOR_RATE_PER_S: f64 = {:e};",
+            self.model.actuator_rate_per_s
+        );
+        let r = &self.config.rig;
+        let _ = writeln!(
+            s,
+            "/// Lever length of Eq. (8), (13) used by the design (m).\npub const LEVER_LENGTH_M: f64 = {:e};",
+            r.lever_length_m
+        );
+        let _ = writeln!(
+            s,
+            "/// Lever angle phi used by the design (degrees).\npub const LEVER_ANGLE_DEG: f64 = {:e};",
+            r.lever_angle_deg
+        );
+        let iv = b.intervals();
+        let _ = writeln!(
+            s,
+            "/// `[lo, hi]` of theta1..theta6.\npub const BOUNDS: [[f64; 2]; 6] = ["
+        );
+        for i in iv {
+            let _ = writeln!(s, "    [{:e}, {:e}],", i[0], i[1]);
+        }
+        let _ = writeln!(s, "];");
+        let _ = writeln!(
+            s,
+            "/// Physical `X11` per vertex (row-major 3x3).\npub const X11: [[f64; 9]; 64] = ["
+        );
+        for v in &self.vertex_data {
+            let items: Vec<String> = v.x11.iter().map(|x| format!("{x:e}")).collect();
+            let _ = writeln!(s, "    [{}],", items.join(", "));
+        }
+        let _ = writeln!(s, "];");
+        let _ = writeln!(
+            s,
+            "/// Physical `Y1` per vertex (1x3).\npub const Y1: [[f64; 3]; 64] = ["
+        );
+        for v in &self.vertex_data {
+            let items: Vec<String> = v.y1.iter().map(|x| format!("{x:e}")).collect();
+            let _ = writeln!(s, "    [{}],", items.join(", "));
+        }
+        let _ = writeln!(s, "];");
+        s
+    }
+}

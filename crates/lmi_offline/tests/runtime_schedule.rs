@@ -1,0 +1,33 @@
+//! The no_std run-time schedule in `abs_rt` (64 vertex weights over the generated table,
+//! interpolated X11 and Y1, Cholesky solve) gives the same gain as the solved multi-affine
+//! decision functions, on points of the real operating region.
+
+use lmi_offline::{DesignConfig, Mode, physical_decision, synthesize};
+
+#[test]
+fn abs_rt_schedule_matches_the_solution() {
+    let config = DesignConfig::default();
+    let model = config.model().unwrap();
+    let s = synthesize(&config, Mode::Scheduled).unwrap();
+    let c = model.constants;
+    for i in 0..=10 {
+        let omega2 = model.bounds.theta1[0]
+            + (model.bounds.theta1[1] - model.bounds.theta1[0]) * i as f64 / 10.0;
+        for mu in [0.05, 0.09, 0.17, 0.33, 0.5, 0.7] {
+            let sm = config.rig.s_of_mu(mu).unwrap();
+            let theta3 = omega2 * (c.c3 * sm + c.c4);
+            let (x11, y1) = physical_decision(&s, &model, omega2, theta3);
+            let k = x11.cholesky().unwrap().solve(&y1.transpose());
+            let point = abs_rt::schedule::schedule_point(omega2, mu, -100.0, 0.0, 0.0).unwrap();
+            let g = abs_rt::schedule::scheduled_gain(&point).unwrap();
+            for j in 0..3 {
+                assert!(
+                    (g.gain[j] - k[j]).abs() <= 1e-6 * k[j].abs(),
+                    "omega2 {omega2} mu {mu}: {:?} vs {}",
+                    g.gain,
+                    k.transpose()
+                );
+            }
+        }
+    }
+}
