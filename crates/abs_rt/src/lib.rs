@@ -16,6 +16,7 @@
 #![no_std]
 #![deny(missing_docs)]
 
+#[rustfmt::skip]
 pub mod gain_table;
 pub mod road_estimator;
 pub mod schedule;
