@@ -22,6 +22,52 @@ pub enum Command {
     Curves(CurvesArgs),
     /// Brake the simulated rig with a constant PWM duty and summarize the stop.
     OpenLoop(OpenLoopArgs),
+    /// Brake open loop and run the road estimator (UKF) on the simulated encoder counts.
+    Estimate(EstimateArgs),
+}
+
+/// Which encoders the estimator uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum MeasureArg {
+    /// Both wheel encoders (default).
+    Both,
+    /// The upper wheel only (the paper's Eq. 22).
+    Upper,
+}
+
+/// The estimator's friction model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ModelArg {
+    /// The plant's average lumped model (default).
+    Lumped,
+    /// The paper's point-contact Eq. (23).
+    PointContact,
+}
+
+/// Arguments of `absrig estimate`.
+#[derive(Debug, Args)]
+pub struct EstimateArgs {
+    /// Built-in scenario or scenario TOML file.
+    #[arg(long, default_value = "wet")]
+    pub scenario: String,
+    /// Brake PWM duty in [0, 1].
+    #[arg(long, allow_hyphen_values = true, value_parser = parse_duty)]
+    pub duty: f64,
+    /// Encoders used by the estimator.
+    #[arg(long, value_enum, default_value_t = MeasureArg::Both)]
+    pub measure: MeasureArg,
+    /// Friction model of the estimator.
+    #[arg(long, value_enum, default_value_t = ModelArg::Lumped)]
+    pub model: ModelArg,
+    /// Initial road estimate alpha_hat, in [0.05, 2].
+    #[arg(long = "initial-alpha", default_value_t = 0.5, allow_hyphen_values = true, value_parser = parse_alpha)]
+    pub initial_alpha: f64,
+    /// Print one JSON object instead of the text summary.
+    #[arg(long)]
+    pub json: bool,
+    /// Write the trajectory (one row per tick) to this CSV file.
+    #[arg(long)]
+    pub csv: Option<std::path::PathBuf>,
 }
 
 /// Arguments of `absrig open-loop`.

@@ -1,7 +1,7 @@
 //! The `absrig` command-line program. See the README for the subcommands.
 
 use absrig::cli::{Cli, Command};
-use absrig::commands::{curves, open_loop};
+use absrig::commands::{curves, estimate, open_loop};
 use absrig::report::print_json;
 use clap::Parser;
 use std::process::ExitCode;
@@ -34,6 +34,15 @@ fn dispatch(cli: Cli) -> anyhow::Result<()> {
                 print_json(&report)
             } else {
                 open_loop::print_text(&report);
+                Ok(())
+            }
+        }
+        Some(Command::Estimate(args)) => {
+            let report = estimate::run(&args)?;
+            if args.json {
+                print_json(&report)
+            } else {
+                estimate::print_text(&report);
                 Ok(())
             }
         }

@@ -1,4 +1,5 @@
 //! One module per subcommand.
 
 pub mod curves;
+pub mod estimate;
 pub mod open_loop;
