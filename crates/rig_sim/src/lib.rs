@@ -14,6 +14,23 @@
 //!   conditions and plant overrides; [`Scenario::builtin`] gives `dry`, `wet`, `frozen`,
 //!   `wet-to-frozen` and `frozen-to-wet`.
 //! * [`run_open_loop`] brakes at a constant duty and summarizes the stop.
+//! * [`run_ideal_slip`] is the reference stop of an ABS controller: the slip held at exactly
+//!   a given value from brake onset by an ideal brake without lag or saturation
+//!   ([`Command::ideal_slip`], [`Simulator::engage_ideal_slip`]; the tire still follows the
+//!   LuGre dynamics and the lever Eq. (8)).
+//!
+//! ## Ideal reference stops (slip 0.2, 50 -> 10 km/h, documented rig, T = 1 ms)
+//!
+//! | scenario        | distance (m) | time (s) | best non-locking constant duty |
+//! |-----------------|-------------:|---------:|--------------------------------|
+//! | `dry`           |        3.015 |    0.357 |                                |
+//! | `wet`           |       18.458 |    2.198 | duty 0.5: 21.157 m, 2.485 s    |
+//! | `frozen`        |       35.356 |    4.224 | duty 0.45: 40.876 m, 4.878 s   |
+//! | `wet-to-frozen` |       29.671 |    3.775 |                                |
+//! | `frozen-to-wet` |       21.604 |    2.436 |                                |
+//!
+//! Identical with 2 and 4 sub-steps per tick to the printed digits; energy balance within
+//! 1.1e-7. Reproduce: `cargo test -p rig_sim --test physics ideal -- --nocapture`.
 //!
 //! Sign convention: that of `lugre` (`v_rel = r2 w2 - r1 w1 >= 0` and `mu >= 0` in braking),
 //! with Eq. (5), (6), (8) as printed (ERRATA 4).
@@ -32,7 +49,7 @@ pub use params::{
 };
 pub use rng::SplitMix64;
 pub use road::{RoadChange, RoadProfile};
-pub use run::{OpenLoopRun, OpenLoopSummary, find_lock_threshold, run_open_loop};
+pub use run::{OpenLoopRun, OpenLoopSummary, find_lock_threshold, run_ideal_slip, run_open_loop};
 pub use scenario::{BUILTIN_SCENARIOS, Scenario, StopSpec};
 pub use sim::{
     Command, Drive, FreeRolling, InitialState, Measurement, Sample, Simulator, StopConditions,

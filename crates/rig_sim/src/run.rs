@@ -1,4 +1,5 @@
-//! Open-loop braking runs: constant duty from brake onset to a stop condition.
+//! Open-loop braking runs: constant duty (or ideal slip control) from brake onset to a stop
+//! condition.
 
 use serde::Serialize;
 
@@ -8,8 +9,12 @@ use crate::sim::{Command, Drive, Sample, StopReason};
 /// Summary of an open-loop run (times from brake onset).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct OpenLoopSummary {
-    /// Brake duty applied.
+    /// Brake duty applied; NaN for an ideal-slip run ([`run_ideal_slip`]; `null` in JSON).
     pub duty: f64,
+    /// Slip held by the ideal brake ([`run_ideal_slip`]); `None` (omitted in JSON) for a
+    /// constant-duty run.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ideal_slip: Option<f64>,
     /// Why the run ended.
     pub stop_reason: &'static str,
     /// Time from brake onset to the stop (s).
@@ -44,20 +49,52 @@ pub struct OpenLoopRun {
 /// Brake with constant `duty` from the free-rolling equilibrium at the scenario's initial
 /// speed (motor released at onset) until a stop condition holds. The scenario must be valid.
 pub fn run_open_loop(scenario: &Scenario, duty: f64, record: bool) -> OpenLoopRun {
-    let mut sim = scenario.simulator();
     let command = Command {
         brake_duty: duty,
         drive: Drive::Released,
+        ideal_slip: None,
+    };
+    run_constant(scenario, &command, record)
+}
+
+/// The ideal reference stop: hold the slip at exactly `slip` (clamped to `[0, 1]`) with an
+/// ideal, lag-free brake (`Command::ideal_slip`, see the simulator docs) from brake onset
+/// until a stop condition holds, the motor released. The run starts from the free-rolling
+/// equilibrium at the scenario's initial speed, put on the constraint at onset by
+/// [`Simulator::engage_ideal_slip`](crate::Simulator::engage_ideal_slip) (upper wheel
+/// snapped to the slip, its kinetic energy lost booked as brake dissipation, bristle at its
+/// steady state: no onset transient). Every sample is recorded. The summary is that of
+/// [`run_open_loop`], with `duty` NaN and `ideal_slip = Some(slip)` (as given); its
+/// `initial_kinetic_energy_j` is the free-rolling one, before the snap. The scenario must be
+/// valid.
+pub fn run_ideal_slip(scenario: &Scenario, slip: f64) -> OpenLoopRun {
+    let command = Command {
+        brake_duty: 0.0,
+        drive: Drive::Released,
+        ideal_slip: Some(slip),
+    };
+    run_constant(scenario, &command, true)
+}
+
+/// Run with `command` held from brake onset to the stop.
+fn run_constant(scenario: &Scenario, command: &Command, record: bool) -> OpenLoopRun {
+    let mut sim = scenario.simulator();
+    let ke0 = sim.kinetic_energy_j();
+    if let Some(slip) = command.ideal_slip {
+        sim.engage_ideal_slip(slip);
+    }
+    let (duty, ideal_slip) = match command.ideal_slip {
+        Some(slip) => (f64::NAN, Some(slip)),
+        None => (command.brake_duty, None),
     };
     let period = scenario.plant.period_s;
-    let ke0 = sim.kinetic_energy_j();
     let mut samples = Vec::new();
     let mut max_slip: f64 = 0.0;
     let mut locked_ticks = 0u64;
     let mut lock_onset = None;
     let mut first: Option<Sample> = None;
     loop {
-        let sample = sim.step(&command);
+        let sample = sim.step(command);
         let t = &sample.truth;
         if first.is_none() {
             first = Some(sample);
@@ -74,6 +111,7 @@ pub fn run_open_loop(scenario: &Scenario, duty: f64, record: bool) -> OpenLoopRu
             return OpenLoopRun {
                 summary: summarize(
                     duty,
+                    ideal_slip,
                     reason,
                     &sample,
                     max_slip,
@@ -91,6 +129,7 @@ pub fn run_open_loop(scenario: &Scenario, duty: f64, record: bool) -> OpenLoopRu
 #[allow(clippy::too_many_arguments)]
 fn summarize(
     duty: f64,
+    ideal_slip: Option<f64>,
     reason: StopReason,
     last: &Sample,
     max_slip: f64,
@@ -105,6 +144,7 @@ fn summarize(
         t.tire_dissipated_j + t.brake_dissipated_j + t.bearing_dissipated_j - t.motor_work_j;
     OpenLoopSummary {
         duty,
+        ideal_slip,
         stop_reason: reason.name(),
         stop_time_s: t.time_s,
         stop_distance_m: t.road_distance_m,

@@ -7,6 +7,9 @@
 //! initial_speed_kmh = 50.0        # road speed at brake onset (km/h), (stop speed, 200]
 //! rig_file = "my_rig.toml"        # optional plant parameter file (PlantParams schema),
 //!                                 # relative to this file; excludes [plant]
+//! controller = "gs"               # optional, for the application: the controller to run:
+//!                                 # "gs" (gain-scheduled LPV), "oracle", "lqr-fixed", "pi",
+//!                                 # "bang-bang" or "none"; the simulator does not read it
 //!
 //! [road]                          # required
 //! initial_alpha = 0.5             # required, [0.05, 2]
@@ -27,7 +30,20 @@
 //! [plant.noise]
 //! seed = 1
 //! brake_torque_std_nm = 0.0
+//!
+//! [estimator]                     # optional, for the application: overrides of the road
+//! initial_alpha = 0.3             # estimator's parameters, kept as an opaque table (the
+//! measurement = "both"            # simulator does not read it; the application validates
+//! model = "average-lumped"        # the keys). Expected: initial_alpha, measurement =
+//! [estimator.rig]                 # "both" | "upper", model = "average-lumped" |
+//! upper_inertia_kg_m2 = 7.53e-3   # "point-contact", and [estimator.rig] (the estimator's
+//! lower_inertia_kg_m2 = 25.60e-3  # own rig model: upper_inertia_kg_m2, lower_inertia_kg_m2,
+//!                                 # radii, bearing terms, ...) so that the estimator's model
+//!                                 # can differ from the plant's [plant.rig]
 //! ```
+//!
+//! `controller` and `estimator` are carried through parsing and serialization unchanged
+//! (omitted when absent); everything else is validated by [`Scenario::validate`].
 //!
 //! Time 0 is brake onset: the run starts from the free-rolling equilibrium at
 //! `initial_speed_kmh`, and the drive motor is released.
@@ -88,6 +104,15 @@ pub struct Scenario {
     /// The plant's parameters (defaults: the documented rig).
     #[serde(default)]
     pub plant: PlantParams,
+    /// Controller to use for this scenario, interpreted (and validated) by the application:
+    /// `gs`, `oracle`, `lqr-fixed`, `pi`, `bang-bang` or `none`. Not read by the simulator.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub controller: Option<String>,
+    /// Estimator-parameter overrides, an opaque table interpreted by the application (keys
+    /// such as `initial_alpha`, `measurement`, `model` and a `rig` sub-table for the
+    /// estimator's own rig model; see the module docs). Not read by the simulator.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub estimator: Option<toml::Table>,
 }
 
 fn default_speed_kmh() -> f64 {
@@ -104,6 +129,8 @@ impl Scenario {
             stop: StopSpec::default(),
             rig_file: None,
             plant: PlantParams::default(),
+            controller: None,
+            estimator: None,
         }
     }
 
@@ -281,5 +308,43 @@ mod tests {
         assert_eq!(s.plant.rig.upper_inertia_kg_m2, 0.008);
         assert_eq!(s.plant.rig.lower_inertia_kg_m2, 25.60e-3);
         assert_eq!(s.initial_speed_kmh, 50.0);
+        assert_eq!((s.controller, s.estimator), (None, None));
+    }
+
+    #[test]
+    fn controller_and_estimator_tables_are_kept() {
+        let text = "controller = \"pi\"\n[road]\ninitial_alpha = 0.5\n\
+                    [estimator]\ninitial_alpha = 0.3\nmeasurement = \"upper\"\n\
+                    [estimator.rig]\nupper_inertia_kg_m2 = 0.008\n";
+        let s = Scenario::from_toml_str(text, "t", true).unwrap();
+        assert_eq!(s.controller.as_deref(), Some("pi"));
+        let est = s.estimator.as_ref().unwrap();
+        assert_eq!(est["initial_alpha"].as_float(), Some(0.3));
+        assert_eq!(est["measurement"].as_str(), Some("upper"));
+        assert_eq!(est["rig"]["upper_inertia_kg_m2"].as_float(), Some(0.008));
+        // the plant is untouched by the estimator's rig
+        assert_eq!(s.plant.rig.upper_inertia_kg_m2, 7.53e-3);
+        // round trip through TOML
+        let back = Scenario::from_toml_str(&toml::to_string(&s).unwrap(), "t", true).unwrap();
+        assert_eq!(back, s);
+        // absent keys are omitted, and unknown top-level keys are still rejected
+        let plain = toml::to_string(&Scenario::builtin("wet").unwrap()).unwrap();
+        assert!(
+            !plain.contains("controller") && !plain.contains("estimator"),
+            "{plain}"
+        );
+        assert!(
+            Scenario::from_toml_str(
+                "controler = \"pi\"\n[road]\ninitial_alpha = 0.5\n",
+                "t",
+                true
+            )
+            .is_err()
+        );
+        // the controller must be a string
+        assert!(
+            Scenario::from_toml_str("controller = 3\n[road]\ninitial_alpha = 0.5\n", "t", true)
+                .is_err()
+        );
     }
 }

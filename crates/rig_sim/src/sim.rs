@@ -9,6 +9,40 @@
 //! * LuGre friction: `lugre::DynamicModel` (average lumped by default), `mu` of Eq. (2).
 //! * Brake actuator: `dM/dt = c31 (b(u) - M)`; `M` is the brake's torque capacity.
 //!
+//! ## Ideal slip control (`Command::ideal_slip = Some(lambda)`)
+//!
+//! The reference "hold slip lambda exactly, no actuator lag": an ideal brake constrains the
+//! upper wheel kinematically to `w1 = c w2`, `c = (1 - lambda) r2 / r1`, so the slip of Eq. (7)
+//! is exactly `lambda`. The bristle and friction still follow the LuGre model
+//! (`DynamicModel::advance`, as in ordinary mode), the road wheel follows Eq. (6) (or the
+//! drive motor), and the ideal brake transmits the torque the constraint needs,
+//! `tau = Fn r1 mu - d1 w1 - M10 - J1 dw1/dt` with `dw1/dt = c dw2/dt`, which loads the lever
+//! in Eq. (8): `Fn L (sin phi - mu cos phi) = Mg + tau`. With the motor released
+//! `J2 dw2/dt = -Fn r2 mu - d2 w2 - M20`, so the loop `Fn -> dw2/dt -> tau -> Fn` is linear in
+//! `Fn` at a given `mu`; it is solved in closed form at each predictor and corrector stage
+//! (`Fn = (Mg - B1 + J1 c B2 / J2) / (L (sin phi - mu cos phi) - mu (r1 + J1 c r2 / J2))`, with
+//! `B1`, `B2` the bearing torques), i.e. with the same-stage `dw2/dt`, not a lagged one. With
+//! the motor holding the road wheel, `dw2/dt` is the motor loop's and there is no loop.
+//!
+//! The ideal brake can only brake (`tau >= 0`), without lag or saturation:
+//!
+//! * If at the start of a sub-step the upper wheel turns faster than the constraint (e.g. at
+//!   the first tick, from the free-rolling slip), the brake stops it to `w1 = c w2` by an
+//!   impulse; its energy `J1 (w1^2 - (c w2)^2) / 2` is booked as brake dissipation (the
+//!   impulse's reaction on the lever is not modelled).
+//! * If the constraint would need `tau < 0` (lambda below the free-rolling slip, or a slower
+//!   upper wheel, e.g. released from a lock), the brake releases for that sub-step and the
+//!   wheels move freely (ordinary dynamics with zero brake torque); the constraint re-engages
+//!   when the upper wheel catches up (a free sub-step in which it does is split at the
+//!   crossing, like a lock, so the slip is exactly `lambda` again at the sub-step's end).
+//!
+//! `brake_duty` is not applied in this mode, but the actuator state `M` keeps following it
+//! (so a switch back to duty commands is continuous), and `Truth::brake_capacity_nm` reports
+//! that state; `Truth::brake_torque_nm` is the ideal brake's `tau` (0 while released), not
+//! bounded by the capacity. The brake noise is not applied. The dissipated brake energy is
+//! `tau w1` integrated plus the impulses, so the energy balance holds as in ordinary mode.
+//! With `lambda = 1` the upper wheel is held at rest and reported `locked`.
+//!
 //! ## Brake stiction (ERRATA 12)
 //!
 //! The disc brake is a friction torque. While the upper wheel turns it transmits its capacity
@@ -57,6 +91,11 @@ pub struct Command {
     pub brake_duty: f64,
     /// Drive motor.
     pub drive: Drive,
+    /// Ideal slip control (module docs): `Some(lambda)` holds the slip at exactly `lambda`
+    /// (clamped to `[0, 1]`) with an ideal, lag-free brake, and `brake_duty` is not applied.
+    /// A non-finite lambda is treated as `None` and flagged in `Truth::command_rejected`.
+    /// `None` (the default): the brake follows `brake_duty` through the actuator.
+    pub ideal_slip: Option<f64>,
 }
 
 /// What the rig measures at the end of a tick: what a controller may use.
@@ -122,7 +161,8 @@ pub struct Truth {
     pub bearing_dissipated_j: f64,
     /// Work done by the drive motor since the start (J).
     pub motor_work_j: f64,
-    /// The command of this tick was not finite and was replaced by 0.
+    /// The command of this tick was not finite: a non-finite duty was replaced by 0, a
+    /// non-finite `ideal_slip` by `None`.
     pub command_rejected: bool,
     /// The lever denominator of Eq. (8) was clamped during this tick (should never happen).
     pub lever_guard: bool,
@@ -217,6 +257,20 @@ struct State {
     e_motor: f64,
 }
 
+/// One integration interval's result, committed by `Simulator::commit`.
+#[derive(Debug, Clone, Copy)]
+struct Interval {
+    loads: Loads,
+    mu_mean: f64,
+    z_end: f64,
+    v_rel: f64,
+    w1_in: f64,
+    w2_in: f64,
+    w1_new: f64,
+    w2_new: f64,
+    m_end: f64,
+}
+
 /// Loads on the wheels for a given friction coefficient.
 #[derive(Debug, Clone, Copy)]
 struct Loads {
@@ -225,7 +279,7 @@ struct Loads {
     motor_nm: f64,
     w1_dot: f64,
     w2_dot: f64,
-    /// Locked mode only: the brake can hold the wheel.
+    /// Locked mode: the brake can hold the wheel. Ideal-slip mode: `tau >= 0`.
     holds: bool,
     guard: bool,
 }
@@ -250,6 +304,10 @@ pub struct Simulator {
     brake_noise_nm: f64,
     /// `(h, exp(-c31 h), (1 - exp(-c31 h)) / (c31 h))` of the last sub-step length.
     actuator_cache: (f64, f64, f64),
+    /// Ideal slip of the current tick (clamped), if any.
+    ideal_slip: Option<f64>,
+    /// The last sub-step of the tick held the ideal-slip constraint (not released).
+    ideal_engaged: bool,
 }
 
 impl Simulator {
@@ -290,6 +348,8 @@ impl Simulator {
             tick_guard: false,
             brake_noise_nm: 0.0,
             actuator_cache: (f64::NAN, 1.0, 1.0),
+            ideal_slip: None,
+            ideal_engaged: false,
         };
         sim.road.advance_to(0.0, 0.0);
         match initial {
@@ -362,9 +422,52 @@ impl Simulator {
         FreeRolling { slip, z_m }
     }
 
+    /// Put the wheels on the ideal-slip constraint `w1 = (1 - slip) r2 w2 / r1` now (`slip`
+    /// clamped to `[0, 1]`), with the bristle at its steady state for the new relative speed:
+    /// the state "holding `slip` exactly" already reached, as the ideal reference assumes
+    /// from brake onset ([`crate::run_ideal_slip`]). The upper wheel's kinetic energy lost is
+    /// booked as brake dissipation (an impulse of the ideal brake); the bristle jump stores
+    /// no kinetic energy. Returns false and changes nothing if the upper wheel is already
+    /// slower than the constraint (the brake cannot speed it up) or `slip` is not finite.
+    ///
+    /// Engaging `Command::ideal_slip` from a very different slip without this call also
+    /// snaps the wheel, but keeps the bristle: the LuGre damping term `sigma1 dz/dt` then
+    /// gives a friction transient over a few bristle time constants (about 0.6 ms at slip 0.2
+    /// and 50 km/h) that may exceed the lever's Eq. (8) limit (`Truth::lever_guard`), and
+    /// whose effect on the road wheel depends on the sub-step.
+    pub fn engage_ideal_slip(&mut self, slip: f64) -> bool {
+        if !slip.is_finite() {
+            return false;
+        }
+        let slip = slip.clamp(0.0, 1.0);
+        let rig = self.p.rig;
+        let (r1, r2) = (rig.upper_radius_m, rig.lower_radius_m);
+        let w1_c = (1.0 - slip) * r2 / r1 * self.st.w2;
+        if self.st.w1 < w1_c {
+            return false;
+        }
+        self.st.e_brake += 0.5 * rig.upper_inertia_kg_m2 * (self.st.w1 * self.st.w1 - w1_c * w1_c);
+        self.st.w1 = w1_c;
+        self.st.locked = w1_c <= 0.0;
+        let v_rel = r2 * self.st.w2 - r1 * w1_c;
+        let alpha = self.road.alpha_at(self.st.s_road);
+        let rate = self
+            .model
+            .relaxation_rate(&self.p.friction.lugre, alpha, v_rel, r1 * w1_c);
+        if rate > 0.0 {
+            self.st.z = v_rel / rate;
+        }
+        true
+    }
+
     /// Advance one tick with `command` held over it.
     pub fn step(&mut self, command: &Command) -> Sample {
-        let command_rejected = !command.brake_duty.is_finite();
+        let ideal_rejected = command.ideal_slip.is_some_and(|l| !l.is_finite());
+        self.ideal_slip = command
+            .ideal_slip
+            .filter(|l| l.is_finite())
+            .map(|l| l.clamp(0.0, 1.0));
+        let command_rejected = !command.brake_duty.is_finite() || ideal_rejected;
         let duty = if command_rejected {
             0.0
         } else {
@@ -386,9 +489,13 @@ impl Simulator {
         let period = self.p.period_s;
         let h = period / f64::from(self.p.substeps);
         let t0 = self.tick as f64 * period;
+        self.ideal_engaged = false;
         for k in 0..self.p.substeps {
             self.road.advance_to(t0 + f64::from(k) * h, self.st.s_road);
-            self.integrate(h, target_nm, drive);
+            match self.ideal_slip {
+                Some(slip) => self.integrate_ideal(h, target_nm, drive, slip),
+                None => self.integrate(h, target_nm, drive, false),
+            }
         }
         self.tick += 1;
         let time_s = self.tick as f64 * period;
@@ -396,8 +503,58 @@ impl Simulator {
         self.sample(time_s, command_rejected, drive)
     }
 
-    /// Integrate over `h`, splitting at lock events.
-    fn integrate(&mut self, h: f64, target_nm: f64, drive: Drive) {
+    /// Ideal-slip mode over one sub-step `h` (module docs): impulse down to the constraint if
+    /// the upper wheel is faster, then the constrained interval, or the free one (brake
+    /// released) if the constraint would need a driving torque.
+    fn integrate_ideal(&mut self, h: f64, target_nm: f64, drive: Drive, slip: f64) {
+        let rig = self.p.rig;
+        let c = (1.0 - slip) * rig.lower_radius_m / rig.upper_radius_m;
+        let w1_c = c * self.st.w2;
+        if self.st.w1 > w1_c {
+            self.st.e_brake +=
+                0.5 * rig.upper_inertia_kg_m2 * (self.st.w1 * self.st.w1 - w1_c * w1_c);
+            self.st.w1 = w1_c;
+        }
+        if self.st.w1 >= w1_c && self.primitive_ideal(h, target_nm, drive, c) {
+            self.st.locked = self.st.w1 <= 0.0;
+            self.ideal_engaged = true;
+            return;
+        }
+        self.ideal_engaged = false;
+        let before = self.st;
+        self.integrate(h, target_nm, drive, true);
+        // The free upper wheel caught up with the constraint during the interval: redo up to
+        // the crossing (linear in the gap w1 - c w2), then hold the constraint.
+        let gap0 = before.w1 - c * before.w2;
+        let gap1 = self.st.w1 - c * self.st.w2;
+        if gap0 < 0.0 && gap1 > 0.0 {
+            self.st = before;
+            let part = (gap0 / (gap0 - gap1)).clamp(0.0, 1.0) * h;
+            self.integrate(part, target_nm, drive, true);
+            let rest = h - part;
+            let w1_c = c * self.st.w2;
+            if self.st.w1 < w1_c {
+                // the interpolated crossing fell just short: stay free for the rest
+                self.integrate(rest, target_nm, drive, true);
+                return;
+            }
+            let free = self.st;
+            self.st.e_brake +=
+                0.5 * rig.upper_inertia_kg_m2 * (self.st.w1 * self.st.w1 - w1_c * w1_c);
+            self.st.w1 = w1_c;
+            if rest <= 0.0 || self.primitive_ideal(rest, target_nm, drive, c) {
+                self.st.locked = self.st.w1 <= 0.0;
+                self.ideal_engaged = true;
+            } else {
+                self.st = free;
+                self.integrate(rest, target_nm, drive, true);
+            }
+        }
+    }
+
+    /// Integrate over `h`, splitting at lock events. `released`: the brake transmits nothing
+    /// (the ideal brake released), whatever the actuator state.
+    fn integrate(&mut self, h: f64, target_nm: f64, drive: Drive, released: bool) {
         let mut remaining = h;
         // at most: one lock event and one unlock per sub-step
         for _ in 0..4 {
@@ -405,14 +562,14 @@ impl Simulator {
                 return;
             }
             if self.st.locked {
-                if self.primitive(remaining, target_nm, drive, true) {
+                if self.primitive(remaining, target_nm, drive, true, released) {
                     return;
                 }
                 self.st.locked = false; // the brake cannot hold: continue turning
                 continue;
             }
             let before = self.st;
-            let _ = self.primitive(remaining, target_nm, drive, false);
+            let _ = self.primitive(remaining, target_nm, drive, false, released);
             if self.st.w1 >= 0.0 {
                 return;
             }
@@ -427,32 +584,47 @@ impl Simulator {
             self.st = before;
             let fraction = (before.w1 / (before.w1 - w1_end)).clamp(0.0, 1.0);
             let part = fraction * remaining;
-            let _ = self.primitive(part, target_nm, drive, false);
+            let _ = self.primitive(part, target_nm, drive, false, released);
             self.st.w1 = 0.0;
             self.st.locked = true;
             remaining -= part;
         }
     }
 
+    /// Brake actuator over `h`, exact: `M(t) = b + (M0 - b) e^{-c t}`; returns
+    /// `(e^{-c h}, mean of e^{-c t} over h)`.
+    fn actuator_factors(&mut self, h: f64) -> (f64, f64) {
+        if h == self.actuator_cache.0 {
+            (self.actuator_cache.1, self.actuator_cache.2)
+        } else {
+            let x = self.p.actuator.rate_per_s * h;
+            let factors = ((-x).exp(), if x > 1e-12 { -(-x).exp_m1() / x } else { 1.0 });
+            self.actuator_cache = (h, factors.0, factors.1);
+            factors
+        }
+    }
+
     /// One integration interval in one mode. Returns false (state untouched) if in locked
     /// mode the brake cannot hold the wheel.
-    fn primitive(&mut self, h: f64, target_nm: f64, drive: Drive, locked: bool) -> bool {
+    fn primitive(
+        &mut self,
+        h: f64,
+        target_nm: f64,
+        drive: Drive,
+        locked: bool,
+        released: bool,
+    ) -> bool {
+        let (decay, mean_factor) = self.actuator_factors(h);
         let p = &self.p;
         let lugre = p.friction.lugre;
         let (r1, r2) = (p.rig.upper_radius_m, p.rig.lower_radius_m);
         let s0 = self.st;
-        // Brake actuator, exact: M(t) = b + (M0 - b) e^{-c t}; its mean over h.
-        let (decay, mean_factor) = if h == self.actuator_cache.0 {
-            (self.actuator_cache.1, self.actuator_cache.2)
-        } else {
-            let x = p.actuator.rate_per_s * h;
-            let factors = ((-x).exp(), if x > 1e-12 { -(-x).exp_m1() / x } else { 1.0 });
-            self.actuator_cache = (h, factors.0, factors.1);
-            factors
-        };
         let m_end = target_nm + (s0.brake_m - target_nm) * decay;
-        let cap_mean =
-            (target_nm + (s0.brake_m - target_nm) * mean_factor + self.brake_noise_nm).max(0.0);
+        let cap_mean = if released {
+            0.0
+        } else {
+            (target_nm + (s0.brake_m - target_nm) * mean_factor + self.brake_noise_nm).max(0.0)
+        };
         let alpha = self.road.alpha_at(s0.s_road + 0.5 * h * r2 * s0.w2);
 
         // Predictor with the start speeds, corrector with the predicted mid-interval speeds.
@@ -481,6 +653,85 @@ impl Simulator {
         let Some((bristle, loads, v_rel, w1_in, w2_in, w1_new, w2_new)) = result else {
             return false;
         };
+        self.commit(
+            h,
+            Interval {
+                loads,
+                mu_mean: bristle.mu_mean,
+                z_end: bristle.z_end_m,
+                v_rel,
+                w1_in,
+                w2_in,
+                w1_new,
+                w2_new,
+                m_end,
+            },
+        );
+        true
+    }
+
+    /// One interval of the ideal-slip constraint `w1 = c w2` (module docs). Returns false
+    /// (state untouched) if the constraint would need a driving torque (`tau < 0`).
+    fn primitive_ideal(&mut self, h: f64, target_nm: f64, drive: Drive, c: f64) -> bool {
+        let (decay, _) = self.actuator_factors(h);
+        let lugre = self.p.friction.lugre;
+        let (r1, r2) = (self.p.rig.upper_radius_m, self.p.rig.lower_radius_m);
+        let s0 = self.st;
+        let m_end = target_nm + (s0.brake_m - target_nm) * decay;
+        let alpha = self.road.alpha_at(s0.s_road + 0.5 * h * r2 * s0.w2);
+        // Predictor with the start speeds, corrector with the predicted mid-interval speeds;
+        // at each stage the algebraic loop Fn <-> tau is solved exactly (`ideal_loads`).
+        let mut w2_mid = s0.w2;
+        let mut result = None;
+        for _ in 0..2 {
+            let w1_mid = c * w2_mid;
+            let v_rel = r2 * w2_mid - r1 * w1_mid;
+            let bristle = self
+                .model
+                .advance(&lugre, alpha, s0.z, v_rel, r1 * w1_mid, h);
+            let loads = self.ideal_loads(bristle.mu_mean, w1_mid, w2_mid, c, drive);
+            let w2_new = (s0.w2 + h * loads.w2_dot).max(0.0);
+            result = Some((bristle, loads, v_rel, w1_mid, w2_mid, w2_new));
+            w2_mid = 0.5 * (s0.w2 + w2_new);
+        }
+        let Some((bristle, loads, v_rel, w1_in, w2_in, w2_new)) = result else {
+            return false;
+        };
+        if !loads.holds {
+            return false;
+        }
+        self.commit(
+            h,
+            Interval {
+                loads,
+                mu_mean: bristle.mu_mean,
+                z_end: bristle.z_end_m,
+                v_rel,
+                w1_in,
+                w2_in,
+                w1_new: c * w2_new,
+                w2_new,
+                m_end,
+            },
+        );
+        true
+    }
+
+    /// Book the dissipation of an interval and move the state to its end.
+    fn commit(&mut self, h: f64, iv: Interval) {
+        let Interval {
+            loads,
+            mu_mean,
+            z_end,
+            v_rel,
+            w1_in,
+            w2_in,
+            w1_new,
+            w2_new,
+            m_end,
+        } = iv;
+        let s0 = self.st;
+        let r2 = self.p.rig.lower_radius_m;
         self.tick_guard |= loads.guard;
         // Dissipation of this interval from its mean friction and the speeds the wheels were
         // integrated with (midpoint rule). The kinetic energy is computed independently from
@@ -501,32 +752,79 @@ impl Simulator {
                 })
                 * w2_in;
         let st = &mut self.st;
-        st.e_tire += h * loads.normal_n * bristle.mu_mean * v_rel;
+        st.e_tire += h * loads.normal_n * mu_mean * v_rel;
         st.e_brake += h * loads.brake_nm * w1_in;
         st.e_bearing += h * bearing;
         st.e_motor += h * loads.motor_nm * w2_in;
-        st.z = bristle.z_end_m;
+        st.z = z_end;
         st.w1 = w1_new;
         st.w2 = w2_new;
         st.th1 += h * 0.5 * (s0.w1 + w1_new);
         st.th2 += h * 0.5 * (s0.w2 + w2_new);
         st.s_road += h * r2 * 0.5 * (s0.w2 + w2_new);
         st.brake_m = m_end;
-        true
+    }
+
+    /// Lever denominator of Eq. (8), `L (sin phi - mu cos phi)`, guarded; and its floor.
+    fn lever_denominator(&self, mu: f64) -> (f64, f64, bool) {
+        let lever = self.p.rig.lever_length_m;
+        let denom = lever * (self.sin_phi - mu * self.cos_phi);
+        let min_denom = 0.05 * lever * self.sin_phi;
+        if denom.is_nan() || denom < min_denom {
+            (min_denom, min_denom, true)
+        } else {
+            (denom, min_denom, false)
+        }
+    }
+
+    /// Loads under the ideal-slip constraint `w1 = c w2` (module docs): Eq. (8) loaded by the
+    /// ideal brake's torque, solved exactly with the same-stage `dw2/dt`. `brake_nm` is `tau`
+    /// unclamped; `holds` is `tau >= 0`.
+    fn ideal_loads(&self, mu: f64, w1: f64, w2: f64, c: f64, drive: Drive) -> Loads {
+        let rig = &self.p.rig;
+        let (r1, r2) = (rig.upper_radius_m, rig.lower_radius_m);
+        let (j1, j2) = (rig.upper_inertia_kg_m2, rig.lower_inertia_kg_m2);
+        let (denom, min_denom, mut guard) = self.lever_denominator(mu);
+        let b1 = rig.upper_viscous_nm_s * w1 + if w1 > 0.0 { rig.upper_static_nm } else { 0.0 };
+        let b2 = rig.lower_viscous_nm_s * w2 + if w2 > 0.0 { rig.lower_static_nm } else { 0.0 };
+        // tau = Fn mu k + t0 (affine in Fn); Fn (denom - mu k) = Mg + t0.
+        let (k, t0, motor_accel) = match drive {
+            Drive::Released => (r1 + j1 * c * r2 / j2, -b1 + j1 * c * b2 / j2, None),
+            Drive::HoldSpeed { target_rad_s } => {
+                let a_max = self.p.sensors.motor_max_accel_rad_s2;
+                let accel = ((target_rad_s - w2) / MOTOR_LOOP_TIME_CONSTANT_S).clamp(-a_max, a_max);
+                (r1, -b1 - j1 * c * accel, Some(accel))
+            }
+        };
+        let mut d = denom - mu * k;
+        if d.is_nan() || d < min_denom {
+            d = min_denom;
+            guard = true;
+        }
+        let normal_n = (rig.lever_torque_nm + t0) / d;
+        let road_load = normal_n * r2 * mu + b2;
+        let (w2_dot, motor_nm) = match motor_accel {
+            None => (-road_load / j2, 0.0),
+            Some(accel) => (accel, j2 * accel + road_load),
+        };
+        let w1_dot = c * w2_dot;
+        let tau = normal_n * r1 * mu - b1 - j1 * w1_dot;
+        Loads {
+            normal_n,
+            brake_nm: tau,
+            motor_nm,
+            w1_dot,
+            w2_dot,
+            holds: tau >= 0.0,
+            guard,
+        }
     }
 
     /// Wheel loads for a friction coefficient `mu` and brake capacity `cap_nm`.
     fn loads(&self, mu: f64, w1: f64, w2: f64, cap_nm: f64, locked: bool, drive: Drive) -> Loads {
         let rig = &self.p.rig;
         let (r1, r2) = (rig.upper_radius_m, rig.lower_radius_m);
-        let lever = rig.lever_length_m;
-        let mut denom = lever * (self.sin_phi - mu * self.cos_phi);
-        let mut guard = false;
-        let min_denom = 0.05 * lever * self.sin_phi;
-        if denom.is_nan() || denom < min_denom {
-            denom = min_denom;
-            guard = true;
-        }
+        let (denom, min_denom, mut guard) = self.lever_denominator(mu);
         let (normal_n, brake_nm, holds) = if locked {
             // Holding torque: Fn r1 mu - M10, and Fn from Eq. (8) loaded by it.
             let free_fn = rig.lever_torque_nm / denom;
@@ -587,11 +885,30 @@ impl Simulator {
         let s = self.st;
         let alpha = self.road.alpha_at(s.s_road);
         let mu = self.instant_mu(&s, alpha);
-        let cap = (s.brake_m + self.brake_noise_nm).max(0.0);
-        let mut loads = self.loads(mu, s.w1, s.w2, cap, s.locked, drive);
-        if s.locked && !loads.holds {
-            loads = self.loads(mu, s.w1, s.w2, cap, false, drive);
-        }
+        let ideal = self
+            .ideal_slip
+            .filter(|_| self.ideal_engaged)
+            .map(|slip| {
+                let c = (1.0 - slip) * rig.lower_radius_m / rig.upper_radius_m;
+                self.ideal_loads(mu, s.w1, s.w2, c, drive)
+            })
+            .filter(|l| l.holds);
+        let loads = if let Some(l) = ideal {
+            l
+        } else {
+            // the ideal brake, when released, transmits nothing
+            let cap = if self.ideal_slip.is_some() {
+                0.0
+            } else {
+                (s.brake_m + self.brake_noise_nm).max(0.0)
+            };
+            let l = self.loads(mu, s.w1, s.w2, cap, s.locked, drive);
+            if s.locked && !l.holds {
+                self.loads(mu, s.w1, s.w2, cap, false, drive)
+            } else {
+                l
+            }
+        };
         let cpr = f64::from(self.p.sensors.encoder_counts_per_rev);
         let counts = |angle: f64| (angle * cpr / core::f64::consts::TAU).floor() as i64;
         let (c1, c2) = (counts(s.th1), counts(s.th2));

@@ -30,6 +30,31 @@ fn shipped_files_match_the_builtins() {
 }
 
 #[test]
+fn controller_and_estimator_keys_survive_a_file() {
+    let dir = std::env::temp_dir().join(format!("absrig-ctrl-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("pi-wet.toml");
+    std::fs::write(
+        &path,
+        "controller = \"pi\"\n[road]\ninitial_alpha = 0.5\n\
+         [estimator]\ninitial_alpha = 0.3\nmodel = \"point-contact\"\n\
+         [estimator.rig]\nlower_inertia_kg_m2 = 0.03\n",
+    )
+    .unwrap();
+    let s = Scenario::from_file(&path).unwrap();
+    std::fs::remove_dir_all(&dir).unwrap();
+    assert_eq!(s.name, "pi-wet");
+    assert_eq!(s.controller.as_deref(), Some("pi"));
+    let est = s.estimator.as_ref().unwrap();
+    assert_eq!(est["initial_alpha"].as_float(), Some(0.3));
+    assert_eq!(est["model"].as_str(), Some("point-contact"));
+    assert_eq!(est["rig"]["lower_inertia_kg_m2"].as_float(), Some(0.03));
+    // the shipped file has neither key
+    let shipped = Scenario::from_file(&repo_file("wet-to-frozen.toml")).unwrap();
+    assert_eq!((shipped.controller, shipped.estimator), (None, None));
+}
+
+#[test]
 fn rig_file_reference_is_resolved_relative_to_the_scenario() {
     let dir = std::env::temp_dir().join(format!("absrig-rigfile-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();

@@ -2,7 +2,7 @@
 
 use rig_sim::{
     Command, Drive, InitialState, PlantParams, RoadProfile, Sample, Scenario, Simulator,
-    StopConditions, find_lock_threshold, run_open_loop,
+    StopConditions, find_lock_threshold, run_ideal_slip, run_open_loop,
 };
 
 const ROADS: [&str; 4] = ["dry", "wet", "frozen", "wet-to-frozen"];
@@ -38,6 +38,245 @@ fn kinetic_energy_lost_equals_integrated_dissipation() {
             assert!(last.brake_dissipated_j >= 0.0 && last.motor_work_j == 0.0);
         }
     }
+    // ideal slip control: the brake dissipation is tau w1 plus the onset impulse
+    for name in ["wet", "frozen", "wet-to-frozen", "frozen-to-wet"] {
+        let scenario = Scenario::builtin(name).unwrap();
+        for slip in [0.05, 0.2, 0.5, 1.0] {
+            let run = run_ideal_slip(&scenario, slip);
+            let ke0 = run.summary.initial_kinetic_energy_j;
+            for s in run.samples.iter().step_by(50).chain(run.samples.last()) {
+                let t = &s.truth;
+                let lost = ke0 - t.kinetic_energy_j;
+                let dissipated =
+                    t.tire_dissipated_j + t.brake_dissipated_j + t.bearing_dissipated_j
+                        - t.motor_work_j;
+                assert!(
+                    (lost - dissipated).abs() <= 1e-4 * lost.abs().max(1e-3 * ke0),
+                    "{name} ideal slip {slip} t {}: lost {lost} dissipated {dissipated}",
+                    t.time_s
+                );
+                assert!(t.brake_torque_nm >= 0.0);
+            }
+            assert!(
+                run.summary.energy_balance_rel.abs() < 1e-4,
+                "{name} ideal slip {slip}: {}",
+                run.summary.energy_balance_rel
+            );
+            let last = run.samples.last().unwrap().truth;
+            assert!(last.tire_dissipated_j > 0.0 && last.brake_dissipated_j > 0.0);
+        }
+        // switching to ideal control by command only (impulse inside the first sub-step,
+        // bristle transient kept), then back to duty control
+        let mut sim = scenario.simulator();
+        let ke0 = sim.kinetic_energy_j();
+        let ideal = Command {
+            ideal_slip: Some(0.2),
+            ..Command::default()
+        };
+        let duty = Command {
+            brake_duty: 0.4,
+            ..Command::default()
+        };
+        for k in 0..1500 {
+            let t = sim.step(if k < 1000 { &ideal } else { &duty }).truth;
+            let lost = ke0 - t.kinetic_energy_j;
+            let dissipated = t.tire_dissipated_j + t.brake_dissipated_j + t.bearing_dissipated_j;
+            assert!(
+                (lost - dissipated).abs() <= 1e-4 * lost.abs().max(1e-3 * ke0),
+                "{name} command switch, tick {k}: lost {lost} dissipated {dissipated}"
+            );
+            if (1..1000).contains(&k) {
+                assert!((t.slip - 0.2).abs() < 1e-9, "{name} tick {k}: {}", t.slip);
+            }
+        }
+    }
+}
+
+#[test]
+fn ideal_slip_holds_exactly_and_beats_the_best_open_loop_stop() {
+    let kmh = |v: f64| v * 3.6;
+    for (name, duty) in [("wet", 0.5), ("frozen", 0.45)] {
+        let scenario = Scenario::builtin(name).unwrap();
+        let ideal = run_ideal_slip(&scenario, 0.2);
+        let open = run_open_loop(&scenario, duty, false).summary;
+        assert_eq!(open.stop_reason, "below-stop-speed");
+        assert_eq!(open.lock_onset_s, None, "{name} duty {duty} locks");
+        let s = ideal.summary;
+        assert_eq!(s.stop_reason, "below-stop-speed");
+        assert!(s.duty.is_nan() && s.ideal_slip == Some(0.2));
+        assert_eq!(s.lock_onset_s, None);
+        eprintln!(
+            "{name}: ideal slip 0.2 stops in {:.4} m / {:.4} s; open loop duty {duty}: \
+             {:.4} m / {:.4} s",
+            s.stop_distance_m, s.stop_time_s, open.stop_distance_m, open.stop_time_s
+        );
+        assert!(
+            s.stop_distance_m < open.stop_distance_m,
+            "{name}: ideal {} m, open loop {} m",
+            s.stop_distance_m,
+            open.stop_distance_m
+        );
+        // exact from the first tick on (the run engages the constraint at onset)
+        for x in &ideal.samples {
+            let t = x.truth;
+            assert!(
+                (t.slip - 0.2).abs() < 1e-9,
+                "{name} t {}: slip {}",
+                t.time_s,
+                t.slip
+            );
+            assert!(t.brake_torque_nm > 0.0 && !t.locked && !t.lever_guard);
+        }
+        // road speed still above the stop speed one tick before the stop
+        let n = ideal.samples.len();
+        assert!(kmh(ideal.samples[n - 2].truth.road_speed_m_s) >= 10.0);
+    }
+}
+
+#[test]
+fn ideal_slip_reference_stops() {
+    // The reference stops of holding slip 0.2 exactly, 50 -> 10 km/h: reported, checked for
+    // sub-step convergence, and pinned to 1 % so that a physics change shows up here.
+    for name in rig_sim::BUILTIN_SCENARIOS {
+        let scenario = Scenario::builtin(name).unwrap();
+        let run = run_ideal_slip(&scenario, 0.2);
+        for x in &run.samples {
+            let t = x.truth;
+            assert!(
+                !t.lever_guard && (t.slip - 0.2).abs() < 1e-9,
+                "{name} {}",
+                t.time_s
+            );
+        }
+        let s = run.summary;
+        eprintln!(
+            "ideal slip 0.2, {name:>13}: {:.4} m, {:.4} s ({}), energy balance {:.1e}",
+            s.stop_distance_m, s.stop_time_s, s.stop_reason, s.energy_balance_rel
+        );
+        assert_eq!(s.stop_reason, "below-stop-speed", "{name}");
+        assert!(s.energy_balance_rel.abs() < 1e-4);
+        // halving the internal step changes the stop by less than a tick
+        let mut fine = scenario.clone();
+        fine.plant.substeps *= 2;
+        let f = run_ideal_slip(&fine, 0.2).summary;
+        eprintln!(
+            "  with {} sub-steps: {:.4} m, {:.4} s",
+            fine.plant.substeps, f.stop_distance_m, f.stop_time_s
+        );
+        assert!(
+            (f.stop_distance_m - s.stop_distance_m).abs() < 2e-3 * s.stop_distance_m
+                && (f.stop_time_s - s.stop_time_s).abs() <= 1.5 * scenario.plant.period_s,
+            "{name}: {} m {} s vs {} m {} s",
+            s.stop_distance_m,
+            s.stop_time_s,
+            f.stop_distance_m,
+            f.stop_time_s
+        );
+    }
+    // pinned (to 1 %): the reported reference figures
+    for (name, metres, seconds) in [
+        ("dry", 3.015, 0.357),
+        ("wet", 18.46, 2.198),
+        ("frozen", 35.36, 4.224),
+        ("wet-to-frozen", 29.67, 3.775),
+        ("frozen-to-wet", 21.60, 2.436),
+    ] {
+        let s = run_ideal_slip(&Scenario::builtin(name).unwrap(), 0.2).summary;
+        assert!(
+            (s.stop_distance_m / metres - 1.0).abs() < 0.01
+                && (s.stop_time_s / seconds - 1.0).abs() < 0.01,
+            "{name}: {} m {} s",
+            s.stop_distance_m,
+            s.stop_time_s
+        );
+    }
+}
+
+#[test]
+fn ideal_slip_edge_cases() {
+    let scenario = Scenario::builtin("wet").unwrap();
+    // slip 1: the wheel is held at rest (locked) from the first tick
+    let run = run_ideal_slip(&scenario, 1.0);
+    assert!(
+        run.samples
+            .iter()
+            .all(|s| s.truth.locked && s.truth.upper_omega_rad_s == 0.0 && s.truth.slip == 1.0)
+    );
+    // out of range is clamped
+    let clamped = run_ideal_slip(&scenario, 7.0);
+    assert_eq!(clamped.samples.len(), run.samples.len());
+    // slip 0 (clamped from -1) with the road wheel coasting: the slip never goes below 0 and
+    // the brake releases whenever holding it would need a driving torque (the slip then
+    // stays near the free-rolling one)
+    let zero = run_ideal_slip(&scenario, -1.0);
+    assert_eq!(zero.summary.ideal_slip, Some(-1.0));
+    for s in &zero.samples[1..] {
+        assert!(
+            s.truth.slip > -1e-9 && s.truth.slip < 2e-3,
+            "{}",
+            s.truth.slip
+        );
+        assert!(s.truth.brake_torque_nm >= 0.0 && s.truth.brake_torque_nm < 0.1);
+    }
+    // slip 0 with the motor holding the road wheel is below the free-rolling slip: holding it
+    // would need a driving torque, so the brake stays released and the wheel settles at its
+    // free-rolling slip
+    let v = scenario.initial_speed_m_s();
+    let mut sim = scenario.simulator();
+    let free_slip = sim.free_rolling_equilibrium(v).slip;
+    let hold = Command {
+        brake_duty: 0.0,
+        drive: Drive::HoldSpeed {
+            target_rad_s: v / scenario.plant.rig.lower_radius_m,
+        },
+        ideal_slip: Some(0.0),
+    };
+    let mut last = None;
+    for _ in 0..2000 {
+        let s = sim.step(&hold);
+        last = Some(s);
+    }
+    let t = last.unwrap().truth;
+    assert_eq!(t.brake_torque_nm, 0.0);
+    assert!(
+        (t.slip - free_slip).abs() < 0.1 * free_slip,
+        "{} {free_slip}",
+        t.slip
+    );
+    // NaN: rejected, duty applies instead
+    let mut sim = scenario.simulator();
+    let s = sim.step(&Command {
+        brake_duty: 0.0,
+        drive: Drive::Released,
+        ideal_slip: Some(f64::NAN),
+    });
+    assert!(s.truth.command_rejected && s.truth.brake_torque_nm == 0.0);
+    // back from ideal control to duty control, and from a lock to ideal control
+    let mut sim = scenario.simulator();
+    let ideal = |slip| Command {
+        brake_duty: 0.0,
+        drive: Drive::Released,
+        ideal_slip: Some(slip),
+    };
+    for _ in 0..100 {
+        sim.step(&ideal(1.0));
+    }
+    // released from the lock, the brake stays open while tire friction spins the wheel up,
+    // then catches the slip at 0.2 and holds it
+    let mut caught = None;
+    for k in 0..1000 {
+        let t = sim.step(&ideal(0.2)).truth;
+        assert!(t.slip >= 0.2 - 1e-9, "{k}: {}", t.slip);
+        if caught.is_none() && (t.slip - 0.2).abs() < 1e-9 {
+            caught = Some(k);
+        }
+        if caught.is_some() {
+            assert!(!t.locked && (t.slip - 0.2).abs() < 1e-9, "{k}: {}", t.slip);
+        }
+    }
+    assert!(caught.is_some());
+    let s = sim.step(&Command::default());
+    assert!(s.truth.upper_omega_rad_s > 0.0 && !s.truth.command_rejected);
 }
 
 #[test]
@@ -72,6 +311,7 @@ fn free_rolling_settles_at_the_bearing_friction_slip() {
         let hold = Command {
             brake_duty: 0.0,
             drive: Drive::HoldSpeed { target_rad_s: w2 },
+            ideal_slip: None,
         };
         let mut last = None;
         for _ in 0..3000 {
@@ -263,6 +503,7 @@ fn non_finite_duty_is_rejected_and_flagged() {
         let s = sim.step(&Command {
             brake_duty: duty,
             drive: Drive::Released,
+            ideal_slip: None,
         });
         assert_eq!(s.truth.command_rejected, !duty.is_finite());
         assert!(s.truth.upper_omega_rad_s.is_finite() && s.truth.mu.is_finite());
