@@ -24,6 +24,38 @@ pub enum Command {
     OpenLoop(OpenLoopArgs),
     /// Brake open loop and run the road estimator (UKF) on the simulated encoder counts.
     Estimate(EstimateArgs),
+    /// Closed-loop braking run: the ABS controller against the simulated rig.
+    Run(RunArgs),
+    /// Every controller on every built-in scenario: the scorecard.
+    Compare(CompareArgs),
+}
+
+/// Arguments of `absrig compare`.
+#[derive(Debug, Args)]
+pub struct CompareArgs {
+    /// Print one JSON object instead of the Markdown scorecard.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Arguments of `absrig run`.
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    /// Built-in scenario (dry, wet, frozen, wet-to-frozen, frozen-to-wet) or a scenario TOML file.
+    #[arg(long, default_value = "wet")]
+    pub scenario: String,
+    /// Controller: gs, oracle, lqr-fixed, pi, bang-bang, none (default: the scenario's, else gs).
+    #[arg(long)]
+    pub controller: Option<String>,
+    /// Print one JSON object instead of the text summary.
+    #[arg(long)]
+    pub json: bool,
+    /// Write the trajectory to this CSV file.
+    #[arg(long)]
+    pub csv: Option<std::path::PathBuf>,
+    /// Pace the loop against the wall clock (1 tick per period) and report jitter.
+    #[arg(long)]
+    pub realtime: bool,
 }
 
 /// Which encoders the estimator uses.

@@ -1,7 +1,7 @@
 //! The `absrig` command-line program. See the README for the subcommands.
 
 use absrig::cli::{Cli, Command};
-use absrig::commands::{curves, estimate, open_loop};
+use absrig::commands::{compare, curves, estimate, open_loop, run};
 use absrig::report::print_json;
 use clap::Parser;
 use std::process::ExitCode;
@@ -37,6 +37,34 @@ fn dispatch(cli: Cli) -> anyhow::Result<()> {
                 Ok(())
             }
         }
+        Some(Command::Run(args)) => {
+            let scenario = rig_sim::Scenario::resolve(&args.scenario)?;
+            let kind = run::controller_kind(args.controller.as_deref(), &scenario)?;
+            let result = run::run_closed_loop(
+                &scenario,
+                abs_rt::controller::ControllerParams::with_kind(kind),
+                args.csv.is_some(),
+                args.realtime,
+            )?;
+            if let Some(path) = &args.csv {
+                run::write_csv(path, &result.ticks)?;
+            }
+            if args.json {
+                print_json(&result.report)
+            } else {
+                run::print_text(&result.report, args.csv.as_deref());
+                Ok(())
+            }
+        }
+        Some(Command::Compare(args)) => {
+            let report = compare::run()?;
+            if args.json {
+                print_json(&report)
+            } else {
+                compare::print_text(&report);
+                Ok(())
+            }
+        }
         Some(Command::Estimate(args)) => {
             let report = estimate::run(&args)?;
             if args.json {
@@ -47,23 +75,27 @@ fn dispatch(cli: Cli) -> anyhow::Result<()> {
             }
         }
         None => {
-            println!("absrig: no subcommand given, so running the default demo.");
             println!(
-                "The closed-loop ABS controller does not exist yet: this is the wet open-loop demo"
+                "absrig: no subcommand given, so running the main job: a closed-loop ABS stop"
             );
             println!(
-                "(constant brake duty {DEMO_DUTY}, below the wet lock threshold of about 0.515)."
+                "on the simulated rig (scenario 'wet', 50 -> 10 km/h, gain-scheduled controller 'gs')."
             );
-            println!("Trajectory: {DEMO_CSV}\n");
-            std::fs::create_dir_all("out")?;
-            let report = open_loop::run("wet", DEMO_DUTY, Some(std::path::Path::new(DEMO_CSV)))?;
-            open_loop::print_text(&report);
+            println!("See `absrig --help` for the other commands.\n");
+            let scenario = rig_sim::Scenario::resolve("wet")?;
+            let result = run::run_closed_loop(
+                &scenario,
+                abs_rt::controller::ControllerParams::DEFAULT,
+                true,
+                false,
+            )?;
+            let path = std::path::Path::new(DEMO_CSV);
+            run::write_csv(path, &result.ticks)?;
+            run::print_text(&result.report, Some(path));
             Ok(())
         }
     }
 }
 
-/// Duty of the default demo.
-const DEMO_DUTY: f64 = 0.5;
 /// Trajectory file of the default demo.
-const DEMO_CSV: &str = "out/demo-wet-open-loop.csv";
+const DEMO_CSV: &str = "out/run-wet-gs.csv";

@@ -100,6 +100,7 @@ pub fn run(args: &EstimateArgs) -> anyhow::Result<EstimateReport> {
     let command = Command {
         brake_duty: args.duty,
         drive: Drive::Released,
+        ideal_slip: None,
     };
     let (mut sq_mu_hat, mut sq_mu_inst, mut slip_err, mut degraded, mut n) =
         (0.0, 0.0, 0.0f64, 0u64, 0u64);

@@ -14,9 +14,11 @@
 //! `alpha` is the road parameter, the UKF's spread is `spread_alpha`, the lever angle is
 //! `lever_angle_rad`, the lever length `lever_length_m`, the patch length `patch_length_m`.
 #![no_std]
+#![forbid(unsafe_code)]
 #![deny(missing_docs)]
 
 #[rustfmt::skip]
+pub mod controller;
 pub mod gain_table;
 pub mod road_estimator;
 pub mod schedule;

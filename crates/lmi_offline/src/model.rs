@@ -114,7 +114,7 @@ impl Default for Weights {
     fn default() -> Self {
         Self {
             q_diag: [1.0e4, 1.0, 0.0, 1e-3],
-            r: 5e-4,
+            r: 1e-3,
             eps: 1e-6,
         }
     }

@@ -221,6 +221,11 @@ impl GainTable {
             "/// Lever angle phi used by the design (degrees).\npub const LEVER_ANGLE_DEG: f64 = {:e};",
             r.lever_angle_deg
         );
+        let _ = writeln!(
+            s,
+            "/// `[lo, hi]` of the friction coefficient mu covered by the box.\npub const MU_BOUNDS: [f64; 2] = [{:e}, {:e}];",
+            self.config.polytope.mu[0], self.config.polytope.mu[1]
+        );
         let iv = b.intervals();
         let _ = writeln!(
             s,

@@ -37,6 +37,7 @@
 //!   lumped model with its `kappa` term (ERRATA 3), with an exact exponential bristle update.
 //! * [`curve`]: mu-lambda curves and peak search, without allocation.
 #![no_std]
+#![forbid(unsafe_code)]
 #![deny(missing_docs)]
 
 pub mod curve;

@@ -83,6 +83,7 @@
 //! # Ok::<(), ukf::UkfError>(())
 //! ```
 #![no_std]
+#![forbid(unsafe_code)]
 #![deny(missing_docs)]
 
 mod error;

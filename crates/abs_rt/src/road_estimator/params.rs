@@ -87,6 +87,29 @@ impl BrakeActuator {
             0.0
         }
     }
+
+    /// Largest torque, `b(1)` (N m): 9.03.
+    pub fn max_torque_nm(&self) -> f64 {
+        self.static_torque_nm(1.0)
+    }
+
+    /// Inverse of the static map: the duty whose steady torque is `torque_nm`, clamped to
+    /// `[0, 1]`. Inside the dead zone (below `b(threshold)`) the command rounds to 0 or to
+    /// the threshold duty, whichever torque is nearer. NaN gives 0.
+    pub fn duty_for_torque(&self, torque_nm: f64) -> f64 {
+        if torque_nm.is_nan() || torque_nm <= 0.0 {
+            return 0.0;
+        }
+        let at_threshold = self.static_torque_nm(self.threshold_duty);
+        if torque_nm < at_threshold {
+            return if torque_nm >= 0.5 * at_threshold {
+                self.threshold_duty
+            } else {
+                0.0
+            };
+        }
+        ((torque_nm + self.offset_nm) / self.gain_nm).clamp(self.threshold_duty, 1.0)
+    }
 }
 
 /// Which encoders the filter uses (the measurement vector).

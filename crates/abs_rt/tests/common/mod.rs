@@ -88,6 +88,7 @@ pub fn run_traced(
     let cmd = Command {
         brake_duty: duty,
         drive: Drive::Released,
+        ideal_slip: None,
     };
     let mut settle = AlphaSettle::default();
     let mut samples: Vec<(f64, f64, f64)> = Vec::new();

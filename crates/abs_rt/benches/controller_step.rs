@@ -1,0 +1,53 @@
+//! One `Controller::step` (estimator predict + update, schedule, control law) in a braking
+//! state: the controller is warmed up for 300 ticks of a closed-loop wet stop against the
+//! simulated rig, then each iteration steps a copy of it with the next tick's inputs
+//! (`iter_batched`, so the copy is not timed).
+
+use abs_rt::controller::{Controller, ControllerKind, ControllerParams, Inputs};
+use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
+use rig_sim::{Command, Drive, Scenario};
+use std::hint::black_box;
+
+fn warmed(kind: ControllerKind) -> (Controller, Inputs) {
+    let scenario = Scenario::builtin("wet").unwrap();
+    let mut sim = scenario.simulator();
+    let mut c = Controller::new(ControllerParams::with_kind(kind)).unwrap();
+    let mut duty = 0.0;
+    let mut inputs = None;
+    for _ in 0..300 {
+        let s = sim.step(&Command {
+            brake_duty: duty,
+            drive: Drive::Released,
+            ideal_slip: None,
+        });
+        let i = Inputs {
+            tick: s.measured.tick,
+            upper_counts: s.measured.upper_counts,
+            lower_counts: s.measured.lower_counts,
+            brake_request: true,
+            true_mu: 0.17,
+        };
+        if let Some(prev) = inputs.replace(i) {
+            duty = c.step(&prev).duty;
+        }
+    }
+    (c, inputs.unwrap())
+}
+
+fn controller_step(c: &mut Criterion) {
+    let mut group = c.benchmark_group("controller_step");
+    for kind in [ControllerKind::GainScheduled, ControllerKind::Pi] {
+        let (controller, next) = warmed(kind);
+        group.bench_function(kind.name(), |b| {
+            b.iter_batched(
+                || controller,
+                |mut ctl| black_box(ctl.step(black_box(&next))),
+                BatchSize::SmallInput,
+            )
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, controller_step);
+criterion_main!(benches);
