@@ -40,12 +40,9 @@ fn dispatch(cli: Cli) -> anyhow::Result<()> {
         Some(Command::Run(args)) => {
             let scenario = rig_sim::Scenario::resolve(&args.scenario)?;
             let kind = run::controller_kind(args.controller.as_deref(), &scenario)?;
-            let result = run::run_closed_loop(
-                &scenario,
-                abs_rt::controller::ControllerParams::with_kind(kind),
-                args.csv.is_some(),
-                args.realtime,
-            )?;
+            let params = run::controller_params(kind, &scenario)?;
+            let result =
+                run::run_closed_loop(&scenario, params, args.csv.is_some(), args.realtime)?;
             if let Some(path) = &args.csv {
                 run::write_csv(path, &result.ticks)?;
             }

@@ -108,7 +108,7 @@ fn checks(scores: &[ScenarioScore]) -> Vec<Check> {
                 s.scenario
             ),
             pass: gs.slip_rmse <= best_other,
-            detail: format!("gs {:.4}, best other {:.4}", gs.slip_rmse, best_other),
+            detail: format!("gs {:.5}, best other {:.5}", gs.slip_rmse, best_other),
         });
         let oracle = get(s, ControllerKind::Oracle);
         let rel = gs.stop_distance_m / oracle.stop_distance_m - 1.0;
@@ -194,7 +194,7 @@ pub fn print_text(r: &CompareReport) {
         for run in &s.runs {
             let opt = |v: Option<f64>| v.map_or("-".to_string(), |x| format!("{x:.3}"));
             println!(
-                "| {} | {} | {:.3} | {:+.1}% | {:.4} | {:.3} | {:.3} | {:.3} | {} | {} | {:.2} |",
+                "| {} | {} | {:.3} | {:+.1}% | {:.5} | {:.3} | {:.3} | {:.3} | {} | {} | {:.2} |",
                 s.scenario,
                 run.controller,
                 run.stop_distance_m,

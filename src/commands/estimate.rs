@@ -87,7 +87,8 @@ fn estimator_params(args: &EstimateArgs) -> EstimatorParams {
 /// Run the estimation for validated arguments.
 pub fn run(args: &EstimateArgs) -> anyhow::Result<EstimateReport> {
     let scenario = Scenario::resolve(&args.scenario)?;
-    let params = estimator_params(args);
+    let mut params = estimator_params(args);
+    crate::overrides::apply_estimator_overrides(&mut params, scenario.estimator.as_ref())?;
     let mut estimator =
         RoadEstimator::new(params).map_err(|e| anyhow::anyhow!("estimator parameters: {e:?}"))?;
     let mut sim = scenario.simulator();
@@ -142,15 +143,15 @@ pub fn run(args: &EstimateArgs) -> anyhow::Result<EstimateReport> {
                 header: Header::new("estimate", SCHEMA_VERSION),
                 scenario: scenario.name.clone(),
                 duty: args.duty,
-                measure: match args.measure {
-                    MeasureArg::Both => "both",
-                    MeasureArg::Upper => "upper",
+                measure: match params.measurement {
+                    MeasurementMode::BothEncoders => "both",
+                    MeasurementMode::UpperEncoderOnly => "upper",
                 },
-                model: match args.model {
-                    ModelArg::Lumped => "lumped",
-                    ModelArg::PointContact => "point-contact",
+                model: match params.friction_model {
+                    DynamicModel::AverageLumped => "lumped",
+                    DynamicModel::PointContact => "point-contact",
                 },
-                initial_alpha: args.initial_alpha,
+                initial_alpha: params.initial_alpha,
                 stop_time_s: t.time_s,
                 steps: n,
                 alpha_true_final: t.road_alpha,

@@ -343,8 +343,7 @@ pub fn write_csv(path: &Path, ticks: &[Tick]) -> anyhow::Result<()> {
 
 /// Resolve the controller name: the flag, else the scenario's, else `gs`.
 pub fn controller_kind(flag: Option<&str>, scenario: &Scenario) -> anyhow::Result<ControllerKind> {
-    let name = flag.unwrap_or("gs");
-    let _ = scenario;
+    let name = flag.or(scenario.controller.as_deref()).unwrap_or("gs");
     ControllerKind::from_name(name).ok_or_else(|| {
         let names: Vec<&str> = ControllerKind::ALL.iter().map(|k| k.name()).collect();
         anyhow::anyhow!(
@@ -352,6 +351,20 @@ pub fn controller_kind(flag: Option<&str>, scenario: &Scenario) -> anyhow::Resul
             names.join(", ")
         )
     })
+}
+
+/// The controller's parameters for a scenario: `kind`, with the scenario's `[estimator]`
+/// overrides applied to the estimator.
+pub fn controller_params(
+    kind: ControllerKind,
+    scenario: &Scenario,
+) -> anyhow::Result<ControllerParams> {
+    let mut params = ControllerParams::with_kind(kind);
+    crate::overrides::apply_estimator_overrides(
+        &mut params.estimator,
+        scenario.estimator.as_ref(),
+    )?;
+    Ok(params)
 }
 
 /// Human-readable summary.
