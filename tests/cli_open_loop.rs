@@ -119,9 +119,9 @@ fn default_run_says_what_it_does() {
     );
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(
-        text.contains("wet open-loop demo") && text.contains("stop distance"),
+        text.contains("closed-loop ABS") && text.contains("slip:"),
         "{text}"
     );
-    assert!(dir.join("out/demo-wet-open-loop.csv").exists());
+    assert!(dir.join("out/run-wet-gs.csv").exists());
     std::fs::remove_dir_all(&dir).unwrap();
 }
