@@ -75,41 +75,41 @@ pub struct RunReport {
     pub seed: u64,
     /// Control period (s).
     pub period_s: f64,
-    /// See the module docs for every key below.
+    /// Road-surface distance from brake onset to the cut-off speed (m).
     pub stop_distance_m: f64,
-    #[allow(missing_docs)]
+    /// Brake onset to the cut-off speed (s).
     pub stop_time_s: f64,
-    #[allow(missing_docs)]
+    /// Target slip lambda*.
     pub slip_target: f64,
-    #[allow(missing_docs)]
+    /// RMS of true slip minus target over the window (see the module docs).
     pub slip_rmse: f64,
-    #[allow(missing_docs)]
+    /// Fraction of window ticks with |slip - target| <= 0.02.
     pub slip_within_002: f64,
-    #[allow(missing_docs)]
+    /// Largest true slip.
     pub max_slip: f64,
-    #[allow(missing_docs)]
+    /// Time with true slip > 0.9 (s).
     pub wheel_lock_s: f64,
-    #[allow(missing_docs)]
+    /// Time after the last road change until the slip stays in the band for 50 ms (s).
     pub recovery_s: Option<f64>,
-    #[allow(missing_docs)]
+    /// True (patch-averaged) alpha at the stop.
     pub alpha_true_final: f64,
-    #[allow(missing_docs)]
+    /// Estimated alpha at the stop.
     pub alpha_hat_final: f64,
-    #[allow(missing_docs)]
+    /// alpha_settle_s, from the last road change if there is one (s).
     pub alpha_settle_s: Option<f64>,
-    #[allow(missing_docs)]
+    /// RMS of the scheduling friction error.
     pub mu_hat_abs_err_rms: f64,
-    #[allow(missing_docs)]
+    /// Ticks.
     pub steps: u64,
-    #[allow(missing_docs)]
+    /// Median wall time of `Controller::step` (ns).
     pub step_ns_p50: u64,
-    #[allow(missing_docs)]
+    /// 99th percentile (ns).
     pub step_ns_p99: u64,
-    #[allow(missing_docs)]
+    /// Largest (ns).
     pub step_ns_max: u64,
-    #[allow(missing_docs)]
+    /// Fraction of braking ticks with the torque command at a limit.
     pub saturated_frac: f64,
-    #[allow(missing_docs)]
+    /// Ticks with a fault flag.
     pub faults: u64,
     /// Pacing report (only with `--realtime`).
     #[serde(skip_serializing_if = "Option::is_none")]

@@ -3,9 +3,10 @@
 //!
 //! ## One tick of the gain-scheduled controller (`ControllerKind::GainScheduled`)
 //!
-//! 1. **Input check.** `Inputs::tick` must advance by exactly one. A repeated or skipped tick
-//!    is stale data: the previous duty is held for at most `stale_hold_ticks`, then the brake
-//!    is released (duty 0), flagged `stale_input`.
+//! 1. **Input check.** `Inputs::tick` must advance by exactly one. A tick that does not
+//!    advance (repeated or older) is stale data: the previous duty is held for at most
+//!    `stale_hold_ticks`, then the brake is released (duty 0). A forward jump (lost samples)
+//!    re-synchronizes on the new tick. Both are flagged `stale_input`.
 //! 2. **Estimator.** The road estimator runs on the encoder counts, with the duty that was
 //!    applied during the tick that just ended.
 //! 3. **Engagement.** Without a brake request the duty is 0 and the integrator is reset.
@@ -371,8 +372,9 @@ impl Controller {
     }
 
     fn step_inner(&mut self, inputs: &Inputs) -> Outputs {
-        let consecutive = self.last_tick.is_none_or(|t| inputs.tick == t.wrapping_add(1));
-        if !consecutive {
+        let advanced = self.last_tick.is_none_or(|t| inputs.tick > t);
+        let skipped = self.last_tick.is_some_and(|t| inputs.tick > t.saturating_add(1));
+        if !advanced {
             // stale, repeated or out-of-order sample: hold, then release
             self.stale_ticks = self.stale_ticks.saturating_add(1);
             let mut out = self.last;
@@ -387,6 +389,9 @@ impl Controller {
         }
         self.stale_ticks = 0;
         self.last_tick = Some(inputs.tick);
+        // A forward jump (lost samples) re-synchronizes on the new tick, flagged; the
+        // estimator sees the larger count step (and may reject it once, also flagged).
+        let resynchronized = skipped;
         let est = self.estimator.step(&EstimatorInput {
             duty: self.last_duty,
             upper_counts: inputs.upper_counts,
@@ -395,8 +400,12 @@ impl Controller {
         let rig = self.p.estimator.rig;
         let omega2 = est.state.lower_omega_rad_s;
         let speed = omega2 * rig.lower_radius_m;
-        let mut flags = Flags::default();
+        let mut flags = Flags {
+            stale_input: resynchronized,
+            ..Flags::default()
+        };
         let base = Outputs {
+            flags,
             slip_hat: est.slip,
             alpha_hat: est.road_alpha,
             road_speed_hat_m_s: speed,
@@ -545,5 +554,56 @@ impl Controller {
         let first = self.braking_ticks <= 1;
         let target = candidate.clamp(gain_table::MU_BOUNDS[0], gain_table::MU_BOUNDS[1]);
         self.mu_hat = if first { target } else { self.mu_hat + (target - self.mu_hat).clamp(-step, step) };
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn inputs(tick: u64) -> Inputs {
+        // road wheel at 100 rad/s, upper wheel 10% slower, 4096 counts per revolution
+        let t = tick as f64 * 1e-3;
+        let per_rad = 4096.0 / core::f64::consts::TAU;
+        Inputs {
+            tick,
+            upper_counts: (90.5 * t * per_rad) as i64,
+            lower_counts: (100.0 * t * per_rad) as i64,
+            brake_request: true,
+            true_mu: f64::NAN,
+        }
+    }
+
+    #[test]
+    fn repeated_ticks_hold_then_release_and_forward_jumps_resynchronize() {
+        let mut c = Controller::new(ControllerParams::DEFAULT).unwrap();
+        let mut last = None;
+        for k in 1..=200 {
+            last = Some(c.step(&inputs(k)));
+        }
+        let held = last.unwrap().duty;
+        assert!(held > 0.0);
+        for n in 1..=ControllerParams::DEFAULT.stale_hold_ticks + 2 {
+            let out = c.step(&inputs(200));
+            assert!(out.flags.stale_input);
+            let expect = if n <= ControllerParams::DEFAULT.stale_hold_ticks { held } else { 0.0 };
+            assert_eq!(out.duty, expect, "stale tick {n}");
+        }
+        // lost samples: 201..205 never arrive
+        let out = c.step(&inputs(206));
+        assert!(out.flags.stale_input && out.phase == Phase::Braking);
+        let out = c.step(&inputs(207));
+        assert!(!out.flags.stale_input, "{out:?}");
+    }
+
+    #[test]
+    fn no_request_means_no_brake_and_cutoff_releases() {
+        let mut c = Controller::new(ControllerParams::DEFAULT).unwrap();
+        let mut i = inputs(1);
+        i.brake_request = false;
+        let out = c.step(&i);
+        assert_eq!((out.duty, out.phase), (0.0, Phase::Idle));
+        assert!(ControllerKind::from_name("gs") == Some(ControllerKind::GainScheduled));
+        assert!(ControllerKind::from_name("abs").is_none());
     }
 }
