@@ -11,7 +11,8 @@ rustup component add rustfmt clippy >/dev/null
 rustup target add thumbv7em-none-eabihf >/dev/null
 
 step "system libraries: OpenBLAS for lmi_offline's Clarabel SDP solver"
-if ! ldconfig -p 2>/dev/null | grep -q 'libopenblas\.so'; then
+# the -dev package provides the unversioned libopenblas.so that build.rs links against
+if ! dpkg -s libopenblas-dev >/dev/null 2>&1; then
     if [ "$(id -u)" = 0 ]; then
         apt-get update -q && DEBIAN_FRONTEND=noninteractive apt-get install -y -q libopenblas-dev
     else

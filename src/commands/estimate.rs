@@ -114,7 +114,12 @@ pub fn run(args: &EstimateArgs) -> anyhow::Result<EstimateReport> {
             lower_counts: m.lower_counts,
         });
         settle.record(t.time_s, out.road_alpha, t.road_alpha);
-        let mu_sched_true = lugre::steady_state_mu(&lugre, t.road_alpha, 0.2, t.road_speed_m_s);
+        let mu_sched_true = lugre::steady_state_mu(
+            &lugre,
+            t.road_alpha,
+            params.scheduling_slip,
+            t.road_speed_m_s,
+        );
         sq_mu_hat += (out.scheduling_mu - mu_sched_true).powi(2);
         sq_mu_inst += (out.instantaneous_mu - t.mu).powi(2);
         slip_err = slip_err.max((out.slip - t.slip).abs());

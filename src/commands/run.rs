@@ -149,17 +149,18 @@ pub fn run_closed_loop(
     let lugre = scenario.plant.friction.lugre;
     let target = params.target_slip;
     let period = scenario.plant.period_s;
-    let changes: Vec<f64> = scenario.road.change_times().collect();
+    // Road changes are detected from the truth (the first tick at which the patch-averaged
+    // alpha moves), so time- and distance-triggered changes count alike.
+    let mut changes: Vec<f64> = Vec::new();
+    let mut prev_alpha = scenario.road.initial_alpha;
+    let mut in_band: Vec<(f64, bool)> = Vec::new();
     let mut ticks = Vec::new();
     let mut step_ns: Vec<u64> = Vec::new();
     let mut duty = 0.0;
     let (mut sq, mut n_window, mut within, mut max_slip, mut lock_ticks) =
         (0.0, 0u64, 0u64, 0.0f64, 0u64);
     let (mut mu_sq, mut saturated, mut braking, mut faults) = (0.0, 0u64, 0u64, 0u64);
-    let last_change = changes.last().copied();
     let mut settle = AlphaSettle::new(AlphaSettle::DEFAULT_TOLERANCE);
-    let mut in_band_since: Option<f64> = None;
-    let mut recovery: Option<f64> = None;
     let mut lateness_us: Vec<f64> = Vec::new();
     let mut misses = 0u64;
     let start = Instant::now();
@@ -200,6 +201,17 @@ pub fn run_closed_loop(
         duty = out.duty;
         // statistics
         let time = t.time_s;
+        if (t.road_alpha - prev_alpha).abs() > 1e-12
+            && changes
+                .last()
+                .is_none_or(|c| time - c > 2.0 * CHANGE_EXCLUSION_S)
+        {
+            // a new boundary entered the patch during this tick
+            changes.push(time - period);
+            settle = AlphaSettle::new(AlphaSettle::DEFAULT_TOLERANCE);
+            in_band.clear();
+        }
+        prev_alpha = t.road_alpha;
         let excluded = changes
             .iter()
             .any(|c| time >= *c && time < c + CHANGE_EXCLUSION_S);
@@ -215,22 +227,10 @@ pub fn run_closed_loop(
         braking += u64::from(out.phase == abs_rt::controller::Phase::Braking);
         saturated += u64::from(out.flags.saturated);
         faults += u64::from(out.flags.fault());
-        match last_change {
-            Some(c) if time >= c => {
-                settle.record(time - c, out.alpha_hat, t.road_alpha);
-                if recovery.is_none() {
-                    if (t.slip - target).abs() <= SLIP_BAND {
-                        let since = *in_band_since.get_or_insert(time);
-                        if time - since >= RECOVERY_HOLD_S - 0.5 * period {
-                            recovery = Some(since - c);
-                        }
-                    } else {
-                        in_band_since = None;
-                    }
-                }
-            }
-            Some(_) => {}
-            None => settle.record(time, out.alpha_hat, t.road_alpha),
+        let since_change = changes.last().map_or(time, |c| time - c);
+        settle.record(since_change, out.alpha_hat, t.road_alpha);
+        if !changes.is_empty() {
+            in_band.push((since_change, (t.slip - target).abs() <= SLIP_BAND));
         }
         if record {
             ticks.push(Tick {
@@ -242,10 +242,14 @@ pub fn run_closed_loop(
         if sample.stop.is_some() {
             step_ns.sort_unstable();
             let pct = |q: f64| step_ns[((step_ns.len() - 1) as f64 * q).round() as usize];
+            let recovery = (!changes.is_empty())
+                .then(|| recovery_time(&in_band, period))
+                .flatten();
             let realtime_report = realtime.then(|| {
                 lateness_us.sort_by(f64::total_cmp);
                 RealtimeReport {
-                    jitter_us_p99: lateness_us[((lateness_us.len() - 1) as f64 * 0.99) as usize],
+                    jitter_us_p99: lateness_us
+                        [((lateness_us.len() - 1) as f64 * 0.99).round() as usize],
                     jitter_us_max: *lateness_us.last().unwrap_or(&0.0),
                     deadline_misses: misses,
                 }
@@ -272,11 +276,7 @@ pub fn run_closed_loop(
                 },
                 max_slip,
                 wheel_lock_s: lock_ticks as f64 * period,
-                recovery_s: if last_change.is_some() {
-                    recovery
-                } else {
-                    None
-                },
+                recovery_s: recovery,
                 alpha_true_final: t.road_alpha,
                 alpha_hat_final: out.alpha_hat,
                 alpha_settle_s: settle.settle_time_s(),
@@ -296,6 +296,25 @@ pub fn run_closed_loop(
             return Ok(ClosedLoopRun { report, ticks });
         }
     }
+}
+
+/// How long after a road change an excursion from the band still counts as part of the
+/// recovery (s).
+pub const RECOVERY_WINDOW_S: f64 = 0.5;
+
+/// `recovery_s` from `(time since the change, in band)` per tick: the start of the in-band
+/// stretch that follows the last excursion within [`RECOVERY_WINDOW_S`] of the change, if
+/// that stretch lasts [`RECOVERY_HOLD_S`]; 0 if the slip never left the band in the window;
+/// `None` if it did not recover before the stop.
+pub fn recovery_time(in_band: &[(f64, bool)], period: f64) -> Option<f64> {
+    let last_out = in_band
+        .iter()
+        .rposition(|(t, ok)| !ok && *t < RECOVERY_WINDOW_S);
+    let Some(i) = last_out else { return Some(0.0) };
+    let rest = &in_band[i + 1..];
+    let start = rest.first()?.0;
+    let held = rest.iter().take_while(|(_, ok)| *ok).last()?.0 - start;
+    (held >= RECOVERY_HOLD_S - 0.5 * period).then_some(start.max(0.0))
 }
 
 /// Columns of the closed-loop trajectory CSV.
@@ -416,5 +435,55 @@ pub fn print_text(r: &RunReport, csv: Option<&Path>) {
     }
     if let Some(p) = csv {
         println!("  trajectory:        {}", p.display());
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn trace(pattern: &[(usize, bool)]) -> Vec<(f64, bool)> {
+        let mut out = Vec::new();
+        for &(n, ok) in pattern {
+            for _ in 0..n {
+                out.push(((out.len() + 1) as f64 * 1e-3, ok));
+            }
+        }
+        out
+    }
+
+    fn close(a: Option<f64>, b: Option<f64>) -> bool {
+        match (a, b) {
+            (Some(x), Some(y)) => (x - y).abs() < 1e-9,
+            (None, None) => true,
+            _ => false,
+        }
+    }
+
+    #[test]
+    fn recovery_is_the_return_after_the_last_excursion_in_the_window() {
+        // in band for 30 ms (the boundary is still crossing the patch), out for 40 ms, back
+        assert!(close(
+            recovery_time(&trace(&[(30, true), (40, false), (200, true)]), 1e-3),
+            Some(0.071)
+        ));
+        // never out of band
+        assert!(close(
+            recovery_time(&trace(&[(600, true)]), 1e-3),
+            Some(0.0)
+        ));
+        // back in band but not for 50 ms before the stop
+        assert!(close(
+            recovery_time(&trace(&[(10, false), (20, true)]), 1e-3),
+            None
+        ));
+        // an excursion after the window does not count
+        assert!(close(
+            recovery_time(&trace(&[(600, true), (10, false), (100, true)]), 1e-3),
+            Some(0.0)
+        ));
+        // two excursions in the window: the last one decides
+        let t = trace(&[(5, false), (60, true), (20, false), (100, true)]);
+        assert!(close(recovery_time(&t, 1e-3), Some(0.086)));
     }
 }

@@ -303,7 +303,9 @@ impl Controller {
     pub fn new(params: ControllerParams) -> Result<Self, ControllerError> {
         let estimator = RoadEstimator::new(params.estimator).map_err(ControllerError::Estimator)?;
         if (params.target_slip - gain_table::TARGET_SLIP).abs() > 1e-12 {
-            return Err(ControllerError::Invalid("target_slip (must equal the gain table's lambda*)"));
+            return Err(ControllerError::Invalid(
+                "target_slip (must equal the gain table's lambda*)",
+            ));
         }
         let positive = [
             ("slip_ramp_s", params.slip_ramp_s),
@@ -321,7 +323,12 @@ impl Controller {
         }
         let x = nalgebra::Matrix3::from_row_slice(&gain_table::X11[params.lqr_vertex]);
         let y = nalgebra::Vector3::from_row_slice(&gain_table::Y1[params.lqr_vertex]);
-        let k = x.cholesky().ok_or(ControllerError::Invalid("lqr_vertex (X11 not positive definite)"))?.solve(&y);
+        let k = x
+            .cholesky()
+            .ok_or(ControllerError::Invalid(
+                "lqr_vertex (X11 not positive definite)",
+            ))?
+            .solve(&y);
         let mu0 = 0.5 * (gain_table::MU_BOUNDS[0] + gain_table::MU_BOUNDS[1]);
         Ok(Self {
             p: params,
@@ -360,7 +367,21 @@ impl Controller {
             out.flags.non_finite = true;
         }
         out.duty = out.duty.clamp(0.0, 1.0);
-        for v in [&mut out.torque_cmd_nm, &mut out.torque_ff_nm, &mut out.slip_hat, &mut out.mu_hat] {
+        let scalars = [
+            &mut out.torque_cmd_nm,
+            &mut out.torque_ff_nm,
+            &mut out.slip_hat,
+            &mut out.slip_ref,
+            &mut out.mu_hat,
+            &mut out.alpha_hat,
+            &mut out.road_speed_hat_m_s,
+            &mut out.integral_s,
+        ];
+        for v in scalars
+            .into_iter()
+            .chain(out.gain.iter_mut())
+            .chain(out.theta.iter_mut())
+        {
             if !v.is_finite() {
                 *v = 0.0;
                 out.flags.non_finite = true;
@@ -373,7 +394,9 @@ impl Controller {
 
     fn step_inner(&mut self, inputs: &Inputs) -> Outputs {
         let advanced = self.last_tick.is_none_or(|t| inputs.tick > t);
-        let skipped = self.last_tick.is_some_and(|t| inputs.tick > t.saturating_add(1));
+        let skipped = self
+            .last_tick
+            .is_some_and(|t| inputs.tick > t.saturating_add(1));
         if !advanced {
             // stale, repeated or out-of-order sample: hold, then release
             self.stale_ticks = self.stale_ticks.saturating_add(1);
@@ -417,9 +440,14 @@ impl Controller {
             self.phase = Phase::Idle;
             self.braking_ticks = 0;
             self.integral_s = 0.0;
-            return Outputs { phase: Phase::Idle, ..base };
+            return Outputs {
+                phase: Phase::Idle,
+                ..base
+            };
         }
-        if self.phase == Phase::Released || (self.phase == Phase::Braking && speed < self.p.cutoff_speed_m_s) {
+        if self.phase == Phase::Released
+            || (self.phase == Phase::Braking && speed < self.p.cutoff_speed_m_s)
+        {
             self.phase = Phase::Released;
             flags.below_cutoff = true;
             return Outputs {
@@ -439,9 +467,13 @@ impl Controller {
         let slip_ref = self.p.target_slip * ramp;
         let error = est.slip - slip_ref;
 
+        self.update_mu_hat(&est, inputs, &mut flags);
         if self.p.kind == ControllerKind::None {
+            flags.saturated = true;
             return Outputs {
                 duty: 1.0,
+                mu_hat: self.mu_hat,
+                flags,
                 torque_cmd_nm: self.p.estimator.actuator.max_torque_nm(),
                 slip_ref,
                 phase: Phase::Braking,
@@ -456,22 +488,29 @@ impl Controller {
             } else {
                 self.last_duty
             };
+            flags.saturated = duty == 0.0 || duty == 1.0;
             return Outputs {
                 duty,
                 slip_ref,
+                mu_hat: self.mu_hat,
+                flags,
                 phase: Phase::Braking,
                 ..base
             };
         }
 
-        self.update_mu_hat(&est, inputs, &mut flags);
         let dt = self.p.estimator.period_s;
         let tau_max = self.p.estimator.actuator.max_torque_nm();
         let (torque_cmd, ff, theta, gain) = if self.p.kind == ControllerKind::Pi {
             let scale = omega2.max(1.0) / self.p.pi.reference_omega_rad_s;
             let kp = self.p.pi.kp_nm * scale;
             let ki = self.p.pi.ki_nm_per_s * scale;
-            (-kp * error - ki * self.integral_s, 0.0, [0.0; 6], [-ki, -kp, 0.0])
+            (
+                -kp * error - ki * self.integral_s,
+                0.0,
+                [0.0; 6],
+                [-ki, -kp, 0.0],
+            )
         } else {
             let s = s_of_mu(self.mu_hat).unwrap_or(self.last_s);
             let g = input_gain(s);
@@ -485,8 +524,16 @@ impl Controller {
                 s,
                 theta3,
                 omega2_rate,
-                (s - self.last_s) / dt,
-                if self.braking_ticks > 1 { (theta3 - self.last_theta3) / dt } else { 0.0 },
+                if self.braking_ticks > 1 {
+                    (s - self.last_s) / dt
+                } else {
+                    0.0
+                },
+                if self.braking_ticks > 1 {
+                    (theta3 - self.last_theta3) / dt
+                } else {
+                    0.0
+                },
             ];
             self.last_s = s;
             self.last_theta3 = theta3;
@@ -553,7 +600,11 @@ impl Controller {
         let step = self.p.mu_rate_limit_per_s * self.p.estimator.period_s;
         let first = self.braking_ticks <= 1;
         let target = candidate.clamp(gain_table::MU_BOUNDS[0], gain_table::MU_BOUNDS[1]);
-        self.mu_hat = if first { target } else { self.mu_hat + (target - self.mu_hat).clamp(-step, step) };
+        self.mu_hat = if first {
+            target
+        } else {
+            self.mu_hat + (target - self.mu_hat).clamp(-step, step)
+        };
     }
 }
 
@@ -586,7 +637,11 @@ mod tests {
         for n in 1..=ControllerParams::DEFAULT.stale_hold_ticks + 2 {
             let out = c.step(&inputs(200));
             assert!(out.flags.stale_input);
-            let expect = if n <= ControllerParams::DEFAULT.stale_hold_ticks { held } else { 0.0 };
+            let expect = if n <= ControllerParams::DEFAULT.stale_hold_ticks {
+                held
+            } else {
+                0.0
+            };
             assert_eq!(out.duty, expect, "stale tick {n}");
         }
         // lost samples: 201..205 never arrive

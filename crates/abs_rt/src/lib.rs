@@ -17,8 +17,8 @@
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
 
-#[rustfmt::skip]
 pub mod controller;
+#[rustfmt::skip]
 pub mod gain_table;
 pub mod road_estimator;
 pub mod schedule;

@@ -43,7 +43,11 @@ proptest! {
             low = low.wrapping_add(dl);
             let out = c.step(&Inputs { tick, upper_counts: up, lower_counts: low, brake_request: request, true_mu: mu });
             prop_assert!(out.duty.is_finite() && (0.0..=1.0).contains(&out.duty), "{out:?}");
-            for v in [out.torque_cmd_nm, out.torque_ff_nm, out.slip_hat, out.mu_hat] {
+            let scalars = [
+                out.torque_cmd_nm, out.torque_ff_nm, out.slip_hat, out.slip_ref, out.mu_hat,
+                out.alpha_hat, out.road_speed_hat_m_s, out.integral_s,
+            ];
+            for v in scalars.iter().chain(&out.gain).chain(&out.theta) {
                 prop_assert!(v.is_finite(), "{out:?}");
             }
         }

@@ -53,7 +53,9 @@ fn alpha_settles_within_0_3_s_on_all_three_roads() {
 }
 
 /// Figures for the README (no targets): modes, model and parameter mismatch.
+/// The README's mismatch table: `cargo test -p abs_rt --test rig_settle -- --ignored --nocapture`.
 #[test]
+#[ignore = "prints the report table; run on demand"]
 fn report_figures() {
     println!(
         "| estimator / plant | road | duty | alpha_settle_s | mean alpha_hat (2nd half) | alpha_hat at stop | alpha_hat at 0.1 / 0.2 / 0.3 s | stop (s) | mean slip | max slip error | mean NIS |"
@@ -118,6 +120,28 @@ fn report_figures() {
             name,
             duty,
             &run(&sc, duty, p),
+        );
+    }
+}
+
+/// The point-contact estimator (Eq. 23) has no rising branch, so on the lumped plant it
+/// reads the small-slip friction as a higher alpha (lower friction level): biased high on
+/// every road, and never within 5% (ERRATA 3; the README's mismatch table).
+#[test]
+fn point_contact_estimator_is_biased_high() {
+    for (name, duty) in ROADS {
+        let sc = scenario(name);
+        let p = abs_rt::EstimatorParams {
+            friction_model: DynamicModel::PointContact,
+            ..params_from_plant(&sc.plant)
+        };
+        let f = run(&sc, duty, p);
+        assert!(f.settle_s.is_none(), "{name}: settled {:?}", f.settle_s);
+        assert!(
+            f.mean_alpha_late > 1.3 * f.true_alpha,
+            "{name}: {} vs {}",
+            f.mean_alpha_late,
+            f.true_alpha
         );
     }
 }

@@ -75,10 +75,12 @@ pub struct PolytopeSpec {
     /// decelerates; the largest deceleration is `Fn r2 mu / J2` at mu = 0.7 and full brake,
     /// about 340 rad/s^2 (ERRATA 10). Default [-350, 0].
     pub omega2_rate_rad_s2: [f64; 2],
-    /// Rate of S(mu) `[lo, hi]` (1/s): theta5. Set by the rate limiter on mu-hat in abs_rt.
-    /// It does not enter the LMI (the Lyapunov matrix does not depend on theta2).
+    /// Rate of S(mu) `[lo, hi]` (1/s): theta5. abs_rt limits mu-hat to 50 1/s and
+    /// dS/dmu <= 6.4 on the box, so |dS/dt| <= 320. It does not enter the LMI (the Lyapunov
+    /// matrix does not depend on theta2): any rate is covered.
     pub s_rate_per_s: [f64; 2],
-    /// Rate of theta3 `[lo, hi]` (rad/s^2 / (N m s)): theta6. Does not enter the LMI either.
+    /// Rate of theta3 `[lo, hi]`: theta6 = g* omega2' + omega2 C3 S', at most about
+    /// 350 * 131 + 140 * 16.4 * 400 = 9.6e5. Does not enter the LMI either.
     pub theta3_rate: [f64; 2],
 }
 
@@ -89,8 +91,8 @@ impl Default for PolytopeSpec {
             speed_kmh: [10.0, 50.0],
             mu: [0.05, 0.7],
             omega2_rate_rad_s2: [-350.0, 0.0],
-            s_rate_per_s: [-30.0, 30.0],
-            theta3_rate: [-2.0e5, 2.0e5],
+            s_rate_per_s: [-400.0, 400.0],
+            theta3_rate: [-1.0e6, 1.0e6],
         }
     }
 }

@@ -66,6 +66,28 @@ fn regeneration_reproduces_the_checked_in_table() {
         v.grid_worst_damping_with_lag
     );
 
+    // the per-vertex decision matrices of the export are the regenerated ones
+    let model = config.model().unwrap();
+    for (p, entry) in saved["vertex_data"].as_array().unwrap().iter().enumerate() {
+        let theta = model.bounds.vertex(p);
+        let (x11, y1) = lmi_offline::physical_decision(&s, &model, theta[0], theta[2]);
+        for k in 0..9 {
+            let a = x11[(k / 3, k % 3)];
+            let b = entry["x11"][k].as_f64().unwrap();
+            assert!(
+                (a - b).abs() <= 1e-6 * x11.norm(),
+                "vertex {p} X11[{k}]: {a} vs {b}"
+            );
+        }
+        for k in 0..3 {
+            let b = entry["y1"][k].as_f64().unwrap();
+            assert!(
+                (y1[k] - b).abs() <= 1e-6 * y1.norm(),
+                "vertex {p} Y1[{k}]: {} vs {b}",
+                y1[k]
+            );
+        }
+    }
     // the Rust table abs_rt includes was generated from the same export
     let rust = std::fs::read_to_string(root().join("../abs_rt/src/gain_table.rs")).unwrap();
     assert!(rust.contains(&format!(
