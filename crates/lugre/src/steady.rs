@@ -18,6 +18,17 @@ pub fn patch_number(
         return 0.0;
     }
     let g = stribeck_g(params, v_rel_m_s);
+    patch_number_with_g(params, road_alpha, v_abs, g, rim_speed_m_s)
+}
+
+/// [`patch_number`] for `v_abs = |v_rel| != 0` with `g = g(v_rel)` already evaluated.
+fn patch_number_with_g(
+    params: &LugreParams,
+    road_alpha: f64,
+    v_abs: f64,
+    g: f64,
+    rim_speed_m_s: f64,
+) -> f64 {
     road_alpha * params.sigma0_per_m * params.patch_length_m * v_abs
         / (g * libm::fabs(rim_speed_m_s))
 }
@@ -33,8 +44,9 @@ pub fn steady_state_z(
     if v_rel_m_s == 0.0 {
         return 0.0;
     }
+    // one g evaluation for both the sliding limit and the patch number
     let g = stribeck_g(params, v_rel_m_s);
-    let w = patch_number(params, road_alpha, v_rel_m_s, rim_speed_m_s);
+    let w = patch_number_with_g(params, road_alpha, libm::fabs(v_rel_m_s), g, rim_speed_m_s);
     libm::copysign(
         g / (road_alpha * params.sigma0_per_m) * patch_fill(w),
         v_rel_m_s,

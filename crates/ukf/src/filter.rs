@@ -4,8 +4,8 @@ use nalgebra::{SMatrix, SVector};
 
 use crate::error::{Param, Stage, UkfError};
 use crate::linalg::{
-    all_finite, cholesky_lower, cholesky_solve, is_psd_ish, is_symmetric, quad_form_inv,
-    symmetrized,
+    all_finite, cholesky_lower, cholesky_lower_scaled, cholesky_solve, is_psd_ish, is_symmetric,
+    quad_form_inv, symmetrized,
 };
 use crate::sigma::{MerweParams, MerweWeights, SigmaPoints, points_from_factor};
 
@@ -31,6 +31,21 @@ pub trait UkfModel<const N: usize, const M: usize> {
 
     /// Measurement function (filterpy `hx(x)`).
     fn h(&self, x: &SVector<f64, N>) -> SVector<f64, M>;
+
+    /// Propagates all `2N + 1` sigma points of one [`Ukf::predict`] through
+    /// [`UkfModel::f`]. The default calls `f` on each point in filterpy order.
+    ///
+    /// Override it only to share work between points (e.g. points that differ only in
+    /// states `f` merely carries along); the result must be exactly what the default gives.
+    /// Non-finite outputs are detected by the filter afterwards.
+    fn f_sigma_points(
+        &self,
+        sigmas: &SigmaPoints<N, N>,
+        u: &Self::Input,
+        dt: f64,
+    ) -> SigmaPoints<N, N> {
+        sigmas.map(|s| self.f(s, u, dt))
+    }
 }
 
 /// Which sigma points [`Ukf::update`] passes through `h` after a [`Ukf::predict`].
@@ -146,6 +161,10 @@ pub struct Ukf<const N: usize, const M: usize> {
     /// Points `update` passes through `h`, valid only while `sigmas_valid`.
     sigmas: SigmaPoints<N, N>,
     sigmas_valid: bool,
+    /// Lower Cholesky factor of `(n + lambda) p`, valid only while `factor_valid` (it is
+    /// exactly what factoring the current `p` would give, with no repair).
+    factor: SMatrix<f64, N, N>,
+    factor_valid: bool,
     y: SVector<f64, M>,
     s: SMatrix<f64, M, M>,
     k: SMatrix<f64, N, M>,
@@ -202,6 +221,8 @@ impl<const N: usize, const M: usize> Ukf<N, M> {
                 minus: SMatrix::zeros(),
             },
             sigmas_valid: false,
+            factor: SMatrix::zeros(),
+            factor_valid: false,
             y: SVector::zeros(),
             s: SMatrix::zeros(),
             k: SMatrix::zeros(),
@@ -327,6 +348,7 @@ impl<const N: usize, const M: usize> Ukf<N, M> {
         self.weights = merwe.weights(N)?;
         self.params = merwe;
         self.sigmas_valid = false;
+        self.factor_valid = false;
         Ok(())
     }
 
@@ -413,6 +435,7 @@ impl<const N: usize, const M: usize> Ukf<N, M> {
     pub fn symmetrize(&mut self) {
         self.p = symmetrized(&self.p);
         self.sigmas_valid = false;
+        self.factor_valid = false;
     }
 
     /// Adds `eps I` to the current covariance (invalidates pending sigma points). Use after
@@ -427,6 +450,7 @@ impl<const N: usize, const M: usize> Ukf<N, M> {
         }
         self.p += SMatrix::<f64, N, N>::identity() * eps;
         self.sigmas_valid = false;
+        self.factor_valid = false;
         Ok(())
     }
 
@@ -440,6 +464,7 @@ impl<const N: usize, const M: usize> Ukf<N, M> {
         check_spd(&p0, &self.weights, Stage::Reset)?;
         self.p = p0;
         self.sigmas_valid = false;
+        self.factor_valid = false;
         Ok(())
     }
 
@@ -448,6 +473,7 @@ impl<const N: usize, const M: usize> Ukf<N, M> {
     pub fn set_covariance_unchecked(&mut self, p: SMatrix<f64, N, N>) {
         self.p = p;
         self.sigmas_valid = false;
+        self.factor_valid = false;
     }
 
     /// Replaces the current state (clamped to the bounds, if any). Invalidates pending
@@ -499,13 +525,20 @@ impl<const N: usize, const M: usize> Ukf<N, M> {
                 stage: Stage::SigmaPoints,
             });
         }
-        let (_, l, rec_post) = self.factor(&self.p, Stage::SigmaPoints)?;
-        let sigmas = points_from_factor(&self.x, &l);
-        let propagated = sigmas
-            .try_map(|s| model.f(s, u, dt))
-            .ok_or(UkfError::NonFinite {
+        let mut rec_post = Recovery::None;
+        let sigmas = if self.factor_valid {
+            points_from_factor(&self.x, &self.factor)
+        } else {
+            let (_, l, rec) = self.factor(&self.p, Stage::SigmaPoints)?;
+            rec_post = rec;
+            points_from_factor(&self.x, &l)
+        };
+        let propagated = model.f_sigma_points(&sigmas, u, dt);
+        if !propagated.all_finite() {
+            return Err(UkfError::NonFinite {
                 stage: Stage::ProcessModel,
-            })?;
+            });
+        }
         let (x_prior, p_prior) = propagated.transform(&self.weights, &self.q);
         if !all_finite(&x_prior) || !all_finite(&p_prior) {
             return Err(UkfError::NonFinite {
@@ -513,19 +546,26 @@ impl<const N: usize, const M: usize> Ukf<N, M> {
             });
         }
         let x_prior = self.clamp(&x_prior);
-        let (p_prior, pending, rec_prior) = match self.update_sigmas {
+        let mut rec_prior = Recovery::None;
+        // commit (after the last fallible step)
+        match self.update_sigmas {
             UpdateSigmas::Redraw => {
                 let (p_fixed, l2, rec) = self.factor(&p_prior, Stage::PriorSigmaPoints)?;
-                (p_fixed, points_from_factor(&x_prior, &l2), rec)
+                rec_prior = rec;
+                self.sigmas = points_from_factor(&x_prior, &l2);
+                self.p = p_fixed;
+                self.factor = l2;
+                self.factor_valid = true;
             }
-            UpdateSigmas::ReusePropagated => (p_prior, propagated, Recovery::None),
-        };
-        // commit
+            UpdateSigmas::ReusePropagated => {
+                self.sigmas = propagated;
+                self.p = p_prior;
+                self.factor_valid = false;
+            }
+        }
         self.x = x_prior;
-        self.p = p_prior;
         self.x_prior = x_prior;
-        self.p_prior = p_prior;
-        self.sigmas = pending;
+        self.p_prior = self.p;
         self.sigmas_valid = true;
         Ok(PredictReport {
             recovery: rec_post.max(rec_prior),
@@ -569,16 +609,23 @@ impl<const N: usize, const M: usize> Ukf<N, M> {
                 stage: Stage::Measurement,
             });
         }
-        let (p_base, sigmas, rec_base) = if self.sigmas_valid {
-            (self.p, self.sigmas, Recovery::None)
+        // points drawn here (stale pending points): (P used, its factor, points, repair)
+        let fresh;
+        let (p_base, base_factor, sigmas, rec_base) = if self.sigmas_valid {
+            (&self.p, None, &self.sigmas, Recovery::None)
         } else {
             if !all_finite(&self.x) {
                 return Err(UkfError::NonFinite {
                     stage: Stage::SigmaPoints,
                 });
             }
-            let (p_fixed, l, rec) = self.factor(&self.p, Stage::SigmaPoints)?;
-            (p_fixed, points_from_factor(&self.x, &l), rec)
+            let (p_fixed, l, rec) = if self.factor_valid {
+                (self.p, self.factor, Recovery::None)
+            } else {
+                self.factor(&self.p, Stage::SigmaPoints)?
+            };
+            fresh = (p_fixed, l, points_from_factor(&self.x, &l));
+            (&fresh.0, Some(&fresh.1), &fresh.2, rec)
         };
         let measured = sigmas.try_map(|s| model.h(s)).ok_or(UkfError::NonFinite {
             stage: Stage::MeasurementModel,
@@ -603,6 +650,11 @@ impl<const N: usize, const M: usize> Ukf<N, M> {
             && nis > threshold
         {
             // rejected: prior stays as posterior
+            let p_base = *p_base;
+            if let Some(l) = base_factor {
+                self.factor = *l;
+                self.factor_valid = true;
+            }
             self.p = p_base;
             self.x_post = self.x;
             self.p_post = p_base;
@@ -629,11 +681,13 @@ impl<const N: usize, const M: usize> Ukf<N, M> {
             });
         }
         let x_new = self.clamp(&x_new);
-        let (p_new, _, rec_post) = self.factor(&p_new, Stage::Posterior)?;
+        let (p_new, l_new, rec_post) = self.factor(&p_new, Stage::Posterior)?;
 
         // commit
         self.x = x_new;
         self.p = p_new;
+        self.factor = l_new;
+        self.factor_valid = true;
         self.x_post = x_new;
         self.p_post = p_new;
         self.y = y;
@@ -670,7 +724,7 @@ impl<const N: usize, const M: usize> Ukf<N, M> {
             return Err(UkfError::NonFinite { stage });
         }
         let scale = self.weights.n_plus_lambda;
-        if let Some(l) = cholesky_lower(&(p * scale)) {
+        if let Some(l) = cholesky_lower_scaled(p, scale) {
             return Ok((*p, l, Recovery::None));
         }
         let RecoveryPolicy::SymmetrizeAndJitter { jitter } = self.recovery else {

@@ -10,27 +10,49 @@ use nalgebra::SMatrix;
 /// Returns `None` if a pivot is not `> 0` (not positive definite, or NaN) or a result entry
 /// is not finite. The strictly lower triangle of `a` is never read.
 pub(crate) fn cholesky_lower<const D: usize>(a: &SMatrix<f64, D, D>) -> Option<SMatrix<f64, D, D>> {
-    let mut l = SMatrix::<f64, D, D>::zeros();
+    cholesky_lower_scaled(a, 1.0)
+}
+
+/// [`cholesky_lower`] of `scale * a`, bit-identical to `cholesky_lower(&(a * scale))` (each
+/// entry is scaled by the same single multiplication) without forming the scaled matrix.
+///
+/// Every off-diagonal entry `L[i][j]` enters the pivot of row `i` squared, so a non-finite
+/// entry makes that pivot `-inf` or NaN and the factorization fails: a returned factor is
+/// always finite.
+pub(crate) fn cholesky_lower_scaled<const D: usize>(
+    a: &SMatrix<f64, D, D>,
+    scale: f64,
+) -> Option<SMatrix<f64, D, D>> {
+    // column-major storage: a[c][r] is entry (r, c)
+    let a = &a.data.0;
+    // u[i][k] = L(i, k) (row i of L), which is column i of U = L^T: the storage of U
+    let mut u = [[0.0f64; D]; D];
     for j in 0..D {
-        let mut d = a[(j, j)];
-        for k in 0..j {
-            d -= l[(j, k)] * l[(j, k)];
+        let mut d = a[j][j] * scale;
+        {
+            let lj = &u[j];
+            for v in lj.iter().take(j) {
+                d -= *v * *v;
+            }
         }
         // rejects d <= 0, NaN and +inf
         if !positive_finite(d) {
             return None;
         }
         let ljj = libm::sqrt(d);
-        l[(j, j)] = ljj;
-        for i in (j + 1)..D {
-            let mut s = a[(j, i)];
-            for k in 0..j {
-                s -= l[(i, k)] * l[(j, k)];
+        u[j][j] = ljj;
+        let (head, tail) = u.split_at_mut(j + 1);
+        let lj = &head[j];
+        for (li, ai) in tail.iter_mut().zip(a.iter().skip(j + 1)) {
+            // entry (j, i) of the upper triangle
+            let mut s = ai[j] * scale;
+            for (x, y) in li.iter().zip(lj.iter()).take(j) {
+                s -= *x * *y;
             }
-            l[(i, j)] = s / ljj;
+            li[j] = s / ljj;
         }
     }
-    if all_finite(&l) { Some(l) } else { None }
+    Some(SMatrix::from_data(nalgebra::ArrayStorage(u)).transpose())
 }
 
 /// Solves `L L^T X = B` for `X` given the lower Cholesky factor `L`.
@@ -83,12 +105,12 @@ pub(crate) fn positive_finite(v: f64) -> bool {
 
 /// All entries finite.
 pub(crate) fn all_finite<const R: usize, const C: usize>(a: &SMatrix<f64, R, C>) -> bool {
-    a.iter().all(|v| v.is_finite())
+    a.as_slice().iter().all(|v| v.is_finite())
 }
 
 /// Largest absolute entry (0 for an empty matrix).
 pub(crate) fn max_abs<const R: usize, const C: usize>(a: &SMatrix<f64, R, C>) -> f64 {
-    a.iter().fold(0.0, |m, v| {
+    a.as_slice().iter().fold(0.0, |m, v| {
         let av = libm::fabs(*v);
         if av > m { av } else { m }
     })

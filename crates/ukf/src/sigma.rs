@@ -124,31 +124,60 @@ impl<const D: usize, const N: usize> SigmaPoints<D, N> {
         }
     }
 
+    /// Maps every point through `g`, in filterpy order (point 0, then `plus`, then `minus`).
+    ///
+    /// This is the default of [`crate::UkfModel::f_sigma_points`].
+    pub fn map<const E: usize>(
+        &self,
+        mut g: impl FnMut(&SVector<f64, D>) -> SVector<f64, E>,
+    ) -> SigmaPoints<E, N> {
+        let center = g(&self.center);
+        let mut plus = SMatrix::<f64, E, N>::zeros();
+        let mut minus = SMatrix::<f64, E, N>::zeros();
+        for (out, col) in plus.data.0.iter_mut().zip(self.plus.data.0.iter()) {
+            *out = g(&SVector::from(*col)).data.0[0];
+        }
+        for (out, col) in minus.data.0.iter_mut().zip(self.minus.data.0.iter()) {
+            *out = g(&SVector::from(*col)).data.0[0];
+        }
+        SigmaPoints {
+            center,
+            plus,
+            minus,
+        }
+    }
+
+    /// Every coordinate of every point is finite.
+    pub(crate) fn all_finite(&self) -> bool {
+        let fin = |c: &[f64]| c.iter().all(|v| v.is_finite());
+        fin(self.center.as_slice()) && fin(self.plus.as_slice()) && fin(self.minus.as_slice())
+    }
+
     /// Maps every point through `g`; returns `None` as soon as an output is not finite.
     pub(crate) fn try_map<const E: usize>(
         &self,
         mut g: impl FnMut(&SVector<f64, D>) -> SVector<f64, E>,
     ) -> Option<SigmaPoints<E, N>> {
-        let finite = |v: &SVector<f64, E>| v.iter().all(|c| c.is_finite());
+        let finite = |v: &[f64; E]| v.iter().all(|c| c.is_finite());
         let center = g(&self.center);
-        if !finite(&center) {
+        if !finite(&center.data.0[0]) {
             return None;
         }
         let mut plus = SMatrix::<f64, E, N>::zeros();
         let mut minus = SMatrix::<f64, E, N>::zeros();
-        for k in 0..N {
-            let p = g(&self.plus.column(k).into_owned());
+        for (out, col) in plus.data.0.iter_mut().zip(self.plus.data.0.iter()) {
+            let p = g(&SVector::from(*col)).data.0[0];
             if !finite(&p) {
                 return None;
             }
-            plus.set_column(k, &p);
+            *out = p;
         }
-        for k in 0..N {
-            let m = g(&self.minus.column(k).into_owned());
+        for (out, col) in minus.data.0.iter_mut().zip(self.minus.data.0.iter()) {
+            let m = g(&SVector::from(*col)).data.0[0];
             if !finite(&m) {
                 return None;
             }
-            minus.set_column(k, &m);
+            *out = m;
         }
         Some(SigmaPoints {
             center,
@@ -159,18 +188,46 @@ impl<const D: usize, const N: usize> SigmaPoints<D, N> {
 
     /// Weighted mean `sum Wm_i chi_i` (filterpy `np.dot(Wm, sigmas)`), summed in point order.
     pub(crate) fn mean(&self, w: &MerweWeights) -> SVector<f64, D> {
-        let mut m = self.center * w.wm0;
-        for k in 0..N {
-            m += self.plus.column(k) * w.wi;
+        let mut m = [0.0; D];
+        for (mi, ci) in m.iter_mut().zip(self.center.data.0[0].iter()) {
+            *mi = *ci * w.wm0;
         }
-        for k in 0..N {
-            m += self.minus.column(k) * w.wi;
+        for col in self.plus.data.0.iter().chain(self.minus.data.0.iter()) {
+            for (mi, ci) in m.iter_mut().zip(col.iter()) {
+                *mi += *ci * w.wi;
+            }
         }
-        m
+        SVector::from(m)
+    }
+
+    /// Deviations `chi_i - mean` of all points, in filterpy order (`2N + 1` columns as
+    /// `center`, `plus`, `minus`).
+    fn deviations(&self, mean: &SVector<f64, D>) -> ([f64; D], [[f64; D]; N], [[f64; D]; N]) {
+        let m = &mean.data.0[0];
+        let dev = |c: &[f64; D]| {
+            let mut d = [0.0; D];
+            for ((di, ci), mi) in d.iter_mut().zip(c.iter()).zip(m.iter()) {
+                *di = *ci - *mi;
+            }
+            d
+        };
+        let center = dev(&self.center.data.0[0]);
+        let mut plus = [[0.0; D]; N];
+        let mut minus = [[0.0; D]; N];
+        for (d, c) in plus.iter_mut().zip(self.plus.data.0.iter()) {
+            *d = dev(c);
+        }
+        for (d, c) in minus.iter_mut().zip(self.minus.data.0.iter()) {
+            *d = dev(c);
+        }
+        (center, plus, minus)
     }
 
     /// Cross covariance `sum Wc_i (a_i - a_mean)(b_i - b_mean)^T` between two point sets of
     /// the same sigma draw.
+    ///
+    /// Every entry is accumulated in point order, `((da_i db_j) Wc_0) + ((da_i db_j) Wi) + ...`,
+    /// exactly as the sum of scaled outer products.
     pub(crate) fn cross<const E: usize>(
         &self,
         a_mean: &SVector<f64, D>,
@@ -178,30 +235,59 @@ impl<const D: usize, const N: usize> SigmaPoints<D, N> {
         b_mean: &SVector<f64, E>,
         w: &MerweWeights,
     ) -> SMatrix<f64, D, E> {
-        let mut c = (self.center - a_mean) * (other.center - b_mean).transpose() * w.wc0;
-        for k in 0..N {
-            let da = self.plus.column(k) - a_mean;
-            let db = other.plus.column(k) - b_mean;
-            c += da * db.transpose() * w.wi;
+        let (a0, ap, am) = self.deviations(a_mean);
+        let (b0, bp, bm) = other.deviations(b_mean);
+        // c[j][i] = entry (i, j) (column-major storage)
+        let mut c = [[0.0; D]; E];
+        for (cj, bj) in c.iter_mut().zip(b0.iter()) {
+            for (cij, ai) in cj.iter_mut().zip(a0.iter()) {
+                *cij = (*ai * *bj) * w.wc0;
+            }
         }
-        for k in 0..N {
-            let da = self.minus.column(k) - a_mean;
-            let db = other.minus.column(k) - b_mean;
-            c += da * db.transpose() * w.wi;
+        for (da, db) in ap.iter().zip(bp.iter()).chain(am.iter().zip(bm.iter())) {
+            for (cj, bj) in c.iter_mut().zip(db.iter()) {
+                for (cij, ai) in cj.iter_mut().zip(da.iter()) {
+                    *cij += (*ai * *bj) * w.wi;
+                }
+            }
         }
-        c
+        SMatrix::from_data(nalgebra::ArrayStorage(c))
     }
 
     /// Unscented transform (filterpy `unscented_transform` with the default mean and
     /// residual): `(mean, sum Wc_i (chi_i - mean)(chi_i - mean)^T + noise)`.
+    ///
+    /// The deviations are computed once and shared by both factors of the outer products.
     pub(crate) fn transform(
         &self,
         w: &MerweWeights,
         noise: &SMatrix<f64, D, D>,
     ) -> (SVector<f64, D>, SMatrix<f64, D, D>) {
         let mean = self.mean(w);
-        let cov = self.cross(&mean, self, &mean, w) + noise;
-        (mean, cov)
+        let (d0, dp, dm) = self.deviations(&mean);
+        // c[j][i] = entry (i, j); the full square, each entry summed in point order
+        let mut c = noise.data.0;
+        let mut acc = [[0.0; D]; D];
+        for j in 0..D {
+            for i in 0..D {
+                acc[j][i] = (d0[i] * d0[j]) * w.wc0;
+            }
+        }
+        for k in 0..2 * N {
+            let d = if k < N { &dp[k] } else { &dm[k - N] };
+            for j in 0..D {
+                let dj = d[j];
+                for i in 0..D {
+                    acc[j][i] += (d[i] * dj) * w.wi;
+                }
+            }
+        }
+        for j in 0..D {
+            for i in 0..D {
+                c[j][i] += acc[j][i];
+            }
+        }
+        (mean, SMatrix::from_data(nalgebra::ArrayStorage(c)))
     }
 }
 
@@ -237,18 +323,24 @@ pub(crate) fn points_from_factor<const N: usize>(
     x: &SVector<f64, N>,
     l: &SMatrix<f64, N, N>,
 ) -> SigmaPoints<N, N> {
-    let mut plus = *l;
-    let mut minus = -l;
-    for k in 0..N {
-        let mut cp = plus.column_mut(k);
-        cp += x;
-        let mut cm = minus.column_mut(k);
-        cm += x;
+    let xv = &x.data.0[0];
+    let mut plus = [[0.0; N]; N];
+    let mut minus = [[0.0; N]; N];
+    for ((pk, mk), lk) in plus.iter_mut().zip(minus.iter_mut()).zip(l.data.0.iter()) {
+        for (((p, m), li), xi) in pk
+            .iter_mut()
+            .zip(mk.iter_mut())
+            .zip(lk.iter())
+            .zip(xv.iter())
+        {
+            *p = *li + *xi;
+            *m = -*li + *xi;
+        }
     }
     SigmaPoints {
         center: *x,
-        plus,
-        minus,
+        plus: SMatrix::from_data(nalgebra::ArrayStorage(plus)),
+        minus: SMatrix::from_data(nalgebra::ArrayStorage(minus)),
     }
 }
 

@@ -431,27 +431,27 @@ impl RoadEstimator {
         self.last_counts = (c1, c2);
         let z = (self.angle(c1), self.angle(c2));
         let dt = self.params().period_s;
-        let model = self.model;
+        let model = &self.model;
         let gate = self.params().nis_gate;
-        let p0 = self.p0;
+        let p0 = &self.p0;
         let nis = match &mut self.filter {
             Filter::Both(f) => run_step(
                 f,
-                &model,
+                model,
                 input.duty,
                 dt,
                 plausible.then(|| SVector::<f64, 2>::new(z.0, z.1)),
-                &p0,
+                p0,
                 gate.is_some(),
                 &mut health,
             ),
             Filter::Upper(f) => run_step(
                 f,
-                &model,
+                model,
                 input.duty,
                 dt,
                 plausible.then(|| SVector::<f64, 1>::new(z.0)),
-                &p0,
+                p0,
                 gate.is_some(),
                 &mut health,
             ),
@@ -488,6 +488,7 @@ impl RoadEstimator {
         health.alpha_at_bound = alpha <= prm.alpha_min || alpha >= prm.alpha_max;
         health.wheel_locked = self.phase == Phase::Running && w1 == 0.0;
         let var_alpha = p[(IDX_ALPHA, IDX_ALPHA)];
+        let instantaneous_mu = self.model.instantaneous_mu(&x);
         EstimatorOutput {
             road_alpha: alpha,
             road_alpha_std: if var_alpha > 0.0 {
@@ -496,9 +497,12 @@ impl RoadEstimator {
                 0.0
             },
             scheduling_mu: lugre::steady_state_mu(&prm.lugre, alpha_mu, prm.scheduling_slip, v),
-            instantaneous_mu: self.model.instantaneous_mu(&x),
+            instantaneous_mu,
             slip,
-            normal_force_n: self.model.loads_at(&x).normal_force_n,
+            normal_force_n: self
+                .model
+                .loads_with_mu(&x, instantaneous_mu)
+                .normal_force_n,
             state: EstimatedState::from_vector(&x),
             covariance: p,
             nis,

@@ -27,9 +27,9 @@
 //! brake holds (if it can: holding torque `<= M`). The paper's Eq. (27) (forward Euler on
 //! everything) is available as [`Discretization::ForwardEuler`] only to show its instability.
 
-use lugre::DynamicModel;
+use lugre::{BristleStep, DynamicModel};
 use nalgebra::{SMatrix, SVector};
-use ukf::UkfModel;
+use ukf::{SigmaPoints, UkfModel};
 
 use super::params::{Discretization, EstimatorParams};
 
@@ -189,7 +189,11 @@ impl ProcessModel {
 
     /// Loads at a state (instantaneous friction; locked when `omega1 = 0` and the brake holds).
     pub fn loads_at(&self, x: &StateVector) -> WheelLoads {
-        let mu = self.instantaneous_mu(x);
+        self.loads_with_mu(x, self.instantaneous_mu(x))
+    }
+
+    /// [`ProcessModel::loads_at`] with `mu = self.instantaneous_mu(x)` already computed.
+    pub(crate) fn loads_with_mu(&self, x: &StateVector, mu: f64) -> WheelLoads {
         let w1 = nonneg(x[IDX_W1]);
         let w2 = nonneg(x[IDX_W2]);
         let cap = nonneg(x[IDX_TORQUE]);
@@ -209,7 +213,88 @@ impl ProcessModel {
         }
     }
 
+    /// [`ProcessModel::transition`] of all the sigma points of one predict, bit-identical to
+    /// calling it on each point but sharing the work that points have in common with the
+    /// centre point (with the Cholesky factor lower triangular, the points of the last
+    /// columns perturb only the trailing states):
+    ///
+    /// * a point whose `z, omega1, omega2, alpha, M` are those of the centre (the angle
+    ///   columns) differs only in the angles, which the step merely integrates: its result
+    ///   is the centre's with its own angles;
+    /// * a point whose friction inputs of the first pass (`z`, the clamped speeds and the
+    ///   clamped alpha) are those of the centre (e.g. the torque column) reuses the centre's
+    ///   first bristle step.
+    ///
+    /// Equality is tested on the bit patterns, so the shortcut never changes a result.
+    pub fn transition_sigma_points(
+        &self,
+        sigmas: &SigmaPoints<STATE_DIM, STATE_DIM>,
+        duty: f64,
+    ) -> SigmaPoints<STATE_DIM, STATE_DIM> {
+        if self.p.discretization != Discretization::ExactBristleMidpoint {
+            return sigmas.map(|x| self.transition(x, duty));
+        }
+        let xc = &sigmas.center;
+        let (center, first_c) = self.step_exact_with(xc, duty, None);
+        let key_c = first_c.key;
+        let torque_c = xc[IDX_TORQUE].to_bits();
+        let dt = self.p.period_s;
+        let w1_0 = nonneg(xc[IDX_W1]);
+        let w2_0 = nonneg(xc[IDX_W2]);
+        let one = |col: &[f64; STATE_DIM]| -> [f64; STATE_DIM] {
+            let x = StateVector::from(*col);
+            if self.first_pass_key(&x) == key_c {
+                if x[IDX_TORQUE].to_bits() == torque_c {
+                    // only the angles differ: same expressions as `step_exact`
+                    let mut out = center;
+                    // the raw alpha (the key holds the clamped one) is carried along
+                    out[IDX_ALPHA] = x[IDX_ALPHA];
+                    out[IDX_TH1] = x[IDX_TH1] + dt * 0.5 * (w1_0 + center[IDX_W1]);
+                    out[IDX_TH2] = x[IDX_TH2] + dt * 0.5 * (w2_0 + center[IDX_W2]);
+                    return out.data.0[0];
+                }
+                return self.step_exact_with(&x, duty, Some(&first_c)).0.data.0[0];
+            }
+            self.step_exact_with(&x, duty, None).0.data.0[0]
+        };
+        let mut plus = SMatrix::<f64, STATE_DIM, STATE_DIM>::zeros();
+        let mut minus = SMatrix::<f64, STATE_DIM, STATE_DIM>::zeros();
+        for (out, col) in plus.data.0.iter_mut().zip(sigmas.plus.data.0.iter()) {
+            *out = one(col);
+        }
+        for (out, col) in minus.data.0.iter_mut().zip(sigmas.minus.data.0.iter()) {
+            *out = one(col);
+        }
+        SigmaPoints {
+            center,
+            plus,
+            minus,
+        }
+    }
+
+    /// Bit patterns of the inputs of the first bristle step of `step_exact`.
+    fn first_pass_key(&self, x: &StateVector) -> [u64; 4] {
+        [
+            x[IDX_Z].to_bits(),
+            nonneg(x[IDX_W1]).to_bits(),
+            nonneg(x[IDX_W2]).to_bits(),
+            self.friction_alpha(x[IDX_ALPHA]).to_bits(),
+        ]
+    }
+
     fn step_exact(&self, x: &StateVector, duty: f64) -> StateVector {
+        self.step_exact_with(x, duty, None).0
+    }
+
+    /// `step_exact`, optionally with the first bristle step already known (`reuse`, valid
+    /// if its key equals this state's), returning the first bristle step too.
+    #[inline(always)]
+    fn step_exact_with(
+        &self,
+        x: &StateVector,
+        duty: f64,
+        reuse: Option<&FirstPass>,
+    ) -> (StateVector, FirstPass) {
         let p = &self.p;
         let r = &p.rig;
         let dt = p.period_s;
@@ -229,9 +314,30 @@ impl ProcessModel {
         let mut z_end = z0;
         let mut w1_new = w1_0;
         let mut w2_new = w2_0;
-        for _ in 0..2 {
-            let v_rel = r.lower_radius_m * w2_mid - r.upper_radius_m * w1_mid;
-            let bristle = model.advance(&p.lugre, alpha, z0, v_rel, r.upper_radius_m * w1_mid, dt);
+        let key = [
+            z0.to_bits(),
+            w1_0.to_bits(),
+            w2_0.to_bits(),
+            alpha.to_bits(),
+        ];
+        let mut first: Option<BristleStep> = reuse.filter(|f| f.key == key).map(|f| f.bristle);
+        // overwritten by the first pass
+        let mut first_out = BristleStep {
+            z_end_m: z0,
+            mu_mean: 0.0,
+            rate_per_s: 0.0,
+        };
+        for pass in 0..2 {
+            let bristle = match first.take() {
+                Some(b) => b,
+                None => {
+                    let v_rel = r.lower_radius_m * w2_mid - r.upper_radius_m * w1_mid;
+                    model.advance(&p.lugre, alpha, z0, v_rel, r.upper_radius_m * w1_mid, dt)
+                }
+            };
+            if pass == 0 {
+                first_out = bristle;
+            }
             let mu = bristle.mu_mean;
             let held = if w1_0 == 0.0 {
                 self.locked_loads(mu, w2_mid, cap_mean)
@@ -265,7 +371,13 @@ impl ProcessModel {
         out[IDX_TORQUE] = m_end;
         out[IDX_TH1] = x[IDX_TH1] + dt * 0.5 * (w1_0 + w1_new);
         out[IDX_TH2] = x[IDX_TH2] + dt * 0.5 * (w2_0 + w2_new);
-        out
+        (
+            out,
+            FirstPass {
+                key,
+                bristle: first_out,
+            },
+        )
     }
 
     /// Eq. (27): forward Euler (with the same stiction clamp and the actuator in Euler form).
@@ -296,6 +408,14 @@ impl ProcessModel {
     }
 }
 
+/// The first bristle step of `step_exact` and the bit patterns of its inputs
+/// (`z`, clamped `omega1`, `omega2`, clamped alpha).
+#[derive(Debug, Clone, Copy)]
+struct FirstPass {
+    key: [u64; 4],
+    bristle: BristleStep,
+}
+
 /// `max(v, 0)` that maps NaN to NaN (so that the filter detects it) and never panics.
 fn nonneg(v: f64) -> f64 {
     if v < 0.0 { 0.0 } else { v }
@@ -305,6 +425,14 @@ impl UkfModel<STATE_DIM, 2> for ProcessModel {
     type Input = f64;
     fn f(&self, x: &StateVector, duty: &f64, _dt: f64) -> StateVector {
         self.transition(x, *duty)
+    }
+    fn f_sigma_points(
+        &self,
+        sigmas: &SigmaPoints<STATE_DIM, STATE_DIM>,
+        duty: &f64,
+        _dt: f64,
+    ) -> SigmaPoints<STATE_DIM, STATE_DIM> {
+        self.transition_sigma_points(sigmas, *duty)
     }
     /// Both encoders: `y = [theta1, theta2]`.
     fn h(&self, x: &StateVector) -> SVector<f64, 2> {
@@ -316,6 +444,14 @@ impl UkfModel<STATE_DIM, 1> for ProcessModel {
     type Input = f64;
     fn f(&self, x: &StateVector, duty: &f64, _dt: f64) -> StateVector {
         self.transition(x, *duty)
+    }
+    fn f_sigma_points(
+        &self,
+        sigmas: &SigmaPoints<STATE_DIM, STATE_DIM>,
+        duty: &f64,
+        _dt: f64,
+    ) -> SigmaPoints<STATE_DIM, STATE_DIM> {
+        self.transition_sigma_points(sigmas, *duty)
     }
     /// Upper encoder only (Eq. 22): `y = theta1`.
     fn h(&self, x: &StateVector) -> SVector<f64, 1> {
