@@ -180,10 +180,15 @@ pub fn run_closed_loop(
             true_mu,
         };
         if realtime {
+            // sleep to within 200 us of the deadline, then spin: OS sleeps overshoot by tens of us
             let deadline = start + Duration::from_secs_f64(t.time_s - period);
+            let spin = Duration::from_micros(200);
             let now = Instant::now();
-            if now < deadline {
-                std::thread::sleep(deadline - now);
+            if now + spin < deadline {
+                std::thread::sleep(deadline - now - spin);
+            }
+            while Instant::now() < deadline {
+                std::hint::spin_loop();
             }
             lateness_us.push(
                 Instant::now()
