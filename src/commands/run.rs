@@ -367,11 +367,15 @@ pub fn write_csv(path: &Path, ticks: &[Tick]) -> anyhow::Result<()> {
 
 /// Resolve the controller name: the flag, else the scenario's, else `gs`.
 pub fn controller_kind(flag: Option<&str>, scenario: &Scenario) -> anyhow::Result<ControllerKind> {
-    let name = flag.or(scenario.controller.as_deref()).unwrap_or("gs");
+    let (name, origin) = match (flag, scenario.controller.as_deref()) {
+        (Some(f), _) => (f, "--controller".to_string()),
+        (None, Some(s)) => (s, format!("controller (scenario '{}')", scenario.name)),
+        (None, None) => ("gs", "--controller".to_string()),
+    };
     ControllerKind::from_name(name).ok_or_else(|| {
         let names: Vec<&str> = ControllerKind::ALL.iter().map(|k| k.name()).collect();
         anyhow::anyhow!(
-            "--controller {name}: unknown controller (use one of {})",
+            "{origin} = {name}: unknown controller (use one of {})",
             names.join(", ")
         )
     })

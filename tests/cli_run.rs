@@ -1,0 +1,142 @@
+//! `absrig run` and `absrig compare` on the command line: the documented JSON keys, the
+//! trajectory file, `--realtime`, and bad input.
+
+mod common;
+use common::{absrig, assert_rejected};
+
+#[test]
+fn run_json_has_every_documented_key() {
+    let dir = std::env::temp_dir().join(format!("absrig-run-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let csv = dir.join("t.csv");
+    let out = absrig(&[
+        "run",
+        "--scenario",
+        "frozen-to-wet",
+        "--json",
+        "--csv",
+        csv.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert_eq!(text.lines().count(), 1);
+    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    for key in [
+        "version",
+        "schema_version",
+        "seed",
+        "scenario",
+        "controller",
+        "stop_distance_m",
+        "stop_time_s",
+        "slip_target",
+        "slip_rmse",
+        "slip_within_002",
+        "max_slip",
+        "wheel_lock_s",
+        "recovery_s",
+        "alpha_true_final",
+        "alpha_hat_final",
+        "alpha_settle_s",
+        "mu_hat_abs_err_rms",
+        "steps",
+        "step_ns_p50",
+        "step_ns_p99",
+        "step_ns_max",
+        "saturated_frac",
+        "faults",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}");
+    }
+    assert_eq!(v["controller"], "gs");
+    assert!(
+        v["recovery_s"].is_number(),
+        "a road change has a recovery time"
+    );
+    assert!(v.get("realtime").is_none());
+    let rows = std::fs::read_to_string(&csv).unwrap().lines().count() as u64;
+    assert_eq!(
+        rows,
+        v["steps"].as_u64().unwrap() + 1,
+        "header plus one row per tick"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn realtime_run_reports_its_pacing() {
+    // a short stop: 12 km/h to the 10 km/h cut-off
+    let dir = std::env::temp_dir().join(format!("absrig-rt-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("short.toml");
+    std::fs::write(
+        &file,
+        "initial_speed_kmh = 12.0\n[road]\ninitial_alpha = 0.5\n",
+    )
+    .unwrap();
+    let out = absrig(&[
+        "run",
+        "--scenario",
+        file.to_str().unwrap(),
+        "--realtime",
+        "--json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let rt = &v["realtime"];
+    for key in ["jitter_us_p99", "jitter_us_max", "deadline_misses"] {
+        assert!(rt[key].as_f64().is_some_and(|x| x >= 0.0), "{key}: {rt}");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn compare_json_lists_every_controller_on_every_scenario() {
+    let out = absrig(&["compare", "--json"]);
+    assert!(out.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let scenarios = v["scenarios"].as_array().unwrap();
+    assert_eq!(scenarios.len(), 5);
+    for s in scenarios {
+        assert!(s["ideal_stop_distance_m"].as_f64().unwrap() > 0.0);
+        assert_eq!(s["runs"].as_array().unwrap().len(), 6);
+    }
+    assert!(!v["checks"].as_array().unwrap().is_empty());
+}
+
+#[test]
+fn bad_input_is_rejected() {
+    assert_rejected(
+        &["run", "--controller", "fuzzy"],
+        &["--controller", "fuzzy"],
+    );
+    assert_rejected(&["run", "--scenario", "gravel"], &["gravel"]);
+    assert_rejected(&["run", "--scenario", "nope.toml"], &["nope.toml"]);
+    let dir = std::env::temp_dir().join(format!("absrig-run-bad-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("bad.toml");
+    std::fs::write(
+        &file,
+        "controller = \"gs\"\n[road]\ninitial_alpha = 0.5\n[estimator]\ninitial_alpha = 7.0\n",
+    )
+    .unwrap();
+    assert_rejected(
+        &["run", "--scenario", file.to_str().unwrap()],
+        &["estimator.initial_alpha", "7"],
+    );
+    std::fs::write(
+        &file,
+        "controller = \"magic\"\n[road]\ninitial_alpha = 0.5\n",
+    )
+    .unwrap();
+    assert_rejected(&["run", "--scenario", file.to_str().unwrap()], &["magic"]);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
