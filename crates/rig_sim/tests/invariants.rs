@@ -1,0 +1,56 @@
+//! Property tests of the plant's invariants under arbitrary brake commands: slip stays in
+//! [-0.01, 1], the upper wheel never turns backwards, everything stays finite, the brake
+//! never transmits more than its capacity, and the kinetic energy never exceeds its value at
+//! brake onset (the motor is released).
+//!
+//! Slip may go slightly negative, which is traction. While coasting, the road wheel's larger
+//! bearing drag lets the upper wheel run ahead. After a release, the bristle's spring hands
+//! back some of its energy. For the same reason the kinetic energy is not monotonic tick by
+//! tick, but it can never exceed what the run started with.
+
+use proptest::prelude::*;
+use rig_sim::{Command, Drive, RoadProfile, Scenario};
+
+fn duty() -> impl Strategy<Value = f64> {
+    prop_oneof![
+        Just(0.0),
+        Just(1.0),
+        Just(f64::NAN),
+        -1.0f64..2.0,
+        0.4f64..0.6
+    ]
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
+
+    #[test]
+    fn plant_invariants_hold_for_any_command_sequence(
+        alpha in 0.11f64..1.0,
+        alpha_after in 0.11f64..1.0,
+        kmh in 12.0f64..60.0,
+        duties in proptest::collection::vec((duty(), 1usize..200), 1..12),
+    ) {
+        let mut scenario = Scenario::new("prop", RoadProfile::step_at_time(alpha, 0.3, alpha_after));
+        scenario.initial_speed_kmh = kmh;
+        scenario.validate().unwrap();
+        let mut sim = scenario.simulator();
+        let ke0 = sim.kinetic_energy_j();
+        for (u, ticks) in duties {
+            for _ in 0..ticks {
+                let s = sim.step(&Command { brake_duty: u, drive: Drive::Released, ideal_slip: None });
+                let t = s.truth;
+                prop_assert!(t.upper_omega_rad_s >= 0.0 && t.lower_omega_rad_s >= 0.0);
+                prop_assert!((-0.01..=1.0).contains(&t.slip), "slip {}", t.slip);
+                for v in [t.mu, t.normal_force_n, t.bristle_z_m, t.brake_torque_nm, t.kinetic_energy_j] {
+                    prop_assert!(v.is_finite());
+                }
+                prop_assert!(t.brake_torque_nm <= t.brake_capacity_nm + 1e-9);
+                prop_assert!(t.kinetic_energy_j <= ke0 + 1e-9, "energy {} above the start {}", t.kinetic_energy_j, ke0);
+                if s.stop.is_some() {
+                    return Ok(());
+                }
+            }
+        }
+    }
+}
