@@ -27,7 +27,13 @@ fn inputs() -> impl Strategy<Value = (u64, i64, i64, bool, f64)> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+    // seeded, no regression files: every run checks the same cases
+    #![proptest_config(ProptestConfig {
+        cases: 64,
+        failure_persistence: None,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(3),
+        ..ProptestConfig::default()
+    })]
 
     #[test]
     fn step_never_panics_and_stays_in_range(

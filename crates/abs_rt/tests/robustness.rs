@@ -83,7 +83,12 @@ fn bad_parameters_are_named() {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 64, failure_persistence: None, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig {
+        cases: 64,
+        failure_persistence: None,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(5),
+        ..ProptestConfig::default()
+    })]
 
     /// Arbitrary duties (including NaN) and count increments: never panics, alpha stays in
     /// its box and finite.

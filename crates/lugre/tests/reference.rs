@@ -230,6 +230,13 @@ fn sigma1_choice_keeps_ramp_transients_near_the_curve() {
 }
 
 proptest! {
+    // seeded, no regression files: every run checks the same cases
+    #![proptest_config(ProptestConfig {
+        failure_persistence: None,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(11),
+        ..ProptestConfig::default()
+    })]
+
     #[test]
     fn steady_mu_is_bounded_by_sliding_friction(
         alpha in 0.05f64..2.0, slip in 0.0f64..=1.0, v in 0.1f64..20.0

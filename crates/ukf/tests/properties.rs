@@ -77,6 +77,7 @@ proptest! {
     #![proptest_config(ProptestConfig {
         cases: 24,
         failure_persistence: None,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(21),
         ..ProptestConfig::default()
     })]
 
@@ -119,6 +120,7 @@ proptest! {
     #![proptest_config(ProptestConfig {
         cases: 200,
         failure_persistence: None,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(22),
         ..ProptestConfig::default()
     })]
 
