@@ -399,7 +399,7 @@ impl Simulator {
                 .steady_state_mu(lugre, alpha, slip, road_speed_m_s);
             let fn_n = r.lever_torque_nm / (r.lever_length_m * (self.sin_phi - mu * self.cos_phi));
             let w1 = (1.0 - slip) * road_speed_m_s / r.upper_radius_m;
-            fn_n * r.upper_radius_m * mu - r.upper_viscous_nm_s * w1 - r.upper_static_nm
+            fn_n * r.upper_radius_m * mu - r.upper_bearing_nm(w1)
         };
         // residual(0) < 0 (bearing drag, no friction); the friction slope makes it positive
         // long before slip 0.05 on every road of the valid alpha range.
@@ -737,20 +737,7 @@ impl Simulator {
         // integrated with (midpoint rule). The kinetic energy is computed independently from
         // the final speeds; the energy test compares the two.
         let rig = &self.p.rig;
-        let bearing = (rig.upper_viscous_nm_s * w1_in
-            + if w1_in > 0.0 {
-                rig.upper_static_nm
-            } else {
-                0.0
-            })
-            * w1_in
-            + (rig.lower_viscous_nm_s * w2_in
-                + if w2_in > 0.0 {
-                    rig.lower_static_nm
-                } else {
-                    0.0
-                })
-                * w2_in;
+        let bearing = rig.upper_bearing_nm(w1_in) * w1_in + rig.lower_bearing_nm(w2_in) * w2_in;
         let st = &mut self.st;
         st.e_tire += h * loads.normal_n * mu_mean * v_rel;
         st.e_brake += h * loads.brake_nm * w1_in;
@@ -763,6 +750,12 @@ impl Simulator {
         st.th2 += h * 0.5 * (s0.w2 + w2_new);
         st.s_road += h * r2 * 0.5 * (s0.w2 + w2_new);
         st.brake_m = m_end;
+    }
+
+    /// Road-wheel acceleration imposed by the drive motor's speed loop (rad/s^2).
+    fn motor_accel(&self, target_rad_s: f64, w2: f64) -> f64 {
+        let a_max = self.p.sensors.motor_max_accel_rad_s2;
+        ((target_rad_s - w2) / MOTOR_LOOP_TIME_CONSTANT_S).clamp(-a_max, a_max)
     }
 
     /// Lever denominator of Eq. (8), `L (sin phi - mu cos phi)`, guarded; and its floor.
@@ -785,14 +778,13 @@ impl Simulator {
         let (r1, r2) = (rig.upper_radius_m, rig.lower_radius_m);
         let (j1, j2) = (rig.upper_inertia_kg_m2, rig.lower_inertia_kg_m2);
         let (denom, min_denom, mut guard) = self.lever_denominator(mu);
-        let b1 = rig.upper_viscous_nm_s * w1 + if w1 > 0.0 { rig.upper_static_nm } else { 0.0 };
-        let b2 = rig.lower_viscous_nm_s * w2 + if w2 > 0.0 { rig.lower_static_nm } else { 0.0 };
+        let b1 = rig.upper_bearing_nm(w1);
+        let b2 = rig.lower_bearing_nm(w2);
         // tau = Fn mu k + t0 (affine in Fn); Fn (denom - mu k) = Mg + t0.
         let (k, t0, motor_accel) = match drive {
             Drive::Released => (r1 + j1 * c * r2 / j2, -b1 + j1 * c * b2 / j2, None),
             Drive::HoldSpeed { target_rad_s } => {
-                let a_max = self.p.sensors.motor_max_accel_rad_s2;
-                let accel = ((target_rad_s - w2) / MOTOR_LOOP_TIME_CONSTANT_S).clamp(-a_max, a_max);
+                let accel = self.motor_accel(target_rad_s, w2);
                 (r1, -b1 - j1 * c * accel, Some(accel))
             }
         };
@@ -846,18 +838,13 @@ impl Simulator {
         let w1_dot = if locked {
             0.0
         } else {
-            let bearing =
-                rig.upper_viscous_nm_s * w1 + if w1 > 0.0 { rig.upper_static_nm } else { 0.0 };
-            (normal_n * r1 * mu - brake_nm - bearing) / rig.upper_inertia_kg_m2
+            (normal_n * r1 * mu - brake_nm - rig.upper_bearing_nm(w1)) / rig.upper_inertia_kg_m2
         };
-        let road_load = normal_n * r2 * mu
-            + rig.lower_viscous_nm_s * w2
-            + if w2 > 0.0 { rig.lower_static_nm } else { 0.0 };
+        let road_load = normal_n * r2 * mu + rig.lower_bearing_nm(w2);
         let (w2_dot, motor_nm) = match drive {
             Drive::Released => (-road_load / rig.lower_inertia_kg_m2, 0.0),
             Drive::HoldSpeed { target_rad_s } => {
-                let a_max = self.p.sensors.motor_max_accel_rad_s2;
-                let accel = ((target_rad_s - w2) / MOTOR_LOOP_TIME_CONSTANT_S).clamp(-a_max, a_max);
+                let accel = self.motor_accel(target_rad_s, w2);
                 (accel, rig.lower_inertia_kg_m2 * accel + road_load)
             }
         };
