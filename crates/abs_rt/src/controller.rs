@@ -39,7 +39,9 @@
 //! 0 (brake released) and is flagged `non_finite`.
 
 use crate::road_estimator::{EstimatorInput, EstimatorOutput, EstimatorParams, RoadEstimator};
-use crate::schedule::{SchedulePoint, input_gain, s_of_mu, scheduled_gain};
+use crate::schedule::{
+    SchedulePoint, equilibrium_torque_nm, gain_from_decision, input_gain, s_of_mu, scheduled_gain,
+};
 use crate::{EstimatorError, gain_table};
 
 /// Which controller runs.
@@ -321,14 +323,13 @@ impl Controller {
         if params.lqr_vertex >= crate::schedule::VERTICES {
             return Err(ControllerError::Invalid("lqr_vertex"));
         }
-        let x = nalgebra::Matrix3::from_row_slice(&gain_table::X11[params.lqr_vertex]);
-        let y = nalgebra::Vector3::from_row_slice(&gain_table::Y1[params.lqr_vertex]);
-        let k = x
-            .cholesky()
-            .ok_or(ControllerError::Invalid(
-                "lqr_vertex (X11 not positive definite)",
-            ))?
-            .solve(&y);
+        let fixed_gain = gain_from_decision(
+            &nalgebra::Matrix3::from_row_slice(&gain_table::X11[params.lqr_vertex]),
+            &nalgebra::RowVector3::from_row_slice(&gain_table::Y1[params.lqr_vertex]),
+        )
+        .ok_or(ControllerError::Invalid(
+            "lqr_vertex (X11 not positive definite)",
+        ))?;
         let mu0 = 0.5 * (gain_table::MU_BOUNDS[0] + gain_table::MU_BOUNDS[1]);
         Ok(Self {
             p: params,
@@ -342,8 +343,8 @@ impl Controller {
             mu_hat: mu0,
             last_s: s_of_mu(mu0).unwrap_or(0.0),
             last_theta3: 0.0,
-            gain: [k[0], k[1], k[2]],
-            fixed_gain: [k[0], k[1], k[2]],
+            gain: fixed_gain,
+            fixed_gain,
             last: Outputs::IDLE,
         })
     }
@@ -515,10 +516,11 @@ impl Controller {
             let s = s_of_mu(self.mu_hat).unwrap_or(self.last_s);
             let g = input_gain(s);
             let theta3 = omega2 * g;
-            let omega2_rate = -(est.normal_force_n * rig.lower_radius_m * est.instantaneous_mu
-                + rig.lower_viscous_nm_s * omega2
-                + rig.lower_static_nm)
-                / rig.lower_inertia_kg_m2;
+            let omega2_rate = self.estimator.model().lower_accel(
+                est.normal_force_n,
+                est.instantaneous_mu,
+                omega2,
+            );
             let theta = [
                 omega2,
                 s,
@@ -551,9 +553,7 @@ impl Controller {
                 },
             };
             self.gain = gain;
-            // Eq. (15) with ERRATA 5: tau* = -S Mg C3 / (C3 S + C4)
-            let [_, c3, _] = gain_table::SLIP_CONSTANTS;
-            let ff = (-s * rig.lever_torque_nm * c3 / g) * ramp;
+            let ff = equilibrium_torque_nm(s, rig.lever_torque_nm) * ramp;
             let x_tau = est.state.brake_torque_nm - ff;
             let u = gain[0] * self.integral_s + gain[1] * error + gain[2] * x_tau;
             (ff + u, ff, theta, gain)

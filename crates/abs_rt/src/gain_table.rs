@@ -25,6 +25,8 @@ pub const ACTUATOR_RATE_PER_S: f64 = 2.037e1;
 pub const LEVER_LENGTH_M: f64 = 3.7e-1;
 /// Lever angle phi used by the design (degrees).
 pub const LEVER_ANGLE_DEG: f64 = 6.561e1;
+/// `[sin phi, cos phi]` of the design's lever angle (libm, as on the target).
+pub const LEVER_SIN_COS: [f64; 2] = [9.107557472598559e-1, 4.129454792501566e-1];
 /// `[lo, hi]` of the friction coefficient mu covered by the box.
 pub const MU_BOUNDS: [f64; 2] = [5e-2, 7e-1];
 /// `[lo, hi]` of theta1..theta6.

@@ -39,16 +39,33 @@ pub struct ScheduledGain {
 pub enum ScheduleError {
     /// A parameter is NaN or infinite.
     NonFinite,
-    /// The interpolated `X11` is not positive definite (cannot happen for a verified table).
+    /// The interpolated `X11` is not positive definite, or the gain is not finite (cannot
+    /// happen for a verified table).
     NotPositiveDefinite,
 }
 
 /// Eq. (13): `S(mu) = mu / (L (sin phi - mu cos phi))` with the design's lever; `None` where
 /// the denominator is not positive or mu is not finite.
 pub fn s_of_mu(mu: f64) -> Option<f64> {
-    let phi = gain_table::LEVER_ANGLE_DEG.to_radians();
-    let d = gain_table::LEVER_LENGTH_M * (libm::sin(phi) - mu * libm::cos(phi));
+    let [sin_phi, cos_phi] = gain_table::LEVER_SIN_COS;
+    let d = gain_table::LEVER_LENGTH_M * (sin_phi - mu * cos_phi);
     (mu.is_finite() && d > 0.0).then(|| mu / d)
+}
+
+/// Eq. (15) with the sign of ERRATA 5: the equilibrium brake torque (N m) that holds lambda*
+/// at friction `S`, written with the constants of Eq. (17): `tau* = -S Mg C3 / (C3 S + C4)`
+/// (`Mg` = `lever_torque_nm`, the paper's tau_b).
+pub fn equilibrium_torque_nm(s: f64, lever_torque_nm: f64) -> f64 {
+    let [_, c3, _] = gain_table::SLIP_CONSTANTS;
+    -s * lever_torque_nm * c3 / input_gain(s)
+}
+
+/// `K = Y1 X11^-1` (1x3) by a Cholesky solve; `None` if `X11` is not positive definite or
+/// the gain is not finite.
+pub fn gain_from_decision(x11: &Matrix3<f64>, y1: &RowVector3<f64>) -> Option<[f64; 3]> {
+    let k = x11.cholesky()?.solve(&y1.transpose());
+    let gain = [k[0], k[1], k[2]];
+    gain.iter().all(|g| g.is_finite()).then_some(gain)
 }
 
 /// `g*(S) = C3 S + C4` (Eq. 12 at lambda*), the input gain of Eq. (17) times omega2.
@@ -144,12 +161,7 @@ pub fn scheduled_gain(point: &SchedulePoint) -> Result<ScheduledGain, ScheduleEr
     let (inside, mask) = clamp_to_box(point);
     let weights = vertex_weights(&inside);
     let (x11, y1) = decision_at(&weights);
-    let chol = x11.cholesky().ok_or(ScheduleError::NotPositiveDefinite)?;
-    let k = chol.solve(&y1.transpose());
-    let gain = [k[0], k[1], k[2]];
-    if gain.iter().any(|g| !g.is_finite()) {
-        return Err(ScheduleError::NonFinite);
-    }
+    let gain = gain_from_decision(&x11, &y1).ok_or(ScheduleError::NotPositiveDefinite)?;
     Ok(ScheduledGain {
         gain,
         clamped: mask != 0,

@@ -221,6 +221,13 @@ impl GainTable {
             "/// Lever angle phi used by the design (degrees).\npub const LEVER_ANGLE_DEG: f64 = {:e};",
             r.lever_angle_deg
         );
+        let phi = r.lever_angle_deg.to_radians();
+        let _ = writeln!(
+            s,
+            "/// `[sin phi, cos phi]` of the design's lever angle (libm, as on the target).\npub const LEVER_SIN_COS: [f64; 2] = [{:e}, {:e}];",
+            libm::sin(phi),
+            libm::cos(phi)
+        );
         let _ = writeln!(
             s,
             "/// `[lo, hi]` of the friction coefficient mu covered by the box.\npub const MU_BOUNDS: [f64; 2] = [{:e}, {:e}];",

@@ -31,3 +31,21 @@ fn abs_rt_schedule_matches_the_solution() {
         }
     }
 }
+
+/// The run-time Eq. (13) and Eq. (15) of `abs_rt` (from the table's constants) agree with the
+/// design model's own forms.
+#[test]
+fn abs_rt_friction_factor_and_feedforward_match_the_design_model() {
+    let rig = DesignConfig::default().rig;
+    for mu in [0.05, 0.17, 0.4, 0.63, 0.7] {
+        let s_design = rig.s_of_mu(mu).unwrap();
+        let s_rt = abs_rt::schedule::s_of_mu(mu).unwrap();
+        assert!((s_rt - s_design).abs() <= 1e-12 * s_design, "S({mu})");
+        let tau_design = rig.equilibrium_torque_nm(s_design, 0.2);
+        let tau_rt = abs_rt::schedule::equilibrium_torque_nm(s_rt, rig.lever_torque_nm);
+        assert!(
+            (tau_rt - tau_design).abs() <= 1e-9 * tau_design,
+            "tau*({mu}): {tau_rt} vs {tau_design}"
+        );
+    }
+}

@@ -130,7 +130,7 @@ impl ProcessModel {
     pub fn turning_loads(&self, mu: f64, w1: f64, w2: f64, cap_nm: f64) -> WheelLoads {
         let r = &self.p.rig;
         let fn_n = (r.lever_torque_nm + cap_nm) / self.lever_denominator(mu);
-        let b1 = r.upper_viscous_nm_s * w1 + if w1 > 0.0 { r.upper_static_nm } else { 0.0 };
+        let b1 = r.upper_bearing_nm(w1);
         WheelLoads {
             normal_force_n: fn_n,
             brake_torque_nm: cap_nm,
@@ -166,10 +166,11 @@ impl ProcessModel {
         })
     }
 
-    fn lower_accel(&self, fn_n: f64, mu: f64, w2: f64) -> f64 {
+    /// Road-wheel acceleration of Eq. (6) with its bearing (rad/s^2), for a normal force
+    /// (N), a friction coefficient and the road-wheel speed (rad/s).
+    pub fn lower_accel(&self, fn_n: f64, mu: f64, w2: f64) -> f64 {
         let r = &self.p.rig;
-        let b2 = r.lower_viscous_nm_s * w2 + if w2 > 0.0 { r.lower_static_nm } else { 0.0 };
-        -(fn_n * r.lower_radius_m * mu + b2) / r.lower_inertia_kg_m2
+        -(fn_n * r.lower_radius_m * mu + r.lower_bearing_nm(w2)) / r.lower_inertia_kg_m2
     }
 
     /// Instantaneous friction of Eq. (2) at a state (`mu = sigma0 z + sigma1 z' + sigma2 v_r`).

@@ -33,6 +33,26 @@ pub struct RigMechanics {
 }
 
 impl RigMechanics {
+    /// Bearing torque of the upper wheel, `d1 w1 + M10` while it turns forward (N m).
+    pub fn upper_bearing_nm(&self, w1_rad_s: f64) -> f64 {
+        self.upper_viscous_nm_s * w1_rad_s
+            + if w1_rad_s > 0.0 {
+                self.upper_static_nm
+            } else {
+                0.0
+            }
+    }
+
+    /// Bearing torque of the road wheel, `d2 w2 + M20` while it turns forward (N m).
+    pub fn lower_bearing_nm(&self, w2_rad_s: f64) -> f64 {
+        self.lower_viscous_nm_s * w2_rad_s
+            + if w2_rad_s > 0.0 {
+                self.lower_static_nm
+            } else {
+                0.0
+            }
+    }
+
     /// The documented Inteco rig (ERRATA, rig table).
     pub const INTECO: Self = Self {
         upper_radius_m: 0.0995,
