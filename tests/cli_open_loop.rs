@@ -1,13 +1,12 @@
 //! `absrig open-loop` and the default run: output keys, CSV, and bad input.
 
 mod common;
-use common::{absrig, assert_rejected};
+use common::{Scratch, absrig, assert_rejected};
 use std::process::Command;
 
 #[test]
 fn json_summary_and_csv() {
-    let dir = std::env::temp_dir().join(format!("absrig-open-loop-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = Scratch::new("open-loop");
     let csv = dir.join("run.csv");
     let out = absrig(&[
         "open-loop",
@@ -47,7 +46,6 @@ fn json_summary_and_csv() {
     let mut lines = text.lines();
     assert!(lines.next().unwrap().starts_with("time_s,duty,"));
     assert_eq!(lines.count() as u64, v["steps"].as_u64().unwrap());
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
@@ -83,8 +81,7 @@ fn bad_input_is_rejected() {
         &["open-loop", "--duty", "0.5", "--speed", "3"],
         &["--speed"],
     );
-    let dir = std::env::temp_dir().join(format!("absrig-bad-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = Scratch::new("bad");
     let bad = dir.join("bad.toml");
     std::fs::write(
         &bad,
@@ -101,15 +98,13 @@ fn bad_input_is_rejected() {
         ],
         &["plant.rig.upper_inertia_kg_m2", "-1"],
     );
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
 fn default_run_says_what_it_does() {
-    let dir = std::env::temp_dir().join(format!("absrig-default-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = Scratch::new("default");
     let out = Command::new(env!("CARGO_BIN_EXE_absrig"))
-        .current_dir(&dir)
+        .current_dir(&dir.0)
         .output()
         .unwrap();
     assert!(
@@ -123,5 +118,4 @@ fn default_run_says_what_it_does() {
         "{text}"
     );
     assert!(dir.join("out/run-wet-gs.csv").exists());
-    std::fs::remove_dir_all(&dir).unwrap();
 }

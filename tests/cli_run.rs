@@ -2,12 +2,11 @@
 //! trajectory file, `--realtime`, and bad input.
 
 mod common;
-use common::{absrig, assert_rejected};
+use common::{Scratch, absrig, assert_rejected};
 
 #[test]
 fn run_json_has_every_documented_key() {
-    let dir = std::env::temp_dir().join(format!("absrig-run-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = Scratch::new("run");
     let csv = dir.join("t.csv");
     let out = absrig(&[
         "run",
@@ -64,14 +63,12 @@ fn run_json_has_every_documented_key() {
         v["steps"].as_u64().unwrap() + 1,
         "header plus one row per tick"
     );
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
 fn realtime_run_reports_its_pacing() {
     // a short stop: 12 km/h to the 10 km/h cut-off
-    let dir = std::env::temp_dir().join(format!("absrig-rt-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = Scratch::new("rt");
     let file = dir.join("short.toml");
     std::fs::write(
         &file,
@@ -95,7 +92,6 @@ fn realtime_run_reports_its_pacing() {
     for key in ["jitter_us_p99", "jitter_us_max", "deadline_misses"] {
         assert!(rt[key].as_f64().is_some_and(|x| x >= 0.0), "{key}: {rt}");
     }
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
@@ -120,8 +116,7 @@ fn bad_input_is_rejected() {
     );
     assert_rejected(&["run", "--scenario", "gravel"], &["gravel"]);
     assert_rejected(&["run", "--scenario", "nope.toml"], &["nope.toml"]);
-    let dir = std::env::temp_dir().join(format!("absrig-run-bad-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = Scratch::new("run-bad");
     let file = dir.join("bad.toml");
     std::fs::write(
         &file,
@@ -138,5 +133,4 @@ fn bad_input_is_rejected() {
     )
     .unwrap();
     assert_rejected(&["run", "--scenario", file.to_str().unwrap()], &["magic"]);
-    std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -1,4 +1,6 @@
 //! Helpers shared by the CLI integration tests.
+// Each test binary compiles this module and uses a subset of it.
+#![allow(dead_code)]
 
 use std::process::{Command, Output};
 
@@ -20,4 +22,28 @@ pub fn assert_rejected(args: &[&str], needles: &[&str]) {
         assert!(err.contains(needle), "{args:?}: '{needle}' not in: {err}");
     }
     assert!(out.stdout.is_empty(), "{args:?} printed to stdout");
+}
+
+/// A scratch directory under the system temp dir, unique per test process and tag, removed
+/// when dropped (also when the test fails).
+pub struct Scratch(pub std::path::PathBuf);
+
+impl Scratch {
+    /// Create `<tmp>/absrig-<tag>-<pid>`.
+    pub fn new(tag: &str) -> Self {
+        let dir = std::env::temp_dir().join(format!("absrig-{tag}-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).expect("create the scratch dir");
+        Self(dir)
+    }
+
+    /// A path inside the directory.
+    pub fn join(&self, name: &str) -> std::path::PathBuf {
+        self.0.join(name)
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
 }
