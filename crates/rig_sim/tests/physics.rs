@@ -11,26 +11,31 @@ fn record(scenario: &Scenario, duty: f64) -> Vec<Sample> {
     run_open_loop(scenario, duty, true).samples
 }
 
+/// Kinetic energy lost since brake onset equals the integrated dissipation (tire, brake,
+/// bearings, minus motor work) within 1e-4 relative, at every 50th tick and at the last.
+fn assert_energy_balance(run: &rig_sim::OpenLoopRun, label: &str) {
+    let ke0 = run.summary.initial_kinetic_energy_j;
+    for s in run.samples.iter().step_by(50).chain(run.samples.last()) {
+        let t = &s.truth;
+        let lost = ke0 - t.kinetic_energy_j;
+        let dissipated =
+            t.tire_dissipated_j + t.brake_dissipated_j + t.bearing_dissipated_j - t.motor_work_j;
+        assert!(
+            (lost - dissipated).abs() <= 1e-4 * lost.abs().max(1e-3 * ke0),
+            "{label} t {}: lost {lost} dissipated {dissipated}",
+            t.time_s
+        );
+    }
+}
+
 #[test]
 fn kinetic_energy_lost_equals_integrated_dissipation() {
     for name in ROADS {
         let scenario = Scenario::builtin(name).unwrap();
         for duty in [0.45, 0.48, 0.6, 1.0] {
             let run = run_open_loop(&scenario, duty, true);
-            let ke0 = run.summary.initial_kinetic_energy_j;
-            // at every tick, not only at the end
-            for s in run.samples.iter().step_by(50).chain(run.samples.last()) {
-                let t = &s.truth;
-                let lost = ke0 - t.kinetic_energy_j;
-                let dissipated =
-                    t.tire_dissipated_j + t.brake_dissipated_j + t.bearing_dissipated_j
-                        - t.motor_work_j;
-                assert!(
-                    (lost - dissipated).abs() <= 1e-4 * lost.abs().max(1e-3 * ke0),
-                    "{name} duty {duty} t {}: lost {lost} dissipated {dissipated}",
-                    t.time_s
-                );
-            }
+            // at every 50th tick and the last, not only at the end
+            assert_energy_balance(&run, &format!("{name} duty {duty}"));
             assert!(run.summary.energy_balance_rel.abs() < 1e-4, "{name} {duty}");
             // every term dissipates
             let last = run.samples.last().unwrap().truth;
@@ -43,20 +48,8 @@ fn kinetic_energy_lost_equals_integrated_dissipation() {
         let scenario = Scenario::builtin(name).unwrap();
         for slip in [0.05, 0.2, 0.5, 1.0] {
             let run = run_ideal_slip(&scenario, slip);
-            let ke0 = run.summary.initial_kinetic_energy_j;
-            for s in run.samples.iter().step_by(50).chain(run.samples.last()) {
-                let t = &s.truth;
-                let lost = ke0 - t.kinetic_energy_j;
-                let dissipated =
-                    t.tire_dissipated_j + t.brake_dissipated_j + t.bearing_dissipated_j
-                        - t.motor_work_j;
-                assert!(
-                    (lost - dissipated).abs() <= 1e-4 * lost.abs().max(1e-3 * ke0),
-                    "{name} ideal slip {slip} t {}: lost {lost} dissipated {dissipated}",
-                    t.time_s
-                );
-                assert!(t.brake_torque_nm >= 0.0);
-            }
+            assert_energy_balance(&run, &format!("{name} ideal slip {slip}"));
+            assert!(run.samples.iter().all(|s| s.truth.brake_torque_nm >= 0.0));
             assert!(
                 run.summary.energy_balance_rel.abs() < 1e-4,
                 "{name} ideal slip {slip}: {}",
