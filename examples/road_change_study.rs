@@ -38,12 +38,9 @@
 //!
 //! Variants: the published `sigma1 = 4.9487 s/m` instead of the rig's 0.593; the change at
 //! another speed; the point-contact model (no `kappa`) instead of the average lumped one;
-//! 8 integration sub-steps instead of 2. The road change is blended over the contact patch
-//! (ERRATA 15). For the hard-step rows of the study, `RoadState::alpha_at` in
-//! `crates/rig_sim/src/road.rs` was patched (not committed) to add the whole alpha step once
-//! the boundary has entered, switched on by the environment variable
-//! `ABSRIG_SCRATCH_ROAD_STEP` (the patch is in the study's report); the header line says
-//! which road change the simulator actually ran.
+//! 8 integration sub-steps instead of 2. Every variant runs twice: with the road change
+//! blended over the contact patch (ERRATA 15, the project's default) and as a hard step in
+//! alpha (`RoadTransition::Step`, as in ERRATA 15's and 16's reference).
 //!
 //! Results (blended / hard step; `max e` and `rec` in the last two columns):
 //!
@@ -61,7 +58,7 @@
 use abs_rt::controller::{Controller, ControllerKind, ControllerParams, Inputs};
 use absrig::commands::run::recovery_time;
 use lugre::DynamicModel;
-use rig_sim::{Command, Drive, RoadProfile, Sample, Scenario};
+use rig_sim::{Command, Drive, RoadProfile, RoadTransition, Sample, Scenario};
 
 const TARGET: f64 = 0.2;
 const WINDOW_S: f64 = 0.3;
@@ -85,10 +82,13 @@ impl Variant {
         substeps: 2,
     };
 
-    fn scenario(&self, instant_brake: bool) -> Scenario {
+    fn scenario(&self, transition: RoadTransition, instant_brake: bool) -> Scenario {
         let mut s = Scenario::new(
             self.name,
-            RoadProfile::step_at_time(0.5, self.change_s, 1.0),
+            RoadProfile {
+                transition,
+                ..RoadProfile::step_at_time(0.5, self.change_s, 1.0)
+            },
         );
         s.plant.friction.lugre.sigma1_s_per_m = self.sigma1;
         s.plant.friction.model = self.model;
@@ -288,33 +288,6 @@ fn report(variant: &Variant, label: &str, samples: &[Sample], s: &Scenario) {
 }
 
 fn main() {
-    // Which road change the simulator runs: the first tick after the change shows it.
-    let base = Variant::BASE.scenario(false);
-    let stepped = rig_sim::run_ideal_slip(&base, TARGET)
-        .samples
-        .iter()
-        .find(|x| x.truth.time_s > Variant::BASE.change_s)
-        .is_some_and(|x| x.truth.road_alpha >= 1.0);
-    let road = if stepped {
-        "hard step (scratch patch)"
-    } else {
-        "blended over the patch"
-    };
-    println!("wet -> frozen (alpha 0.5 -> 1.0), road change {road}; window 0.3 s after it");
-    println!(
-        "{:<26} {:<10} {:>5} {:>7} {:>7} {:>9} {:>6} {:>6} {:>6} {:>6} {:>8}",
-        "variant",
-        "controller",
-        "km/h",
-        "max|e|",
-        "max e",
-        "max|e_enc|",
-        "rec",
-        "set5",
-        "back2",
-        "back05",
-        "mu_min"
-    );
     let published = Variant {
         name: "sigma1 4.95",
         sigma1: 4.9487,
@@ -349,22 +322,47 @@ fn main() {
             ..Variant::BASE
         },
     ];
-    for v in &variants {
-        let s = v.scenario(false);
-        report(
-            v,
-            "ideal-slip",
-            &rig_sim::run_ideal_slip(&s, TARGET).samples,
-            &s,
+    for transition in [RoadTransition::Blend, RoadTransition::Step] {
+        let road = match transition {
+            RoadTransition::Blend => "blended over the contact patch",
+            RoadTransition::Step => "hard step",
+        };
+        println!("\nwet -> frozen (alpha 0.5 -> 1.0), road change {road}; window 0.3 s after it");
+        println!(
+            "{:<26} {:<10} {:>5} {:>7} {:>7} {:>9} {:>6} {:>6} {:>6} {:>6} {:>8}",
+            "variant",
+            "controller",
+            "km/h",
+            "max|e|",
+            "max e",
+            "max|e_enc|",
+            "rec",
+            "set5",
+            "back2",
+            "back05",
+            "mu_min"
         );
-        let fast = v.scenario(true);
-        report(v, "truth-zoh", &truth_zoh(&fast), &fast);
-        for (label, kind, release) in [
-            ("oracle", ControllerKind::Oracle, false),
-            ("gs", ControllerKind::GainScheduled, false),
-            ("release", ControllerKind::Oracle, true),
-        ] {
-            report(v, label, &closed_loop(&s, kind, release), &s);
+        for v in &variants {
+            run_variant(v, transition);
         }
+    }
+}
+
+fn run_variant(v: &Variant, transition: RoadTransition) {
+    let s = v.scenario(transition, false);
+    report(
+        v,
+        "ideal-slip",
+        &rig_sim::run_ideal_slip(&s, TARGET).samples,
+        &s,
+    );
+    let fast = v.scenario(transition, true);
+    report(v, "truth-zoh", &truth_zoh(&fast), &fast);
+    for (label, kind, release) in [
+        ("oracle", ControllerKind::Oracle, false),
+        ("gs", ControllerKind::GainScheduled, false),
+        ("release", ControllerKind::Oracle, true),
+    ] {
+        report(v, label, &closed_loop(&s, kind, release), &s);
     }
 }

@@ -48,7 +48,7 @@ pub use params::{
     RigParams, SensorParams,
 };
 pub use rng::SplitMix64;
-pub use road::{RoadChange, RoadProfile};
+pub use road::{RoadChange, RoadProfile, RoadTransition};
 pub use run::{OpenLoopRun, OpenLoopSummary, find_lock_threshold, run_ideal_slip, run_open_loop};
 pub use scenario::{BUILTIN_SCENARIOS, Scenario, StopSpec};
 pub use sim::{

@@ -6,8 +6,13 @@
 //! `alpha_eff(s) = alpha_0 + sum_k (alpha_k - alpha_{k-1}) clamp((s - s_k) / L_patch, 0, 1)`,
 //! with `s` the distance the road surface has travelled (m) and `s_k` where boundary `k`
 //! entered the patch. A time-triggered change enters the patch at the distance reached at that
-//! time. Blending alpha linearly over the patch keeps `sigma1 dz/dt` bounded (a true step
-//! makes it spike toward the lever's singularity, `mu -> tan phi`).
+//! time. Blending alpha linearly over the patch keeps the size of the `sigma1 dz/dt` spike
+//! bounded (a true step makes it spike toward the lever's singularity, `mu -> tan phi`); the
+//! impulse of the reversal, `sigma1` times the change of the bristle deflection, is the same
+//! either way (see `examples/road_change_study.rs`).
+//!
+//! [`RoadTransition::Step`] switches the blend off (the whole change at once when the
+//! boundary enters the patch), to reproduce studies that use a step, such as ERRATA 15 and 16.
 
 use serde::{Deserialize, Serialize};
 
@@ -29,6 +34,18 @@ pub struct RoadChange {
     pub alpha: f64,
 }
 
+/// How a road change passes under the tire.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum RoadTransition {
+    /// Default: alpha blends linearly while the boundary crosses the contact patch
+    /// (ERRATA 15).
+    #[default]
+    Blend,
+    /// The whole change at once when the boundary reaches the patch (a step in alpha).
+    Step,
+}
+
 /// Road parameter alpha along the run.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -38,6 +55,9 @@ pub struct RoadProfile {
     /// Changes, in the order they occur.
     #[serde(default)]
     pub changes: Vec<RoadChange>,
+    /// How each change passes under the tire (TOML `transition = "blend" | "step"`).
+    #[serde(default)]
+    pub transition: RoadTransition,
 }
 
 impl RoadProfile {
@@ -46,6 +66,7 @@ impl RoadProfile {
         Self {
             initial_alpha: alpha,
             changes: Vec::new(),
+            transition: RoadTransition::Blend,
         }
     }
 
@@ -58,6 +79,7 @@ impl RoadProfile {
                 at_distance_m: None,
                 alpha: alpha_after,
             }],
+            transition: RoadTransition::Blend,
         }
     }
 
@@ -136,7 +158,8 @@ pub(crate) struct RoadState {
     entered: Vec<(f64, f64)>,
     next: usize,
     last_alpha: f64,
-    patch_length_m: f64,
+    /// Length over which a change blends (m); 0 for [`RoadTransition::Step`].
+    blend_length_m: f64,
 }
 
 impl RoadState {
@@ -147,7 +170,10 @@ impl RoadState {
             entered: Vec::with_capacity(profile.changes.len()),
             next: 0,
             last_alpha: profile.initial_alpha,
-            patch_length_m,
+            blend_length_m: match profile.transition {
+                RoadTransition::Blend => patch_length_m,
+                RoadTransition::Step => 0.0,
+            },
         }
     }
 
@@ -169,7 +195,14 @@ impl RoadState {
     pub(crate) fn alpha_at(&self, s_m: f64) -> f64 {
         let mut alpha = self.initial_alpha;
         for &(entry, delta) in &self.entered {
-            alpha += delta * ((s_m - entry) / self.patch_length_m).clamp(0.0, 1.0);
+            let fraction = if self.blend_length_m > 0.0 {
+                ((s_m - entry) / self.blend_length_m).clamp(0.0, 1.0)
+            } else if s_m >= entry {
+                1.0
+            } else {
+                0.0
+            };
+            alpha += delta * fraction;
         }
         alpha
     }
@@ -201,10 +234,37 @@ mod tests {
                 at_distance_m: Some(3.0),
                 alpha: 0.5,
             }],
+            transition: RoadTransition::Blend,
         };
         let mut st = RoadState::new(&profile, 0.25);
         st.advance_to(0.1, 3.1);
         assert!((st.alpha_at(3.1) - 0.8).abs() < 1e-12);
+    }
+
+    #[test]
+    fn step_transition_changes_at_once() {
+        let profile = RoadProfile {
+            transition: RoadTransition::Step,
+            ..RoadProfile::step_at_time(0.5, 0.5, 1.0)
+        };
+        let mut st = RoadState::new(&profile, 0.25);
+        st.advance_to(0.4, 5.0);
+        assert_eq!(st.alpha_at(5.0), 0.5);
+        st.advance_to(0.5, 6.0);
+        assert_eq!(st.alpha_at(6.0), 1.0);
+        assert_eq!(st.alpha_at(6.001), 1.0);
+    }
+
+    #[test]
+    fn transition_in_toml() {
+        let p: RoadProfile = toml::from_str("initial_alpha = 0.5").unwrap();
+        assert_eq!(p.transition, RoadTransition::Blend);
+        let p: RoadProfile = toml::from_str("initial_alpha = 0.5\ntransition = \"step\"").unwrap();
+        assert_eq!(p.transition, RoadTransition::Step);
+        let err = toml::from_str::<RoadProfile>("initial_alpha = 0.5\ntransition = \"ramp\"")
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("ramp") && err.contains("blend"), "{err}");
     }
 
     #[test]
@@ -225,6 +285,7 @@ mod tests {
                 at_distance_m: Some(1.0),
                 alpha: 1.0,
             }],
+            transition: RoadTransition::Blend,
         };
         assert!(
             both.validate("road")

@@ -13,6 +13,8 @@
 //!
 //! [road]                          # required
 //! initial_alpha = 0.5             # required, [0.05, 2]
+//! transition = "blend"            # optional: "blend" (default, alpha blends while the
+//!                                 # boundary crosses the patch, ERRATA 15) or "step"
 //! [[road.changes]]                # zero or more, in order
 //! at_time_s = 0.5                 # after brake onset (s) ... or at_distance_m (m)
 //! alpha = 1.0

@@ -1,7 +1,7 @@
 //! Scenario and rig TOML files: the shipped examples parse to the built-ins; invalid files are
 //! rejected with the key, the value and the allowed range.
 
-use rig_sim::{PlantParams, Scenario};
+use rig_sim::{PlantParams, RoadTransition, Scenario};
 use std::path::Path;
 
 fn repo_file(name: &str) -> std::path::PathBuf {
@@ -27,6 +27,15 @@ fn shipped_files_match_the_builtins() {
             && (a.sigma2_s_per_m - b.sigma2_s_per_m).abs() < 1e-12
     );
     assert!((a.mu_static - b.mu_static).abs() < 1e-12 && a.sigma0_per_m == b.sigma0_per_m);
+}
+
+#[test]
+fn step_file_differs_from_the_builtin_only_in_the_transition() {
+    let mut file = Scenario::from_file(&repo_file("wet-to-frozen-step.toml")).unwrap();
+    assert_eq!(file.road.transition, RoadTransition::Step);
+    file.road.transition = RoadTransition::Blend;
+    file.name = "wet-to-frozen".into();
+    assert_eq!(file, Scenario::builtin("wet-to-frozen").unwrap());
 }
 
 #[test]
