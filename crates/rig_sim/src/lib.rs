@@ -34,6 +34,11 @@
 //!
 //! Sign convention: that of `lugre` (`v_rel = r2 w2 - r1 w1 >= 0` and `mu >= 0` in braking),
 //! with Eq. (5), (6), (8) as printed (ERRATA 4).
+//!
+//! Determinism: transcendental functions come from the pure-Rust `libm` crate, like the
+//! `no_std` crates, not from the platform's C library (whose `exp`, `sin`, `log` may pick
+//! CPU-specific code paths that differ in the last bit). The same seed therefore gives the
+//! same run on every machine, which `tests/replay.rs` relies on.
 #![deny(missing_docs)]
 
 mod params;

@@ -64,7 +64,7 @@ impl RigParams {
     /// `sin(phi)` and `cos(phi)` of the lever angle.
     pub fn lever_sin_cos(&self) -> (f64, f64) {
         let phi = self.lever_angle_deg.to_radians();
-        (phi.sin(), phi.cos())
+        (libm::sin(phi), libm::cos(phi))
     }
 
     /// Static normal force at `mu = 0` and no brake, `Mg / (L sin phi)` (N): 58.2 N.

@@ -33,7 +33,7 @@ impl SplitMix64 {
     pub fn next_gaussian(&mut self) -> f64 {
         let u1 = self.next_open01();
         let u2 = self.next_open01();
-        (-2.0 * u1.ln()).sqrt() * (core::f64::consts::TAU * u2).cos()
+        (-2.0 * libm::log(u1)).sqrt() * libm::cos(core::f64::consts::TAU * u2)
     }
 }
 

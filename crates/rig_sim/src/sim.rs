@@ -598,7 +598,10 @@ impl Simulator {
             (self.actuator_cache.1, self.actuator_cache.2)
         } else {
             let x = self.p.actuator.rate_per_s * h;
-            let factors = ((-x).exp(), if x > 1e-12 { -(-x).exp_m1() / x } else { 1.0 });
+            let factors = (
+                libm::exp(-x),
+                if x > 1e-12 { -libm::expm1(-x) / x } else { 1.0 },
+            );
             self.actuator_cache = (h, factors.0, factors.1);
             factors
         }
