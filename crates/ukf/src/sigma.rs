@@ -258,6 +258,10 @@ impl<const D: usize, const N: usize> SigmaPoints<D, N> {
     /// residual): `(mean, sum Wc_i (chi_i - mean)(chi_i - mean)^T + noise)`.
     ///
     /// The deviations are computed once and shared by both factors of the outer products.
+    /// Only the upper triangle of the sum is accumulated and then mirrored: entry `(i, j)`
+    /// and entry `(j, i)` are the same sum of the same products (`d_i d_j = d_j d_i` exactly
+    /// in IEEE arithmetic), so the result is bit-identical to accumulating the full square.
+    /// `noise` is added entry by entry (it need not be exactly symmetric).
     pub(crate) fn transform(
         &self,
         w: &MerweWeights,
@@ -265,26 +269,29 @@ impl<const D: usize, const N: usize> SigmaPoints<D, N> {
     ) -> (SVector<f64, D>, SMatrix<f64, D, D>) {
         let mean = self.mean(w);
         let (d0, dp, dm) = self.deviations(&mean);
-        // c[j][i] = entry (i, j); the full square, each entry summed in point order
-        let mut c = noise.data.0;
+        // acc[j][i] = entry (i, j) for i <= j (column-major, upper triangle), each entry
+        // summed in point order
         let mut acc = [[0.0; D]; D];
-        for j in 0..D {
-            for i in 0..D {
-                acc[j][i] = (d0[i] * d0[j]) * w.wc0;
+        for (j, aj) in acc.iter_mut().enumerate() {
+            let dj = d0[j];
+            for (aij, di) in aj.iter_mut().zip(d0.iter()).take(j + 1) {
+                *aij = (*di * dj) * w.wc0;
             }
         }
-        for k in 0..2 * N {
-            let d = if k < N { &dp[k] } else { &dm[k - N] };
-            for j in 0..D {
+        for d in dp.iter().chain(dm.iter()) {
+            for (j, aj) in acc.iter_mut().enumerate() {
                 let dj = d[j];
-                for i in 0..D {
-                    acc[j][i] += (d[i] * dj) * w.wi;
+                for (aij, di) in aj.iter_mut().zip(d.iter()).take(j + 1) {
+                    *aij += (*di * dj) * w.wi;
                 }
             }
         }
+        // c[j][i] = entry (i, j)
+        let mut c = noise.data.0;
         for j in 0..D {
             for i in 0..D {
-                c[j][i] += acc[j][i];
+                let a = if i <= j { acc[j][i] } else { acc[i][j] };
+                c[j][i] += a;
             }
         }
         (mean, SMatrix::from_data(nalgebra::ArrayStorage(c)))
