@@ -161,6 +161,9 @@ pub struct Ukf<const N: usize, const M: usize> {
     /// Points `update` passes through `h`, valid only while `sigmas_valid`.
     sigmas: SigmaPoints<N, N>,
     sigmas_valid: bool,
+    /// The pending `sigmas` are the Merwe points of the current `(x, P)` (a redraw), not
+    /// propagated points.
+    sigmas_from_p: bool,
     /// Lower Cholesky factor of `(n + lambda) p`, valid only while `factor_valid` (it is
     /// exactly what factoring the current `p` would give, with no repair).
     factor: SMatrix<f64, N, N>,
@@ -221,6 +224,7 @@ impl<const N: usize, const M: usize> Ukf<N, M> {
                 minus: SMatrix::zeros(),
             },
             sigmas_valid: false,
+            sigmas_from_p: false,
             factor: SMatrix::zeros(),
             factor_valid: false,
             y: SVector::zeros(),
@@ -553,12 +557,14 @@ impl<const N: usize, const M: usize> Ukf<N, M> {
                 let (p_fixed, l2, rec) = self.factor(&p_prior, Stage::PriorSigmaPoints)?;
                 rec_prior = rec;
                 self.sigmas = points_from_factor(&x_prior, &l2);
+                self.sigmas_from_p = true;
                 self.p = p_fixed;
                 self.factor = l2;
                 self.factor_valid = true;
             }
             UpdateSigmas::ReusePropagated => {
                 self.sigmas = propagated;
+                self.sigmas_from_p = false;
                 self.p = p_prior;
                 self.factor_valid = false;
             }
@@ -609,30 +615,129 @@ impl<const N: usize, const M: usize> Ukf<N, M> {
                 stage: Stage::Measurement,
             });
         }
-        // points drawn here (stale pending points): (P used, its factor, points, repair)
-        let fresh;
-        let (p_base, base_factor, sigmas, rec_base) = if self.sigmas_valid {
-            (&self.p, None, &self.sigmas, Recovery::None)
-        } else {
-            if !all_finite(&self.x) {
-                return Err(UkfError::NonFinite {
-                    stage: Stage::SigmaPoints,
-                });
+        // points drawn here (stale pending points): (P used, its factor, points)
+        let (fresh, rec_base) = self.stale_base()?;
+        let drawn;
+        let sigmas = match &fresh {
+            None => &self.sigmas,
+            Some((_, l)) => {
+                drawn = points_from_factor(&self.x, l);
+                &drawn
             }
-            let (p_fixed, l, rec) = if self.factor_valid {
-                (self.p, self.factor, Recovery::None)
-            } else {
-                self.factor(&self.p, Stage::SigmaPoints)?
-            };
-            fresh = (p_fixed, l, points_from_factor(&self.x, &l));
-            (&fresh.0, Some(&fresh.1), &fresh.2, rec)
         };
         let measured = sigmas.try_map(|s| model.h(s)).ok_or(UkfError::NonFinite {
             stage: Stage::MeasurementModel,
         })?;
         let (z_pred, s) = measured.transform(&self.weights, &self.r);
         let pxz = sigmas.cross(&self.x, &measured, &z_pred, &self.weights);
-        if !all_finite(&z_pred) || !all_finite(&s) || !all_finite(&pxz) {
+        self.finish_update(fresh, rec_base, z, &z_pred, s, &pxz)
+    }
+
+    /// Measurement update for a **linear** measurement model `z = H x + v`,
+    /// `v ~ N(0, R)`: the same step as [`Ukf::update`] with `h(x) = H x`, computed in
+    /// closed form instead of through sigma points.
+    ///
+    /// In [`UpdateSigmas::Redraw`] mode (the default), and whenever the pending points are
+    /// stale, `update` passes the Merwe points of the current `(x, P)` through `h`. For a
+    /// linear `h` their unscented transform is exact (the weights sum to one, the points are
+    /// symmetric about `x`, and `sum Wi L_k L_k^T = P`), so `update` computes, up to
+    /// rounding, exactly the linear Kalman update, which this method evaluates directly:
+    ///
+    /// * `z_pred = H x`, `y = z - z_pred`;
+    /// * `P_xz = P H^T`, `S = H P H^T + R` (the upper triangle of `H P_xz`, mirrored, plus
+    ///   `R`);
+    /// * `NIS = y^T S^-1 y`, the gate, `K = P_xz S^-1`, `x = x + K y` (clamped),
+    ///   `P = P - K S K^T`, all as in [`Ukf::update`] (steps 3-6).
+    ///
+    /// It is cheaper (no sigma points, no `h` evaluations) and more accurate: the sigma
+    /// point sums `sum Wm_i H chi_i` cancel large terms when `x` is large compared with the
+    /// spread of the points (e.g. wheel angles of hundreds of radians with a spread of
+    /// `1e-3` rad), so `update` and `update_linear` agree to about
+    /// `1e-16 |x| / sqrt(eig(P))` relative, not to `1e-16`.
+    ///
+    /// Everything else is as in [`Ukf::update`]: the same checks and error stages, the same
+    /// repair of a stale covariance (if the pending points are stale and no factor of `P`
+    /// is cached, `(n + lambda) P` is factored with the recovery policy, exactly as when
+    /// `update` redraws), the same NIS gate, innovation and `S` in the report and in
+    /// [`Ukf::innovation`] / [`Ukf::innovation_cov`], the same bounds and the same
+    /// posterior factorization and recovery.
+    ///
+    /// In [`UpdateSigmas::ReusePropagated`] mode with pending propagated points the
+    /// closed form does not apply (their spread lacks `Q`); there this method runs
+    /// [`Ukf::update`] with `h(x) = H x` on those points.
+    ///
+    /// # Errors
+    /// As [`Ukf::update`]; [`UkfError::NonFinite`] with [`Stage::MeasurementModel`] if `H`
+    /// or `H x` is not finite.
+    pub fn update_linear(
+        &mut self,
+        h: &SMatrix<f64, M, N>,
+        z: &SVector<f64, M>,
+    ) -> Result<UpdateReport<M>, UkfError> {
+        if !all_finite(z) {
+            return Err(UkfError::NonFinite {
+                stage: Stage::Measurement,
+            });
+        }
+        if self.sigmas_valid && !self.sigmas_from_p {
+            return self.update(&LinearMeasurement(h), z);
+        }
+        let (fresh, rec_base) = self.stale_base()?;
+        let z_pred = h * self.x;
+        if !all_finite(h) || !all_finite(&z_pred) {
+            return Err(UkfError::NonFinite {
+                stage: Stage::MeasurementModel,
+            });
+        }
+        let pxz = {
+            let p_base = fresh.as_ref().map_or(&self.p, |f| &f.0);
+            p_base * h.transpose()
+        };
+        let hph = h * pxz;
+        let mut s = self.r;
+        for j in 0..M {
+            for i in 0..M {
+                s[(i, j)] += if i <= j { hph[(i, j)] } else { hph[(j, i)] };
+            }
+        }
+        self.finish_update(fresh, rec_base, z, &z_pred, s, &pxz)
+    }
+
+    /// Step 1 of [`Ukf::update`] for stale pending points: `None` if the pending points
+    /// are valid, else the (possibly repaired) `P` and its factor to draw them from.
+    #[allow(clippy::type_complexity)]
+    fn stale_base(
+        &self,
+    ) -> Result<(Option<(SMatrix<f64, N, N>, SMatrix<f64, N, N>)>, Recovery), UkfError> {
+        if self.sigmas_valid {
+            return Ok((None, Recovery::None));
+        }
+        if !all_finite(&self.x) {
+            return Err(UkfError::NonFinite {
+                stage: Stage::SigmaPoints,
+            });
+        }
+        if self.factor_valid {
+            return Ok((Some((self.p, self.factor)), Recovery::None));
+        }
+        let (p_fixed, l, rec) = self.factor(&self.p, Stage::SigmaPoints)?;
+        Ok((Some((p_fixed, l)), rec))
+    }
+
+    /// Steps 4-6 of [`Ukf::update`] from the predicted measurement, `S` and `P_xz`.
+    /// `fresh` is the (repaired) covariance and factor the points were drawn from when they
+    /// were stale, `None` when they were the pending ones (drawn from the current `P`).
+    #[inline(always)]
+    fn finish_update(
+        &mut self,
+        fresh: Option<(SMatrix<f64, N, N>, SMatrix<f64, N, N>)>,
+        rec_base: Recovery,
+        z: &SVector<f64, M>,
+        z_pred: &SVector<f64, M>,
+        s: SMatrix<f64, M, M>,
+        pxz: &SMatrix<f64, N, M>,
+    ) -> Result<UpdateReport<M>, UkfError> {
+        if !all_finite(z_pred) || !all_finite(&s) || !all_finite(pxz) {
             return Err(UkfError::NonFinite {
                 stage: Stage::Innovation,
             });
@@ -650,14 +755,13 @@ impl<const N: usize, const M: usize> Ukf<N, M> {
             && nis > threshold
         {
             // rejected: prior stays as posterior
-            let p_base = *p_base;
-            if let Some(l) = base_factor {
-                self.factor = *l;
+            if let Some((p_base, l)) = fresh {
+                self.p = p_base;
+                self.factor = l;
                 self.factor_valid = true;
             }
-            self.p = p_base;
             self.x_post = self.x;
-            self.p_post = p_base;
+            self.p_post = self.p;
             self.y = y;
             self.s = s;
             self.k = SMatrix::zeros();
@@ -674,7 +778,10 @@ impl<const N: usize, const M: usize> Ukf<N, M> {
         // K = P_xz S^-1  <=>  K^T = S^-1 P_xz^T (S symmetric)
         let k = cholesky_solve(&ls, &pxz.transpose()).transpose();
         let x_new = self.x + k * y;
-        let p_new = p_base - k * (s * k.transpose());
+        let p_new = {
+            let p_base = fresh.as_ref().map_or(&self.p, |f| &f.0);
+            p_base - k * (s * k.transpose())
+        };
         if !all_finite(&x_new) || !all_finite(&p_new) || !all_finite(&k) {
             return Err(UkfError::NonFinite {
                 stage: Stage::Posterior,
@@ -739,6 +846,20 @@ impl<const N: usize, const M: usize> Ukf<N, M> {
             return Ok((pj, l, Recovery::SymmetrizedAndJittered));
         }
         Err(UkfError::NotPositiveDefinite { stage })
+    }
+}
+
+/// `h(x) = H x` as a [`UkfModel`], for [`Ukf::update_linear`] on propagated points.
+struct LinearMeasurement<'a, const N: usize, const M: usize>(&'a SMatrix<f64, M, N>);
+
+impl<const N: usize, const M: usize> UkfModel<N, M> for LinearMeasurement<'_, N, M> {
+    type Input = ();
+    /// Never called (the update does not propagate).
+    fn f(&self, x: &SVector<f64, N>, _: &(), _: f64) -> SVector<f64, N> {
+        *x
+    }
+    fn h(&self, x: &SVector<f64, N>) -> SVector<f64, M> {
+        self.0 * x
     }
 }
 

@@ -25,6 +25,9 @@
 //! * **Update**: `S = UT(h(chi)) + R`, `P_xz = sum Wc_i (chi_i - x)(h_i - z_pred)^T`,
 //!   `K = P_xz S^-1`, `x += K y`, `P -= K S K^T` (no Joseph form, no symmetrization, as
 //!   filterpy).
+//! * **Linear measurements**: [`Ukf::update_linear`] takes `z = H x + v` in closed form
+//!   (`S = H P H^T + R`, `P_xz = P H^T`), which is what `update` computes for a linear `h`
+//!   in the default mode, up to rounding, without sigma points.
 //! * Naming as filterpy: [`Ukf::x_prior`], [`Ukf::p_prior`], [`Ukf::x_post`],
 //!   [`Ukf::p_post`]; [`Ukf::x`] / [`Ukf::p`] are the current estimate.
 //!
