@@ -19,7 +19,10 @@
 //!   they are strongly (negatively) correlated from one tick to the next; the angle error is
 //!   a single, bounded quantization error of `q / sqrt(12) = 4.4e-4 rad`, and the filter
 //!   integrates the speed information over many ticks itself. `R = (q^2 / 12) I` (default;
-//!   see [`NoiseTuning`]).
+//!   see [`NoiseTuning`]). The angles are states, so `h` is linear (a selection,
+//!   [`H_BOTH_ENCODERS`] / [`H_UPPER_ENCODER`]) and the measurement update is the
+//!   closed-form Kalman update [`ukf::Ukf::update_linear`], which the sigma-point update
+//!   equals up to rounding.
 //! * **Friction**: [`lugre::DynamicModel::AverageLumped`] (default, the plant's model) or
 //!   [`lugre::DynamicModel::PointContact`] (Eq. 23; biased, ERRATA 3).
 //! * **Discretization** (ERRATA 9): exact exponential bristle update with frozen speeds,
@@ -55,8 +58,8 @@ mod params;
 mod settle;
 
 pub use model::{
-    IDX_ALPHA, IDX_TH1, IDX_TH2, IDX_TORQUE, IDX_W1, IDX_W2, IDX_Z, ProcessModel, STATE_DIM,
-    StateMatrix, StateVector, WheelLoads,
+    H_BOTH_ENCODERS, H_UPPER_ENCODER, IDX_ALPHA, IDX_TH1, IDX_TH2, IDX_TORQUE, IDX_W1, IDX_W2,
+    IDX_Z, ProcessModel, STATE_DIM, StateMatrix, StateVector, WheelLoads,
 };
 pub use params::{
     BrakeActuator, Discretization, EstimatorParams, MeasurementMode, NoiseTuning, RigMechanics,
@@ -438,6 +441,7 @@ impl RoadEstimator {
             Filter::Both(f) => run_step(
                 f,
                 model,
+                &H_BOTH_ENCODERS,
                 input.duty,
                 dt,
                 plausible.then(|| SVector::<f64, 2>::new(z.0, z.1)),
@@ -448,6 +452,7 @@ impl RoadEstimator {
             Filter::Upper(f) => run_step(
                 f,
                 model,
+                &H_UPPER_ENCODER,
                 input.duty,
                 dt,
                 plausible.then(|| SVector::<f64, 1>::new(z.0)),
@@ -530,11 +535,14 @@ fn setup<const M: usize>(
     Ok(f)
 }
 
-/// Predict and (if `z` is given) update, with the fallback policy of the module docs.
+/// Predict and (if `z` is given) update, with the fallback policy of the module docs. The
+/// measurement `z = H x` is linear (`h` selects the angles), so the update is the
+/// closed-form [`Ukf::update_linear`] (equal to the sigma-point update up to rounding).
 #[allow(clippy::too_many_arguments)]
 fn run_step<const M: usize>(
     f: &mut Ukf<STATE_DIM, M>,
     model: &ProcessModel,
+    h: &SMatrix<f64, M, STATE_DIM>,
     duty: f64,
     dt: f64,
     z: Option<SVector<f64, M>>,
@@ -556,7 +564,7 @@ where
         }
     }
     let z = z?;
-    match f.update(model, &z) {
+    match f.update_linear(h, &z) {
         Ok(rep) => {
             health.covariance_repaired |= rep.recovery != ukf::Recovery::None;
             if gated && !rep.accepted {

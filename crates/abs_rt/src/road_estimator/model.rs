@@ -55,6 +55,33 @@ pub type StateVector = SVector<f64, STATE_DIM>;
 /// State covariance.
 pub type StateMatrix = SMatrix<f64, STATE_DIM, STATE_DIM>;
 
+/// Measurement matrix of both encoders, `y = H x = [theta1, theta2]`: the measurement is
+/// linear in the state (the angles are states), so the filter uses the closed-form
+/// [`ukf::Ukf::update_linear`] with it; [`UkfModel::h`] is the same map.
+pub const H_BOTH_ENCODERS: SMatrix<f64, 2, STATE_DIM> =
+    SMatrix::from_array_storage(nalgebra::ArrayStorage([
+        [0.0, 0.0],
+        [0.0, 0.0],
+        [0.0, 0.0],
+        [0.0, 0.0],
+        [0.0, 0.0],
+        [1.0, 0.0],
+        [0.0, 1.0],
+    ]));
+
+/// Measurement matrix of the upper encoder only (Eq. 22 measures the upper wheel),
+/// `y = H x = theta1`; see [`H_BOTH_ENCODERS`].
+pub const H_UPPER_ENCODER: SMatrix<f64, 1, STATE_DIM> =
+    SMatrix::from_array_storage(nalgebra::ArrayStorage([
+        [0.0],
+        [0.0],
+        [0.0],
+        [0.0],
+        [0.0],
+        [1.0],
+        [0.0],
+    ]));
+
 /// Normal force, transmitted brake torque and wheel accelerations for one friction value.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WheelLoads {
