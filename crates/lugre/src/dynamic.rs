@@ -99,9 +99,10 @@ impl DynamicModel {
                 if rim == 0.0 {
                     sliding
                 } else {
-                    // w = alpha sigma0 L |v_rel| / (g |rim|) = sliding L / rim; one g evaluation
-                    let w = sliding * params.patch_length_m / rim;
-                    sliding + patch_kappa_factor(w) * rim / params.patch_length_m
+                    // w = alpha sigma0 L |v_rel| / (g |rim|) = sliding L / rim; one g evaluation.
+                    // L / rim and rim / L do not depend on g: computed in parallel with it.
+                    let w = sliding * (params.patch_length_m / rim);
+                    sliding + patch_kappa_factor(w) * (rim / params.patch_length_m)
                 }
             }
         }
@@ -179,7 +180,8 @@ impl DynamicModel {
         // (1/dt) * integral of z: z0 q + v_rel dt (1 - q) / x
         let z_mean = z0_m * q + v_rel_m_s * dt_s * fill_over_x;
         let z_dot_mean = if dt_s > 0.0 {
-            (z_end - z0_m) / dt_s
+            // 1 / dt does not wait for the bristle step
+            (z_end - z0_m) * (1.0 / dt_s)
         } else {
             v_rel_m_s - a * z0_m
         };

@@ -57,7 +57,8 @@ pub use steady::{patch_number, steady_state_mu, steady_state_z};
 /// Dimensionless, between `mu_coulomb` and `mu_static`. `v_rel_m_s` in m/s; the curve is even
 /// in `v_rel`. A non-finite input gives a non-finite output (callers check).
 pub fn stribeck_g(params: &LugreParams, v_rel_m_s: f64) -> f64 {
-    let ratio = libm::fabs(v_rel_m_s / params.stribeck_speed_m_s);
+    // the reciprocal does not wait for v_rel (the head of the bristle step's critical path)
+    let ratio = libm::fabs(v_rel_m_s * (1.0 / params.stribeck_speed_m_s));
     // beta = 0.5 is the common case; sqrt is exact where pow is only faithfully rounded.
     let shape = if params.stribeck_exponent == 0.5 {
         libm::sqrt(ratio)

@@ -1,4 +1,5 @@
-//! Shape functions of the distributed contact patch, evaluated without cancellation.
+//! Shape functions of the distributed contact patch, evaluated without catastrophic
+//! cancellation (series below `w = 0.05`, closed forms above).
 //!
 //! Along the patch (coordinate `zeta` from the leading edge, `0..L`) the steady bristle
 //! deflection of the distributed LuGre model is
@@ -37,10 +38,21 @@ pub(crate) fn decay_terms(w: f64) -> (f64, f64, f64) {
         let q = alternating_series(w, 2);
         (q, patch_fill_over_w_series(w), 1.0 - w * q)
     } else {
-        let em = libm::expm1(-w);
-        let q = -em / w;
-        (q, (1.0 - q) / w, 1.0 + em)
+        let em = exp_minus_one_of_neg(w);
+        // one division, off the critical path of exp
+        let inv = 1.0 / w;
+        let q = -em * inv;
+        (q, (1.0 - q) * inv, 1.0 + em)
     }
+}
+
+/// `exp(-w) - 1` for `w >= SERIES_BELOW` (the closed forms), through `exp` (about twice as
+/// fast as `expm1`): for `w <= ln 2` the subtraction is exact (Sterbenz, `exp(-w)` in
+/// `[1/2, 1]`) and the only error is that of `exp`, at most `2^-53` absolute, i.e. at most
+/// `2^-53 / (1 - exp(-0.05)) = 2.3e-15` relative at the switch; for larger `w` the result is
+/// below `-1/2` and correctly rounded from `exp`'s result.
+fn exp_minus_one_of_neg(w: f64) -> f64 {
+    libm::exp(-w) - 1.0
 }
 
 /// `patch_fill(w) / w` by its series: 1/2 - w/6 + w^2/24 - w^3/120 + ...
@@ -66,7 +78,7 @@ pub fn patch_kappa_factor(w: f64) -> f64 {
     if w < SERIES_BELOW {
         decay_mean(w) / patch_fill_over_w_series(w)
     } else {
-        let em = libm::expm1(-w);
+        let em = exp_minus_one_of_neg(w);
         -em / (1.0 + em / w)
     }
 }
