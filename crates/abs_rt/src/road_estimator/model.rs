@@ -107,6 +107,10 @@ pub struct ProcessModel {
     act_mean: f64,
     /// Smallest lever denominator `L (sin phi - mu cos phi)` accepted (guard, ERRATA 15).
     min_denom: f64,
+    /// `1 / J1`: Eq. (5) multiplies by it instead of dividing by `J1` (off the critical path).
+    inv_j1: f64,
+    /// `1 / J2`, likewise for Eq. (6).
+    inv_j2: f64,
 }
 
 impl ProcessModel {
@@ -124,6 +128,8 @@ impl ProcessModel {
             act_decay,
             act_mean,
             min_denom: 0.05 * params.rig.lever_length_m * sin_phi,
+            inv_j1: 1.0 / params.rig.upper_inertia_kg_m2,
+            inv_j2: 1.0 / params.rig.lower_inertia_kg_m2,
         }
     }
 
@@ -161,8 +167,7 @@ impl ProcessModel {
         WheelLoads {
             normal_force_n: fn_n,
             brake_torque_nm: cap_nm,
-            upper_accel_rad_s2: (fn_n * r.upper_radius_m * mu - cap_nm - b1)
-                / r.upper_inertia_kg_m2,
+            upper_accel_rad_s2: (fn_n * r.upper_radius_m * mu - cap_nm - b1) * self.inv_j1,
             lower_accel_rad_s2: self.lower_accel(fn_n, mu, w2),
         }
     }
@@ -197,7 +202,7 @@ impl ProcessModel {
     /// (N), a friction coefficient and the road-wheel speed (rad/s).
     pub fn lower_accel(&self, fn_n: f64, mu: f64, w2: f64) -> f64 {
         let r = &self.p.rig;
-        -(fn_n * r.lower_radius_m * mu + r.lower_bearing_nm(w2)) / r.lower_inertia_kg_m2
+        -(fn_n * r.lower_radius_m * mu + r.lower_bearing_nm(w2)) * self.inv_j2
     }
 
     /// Instantaneous friction of Eq. (2) at a state (`mu = sigma0 z + sigma1 z' + sigma2 v_r`).
