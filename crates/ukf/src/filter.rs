@@ -554,11 +554,11 @@ impl<const N: usize, const M: usize> Ukf<N, M> {
         // commit (after the last fallible step)
         match self.update_sigmas {
             UpdateSigmas::Redraw => {
-                let (p_fixed, l2, rec) = self.factor(&p_prior, Stage::PriorSigmaPoints)?;
+                let (repaired, l2, rec) = self.factor(&p_prior, Stage::PriorSigmaPoints)?;
                 rec_prior = rec;
                 self.sigmas = points_from_factor(&x_prior, &l2);
                 self.sigmas_from_p = true;
-                self.p = p_fixed;
+                self.p = repaired.unwrap_or(p_prior);
                 self.factor = l2;
                 self.factor_valid = true;
             }
@@ -720,8 +720,8 @@ impl<const N: usize, const M: usize> Ukf<N, M> {
         if self.factor_valid {
             return Ok((Some((self.p, self.factor)), Recovery::None));
         }
-        let (p_fixed, l, rec) = self.factor(&self.p, Stage::SigmaPoints)?;
-        Ok((Some((p_fixed, l)), rec))
+        let (repaired, l, rec) = self.factor(&self.p, Stage::SigmaPoints)?;
+        Ok((Some((repaired.unwrap_or(self.p), l)), rec))
     }
 
     /// Steps 4-6 of [`Ukf::update`] from the predicted measurement, `S` and `P_xz`.
@@ -788,7 +788,8 @@ impl<const N: usize, const M: usize> Ukf<N, M> {
             });
         }
         let x_new = self.clamp(&x_new);
-        let (p_new, l_new, rec_post) = self.factor(&p_new, Stage::Posterior)?;
+        let (repaired, l_new, rec_post) = self.factor(&p_new, Stage::Posterior)?;
+        let p_new = repaired.unwrap_or(p_new);
 
         // commit
         self.x = x_new;
@@ -821,29 +822,31 @@ impl<const N: usize, const M: usize> Ukf<N, M> {
     }
 
     /// Lower Cholesky factor of `(n + lambda) p`, applying the recovery policy on failure.
-    /// Returns the (possibly repaired) covariance, the factor and the repair used.
+    /// Returns the repaired covariance (`None`: `p` itself factored, nothing to copy), the
+    /// factor and the repair used.
+    #[allow(clippy::type_complexity)]
     fn factor(
         &self,
         p: &SMatrix<f64, N, N>,
         stage: Stage,
-    ) -> Result<(SMatrix<f64, N, N>, SMatrix<f64, N, N>, Recovery), UkfError> {
+    ) -> Result<(Option<SMatrix<f64, N, N>>, SMatrix<f64, N, N>, Recovery), UkfError> {
         if !all_finite(p) {
             return Err(UkfError::NonFinite { stage });
         }
         let scale = self.weights.n_plus_lambda;
         if let Some(l) = cholesky_lower_scaled(p, scale) {
-            return Ok((*p, l, Recovery::None));
+            return Ok((None, l, Recovery::None));
         }
         let RecoveryPolicy::SymmetrizeAndJitter { jitter } = self.recovery else {
             return Err(UkfError::NotPositiveDefinite { stage });
         };
         let ps = symmetrized(p);
         if let Some(l) = cholesky_lower(&(ps * scale)) {
-            return Ok((ps, l, Recovery::Symmetrized));
+            return Ok((Some(ps), l, Recovery::Symmetrized));
         }
         let pj = ps + SMatrix::<f64, N, N>::identity() * jitter;
         if let Some(l) = cholesky_lower(&(pj * scale)) {
-            return Ok((pj, l, Recovery::SymmetrizedAndJittered));
+            return Ok((Some(pj), l, Recovery::SymmetrizedAndJittered));
         }
         Err(UkfError::NotPositiveDefinite { stage })
     }
