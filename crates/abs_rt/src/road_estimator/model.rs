@@ -55,6 +55,33 @@ pub type StateVector = SVector<f64, STATE_DIM>;
 /// State covariance.
 pub type StateMatrix = SMatrix<f64, STATE_DIM, STATE_DIM>;
 
+/// Measurement matrix of both encoders, `y = H x = [theta1, theta2]`: the measurement is
+/// linear in the state (the angles are states), so the filter uses the closed-form
+/// [`ukf::Ukf::update_linear`] with it; [`UkfModel::h`] is the same map.
+pub const H_BOTH_ENCODERS: SMatrix<f64, 2, STATE_DIM> =
+    SMatrix::from_array_storage(nalgebra::ArrayStorage([
+        [0.0, 0.0],
+        [0.0, 0.0],
+        [0.0, 0.0],
+        [0.0, 0.0],
+        [0.0, 0.0],
+        [1.0, 0.0],
+        [0.0, 1.0],
+    ]));
+
+/// Measurement matrix of the upper encoder only (Eq. 22 measures the upper wheel),
+/// `y = H x = theta1`; see [`H_BOTH_ENCODERS`].
+pub const H_UPPER_ENCODER: SMatrix<f64, 1, STATE_DIM> =
+    SMatrix::from_array_storage(nalgebra::ArrayStorage([
+        [0.0],
+        [0.0],
+        [0.0],
+        [0.0],
+        [0.0],
+        [1.0],
+        [0.0],
+    ]));
+
 /// Normal force, transmitted brake torque and wheel accelerations for one friction value.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WheelLoads {
@@ -80,6 +107,10 @@ pub struct ProcessModel {
     act_mean: f64,
     /// Smallest lever denominator `L (sin phi - mu cos phi)` accepted (guard, ERRATA 15).
     min_denom: f64,
+    /// `1 / J1`: Eq. (5) multiplies by it instead of dividing by `J1` (off the critical path).
+    inv_j1: f64,
+    /// `1 / J2`, likewise for Eq. (6).
+    inv_j2: f64,
 }
 
 impl ProcessModel {
@@ -97,6 +128,8 @@ impl ProcessModel {
             act_decay,
             act_mean,
             min_denom: 0.05 * params.rig.lever_length_m * sin_phi,
+            inv_j1: 1.0 / params.rig.upper_inertia_kg_m2,
+            inv_j2: 1.0 / params.rig.lower_inertia_kg_m2,
         }
     }
 
@@ -134,8 +167,7 @@ impl ProcessModel {
         WheelLoads {
             normal_force_n: fn_n,
             brake_torque_nm: cap_nm,
-            upper_accel_rad_s2: (fn_n * r.upper_radius_m * mu - cap_nm - b1)
-                / r.upper_inertia_kg_m2,
+            upper_accel_rad_s2: (fn_n * r.upper_radius_m * mu - cap_nm - b1) * self.inv_j1,
             lower_accel_rad_s2: self.lower_accel(fn_n, mu, w2),
         }
     }
@@ -170,7 +202,7 @@ impl ProcessModel {
     /// (N), a friction coefficient and the road-wheel speed (rad/s).
     pub fn lower_accel(&self, fn_n: f64, mu: f64, w2: f64) -> f64 {
         let r = &self.p.rig;
-        -(fn_n * r.lower_radius_m * mu + r.lower_bearing_nm(w2)) / r.lower_inertia_kg_m2
+        -(fn_n * r.lower_radius_m * mu + r.lower_bearing_nm(w2)) * self.inv_j2
     }
 
     /// Instantaneous friction of Eq. (2) at a state (`mu = sigma0 z + sigma1 z' + sigma2 v_r`).
