@@ -5,6 +5,13 @@
 //! Interpolating the decision matrices, not per-vertex gains, is what the LMI proof covers
 //! (`crates/lmi_offline/README.md`): the Lyapunov matrix at the point is `X11(theta)` itself.
 //!
+//! The synthesis makes `X11` depend on theta1 only and `Y1` on theta1 and theta3, so most of
+//! the 64 vertices carry equal matrices. [`X11_DIMS`] and [`Y1_DIMS`] record, at compile time
+//! from the table itself, which parameters each block really depends on, and
+//! [`scheduled_gain`] sums over the 2 and 4 vertices of those sub-boxes with the marginal
+//! weights: the same multi-affine function as the 64-term sum of [`decision_at`], at a tenth
+//! of the work. A table without that structure is handled the same way (its masks are wider).
+//!
 //! The gain acts on `[integral of (lambda - lambda*) (s), lambda - lambda*, brake torque
 //! deviation tau - tau* (N m)]` and returns the commanded torque deviation `u` (N m):
 //! `u = K x`.
@@ -114,18 +121,7 @@ pub fn clamp_to_box(point: &SchedulePoint) -> (SchedulePoint, u8) {
 /// with `rho_i` the normalized parameter and `+` where bit `i` of `p` is set. Non-negative,
 /// summing to 1, exact for every multi-affine function of the parameters.
 pub fn vertex_weights(point: &SchedulePoint) -> [f64; VERTICES] {
-    let mut upper = [0.0; 6];
-    for (u, (v, [lo, hi])) in upper
-        .iter_mut()
-        .zip(point.theta.iter().zip(gain_table::BOUNDS))
-    {
-        // fraction towards the upper end, 0..1 (degenerate interval: 0.5)
-        *u = if hi > lo {
-            ((v - lo) / (hi - lo)).clamp(0.0, 1.0)
-        } else {
-            0.5
-        };
-    }
+    let upper = upper_fractions(point);
     let mut w = [1.0; VERTICES];
     for (p, wp) in w.iter_mut().enumerate() {
         for (i, u) in upper.iter().enumerate() {
@@ -133,6 +129,87 @@ pub fn vertex_weights(point: &SchedulePoint) -> [f64; VERTICES] {
         }
     }
     w
+}
+
+/// Bit `i` set: some pair of vertices that differ only in theta_(i+1) carries different
+/// entries of `table` (compared bit for bit).
+const fn dependence_mask<const N: usize>(table: &[[f64; N]; VERTICES]) -> u8 {
+    let mut mask = 0u8;
+    let mut p = 0;
+    while p < VERTICES {
+        let mut i = 0;
+        while i < 6 {
+            let q = p ^ (1 << i);
+            let mut k = 0;
+            while k < N {
+                if table[p][k].to_bits() != table[q][k].to_bits() {
+                    mask |= 1 << i;
+                }
+                k += 1;
+            }
+            i += 1;
+        }
+        p += 1;
+    }
+    mask
+}
+
+/// The scheduling parameters `X11` of the gain table depends on (bit `i` = theta_(i+1)).
+pub const X11_DIMS: u8 = dependence_mask(&gain_table::X11);
+/// The scheduling parameters `Y1` of the gain table depends on (bit `i` = theta_(i+1)).
+pub const Y1_DIMS: u8 = dependence_mask(&gain_table::Y1);
+
+/// Fraction of each parameter towards the upper end of its interval, `0..=1` (0.5 for a
+/// degenerate interval).
+fn upper_fractions(point: &SchedulePoint) -> [f64; 6] {
+    let mut upper = [0.0; 6];
+    for (u, (v, [lo, hi])) in upper
+        .iter_mut()
+        .zip(point.theta.iter().zip(gain_table::BOUNDS))
+    {
+        *u = if hi > lo {
+            ((v - lo) / (hi - lo)).clamp(0.0, 1.0)
+        } else {
+            0.5
+        };
+    }
+    upper
+}
+
+/// Multi-affine interpolation of `table` over the vertices of the sub-box spanned by `dims`
+/// (the other parameters at their lower ends, where the table does not depend on them).
+fn interpolate_sub_box<const N: usize>(
+    table: &[[f64; N]; VERTICES],
+    dims: u8,
+    upper: &[f64; 6],
+) -> [f64; N] {
+    let mut acc = [0.0; N];
+    // the subsets q of dims, in increasing order: 0, ..., dims
+    let mut q = 0u8;
+    loop {
+        let mut w = 1.0;
+        for (i, u) in upper.iter().enumerate() {
+            if (dims >> i) & 1 == 1 {
+                w *= if (q >> i) & 1 == 1 { *u } else { 1.0 - u };
+            }
+        }
+        for (a, v) in acc.iter_mut().zip(&table[usize::from(q)]) {
+            *a += w * v;
+        }
+        if q == dims {
+            return acc;
+        }
+        q = q.wrapping_sub(dims) & dims;
+    }
+}
+
+/// `(X11, Y1)` at a point inside the box through the sub-boxes of [`X11_DIMS`] and
+/// [`Y1_DIMS`]; equal to [`decision_at`] of [`vertex_weights`] up to rounding.
+pub fn decision_at_point(point: &SchedulePoint) -> (Matrix3<f64>, RowVector3<f64>) {
+    let upper = upper_fractions(point);
+    let x = interpolate_sub_box(&gain_table::X11, X11_DIMS, &upper);
+    let y = interpolate_sub_box(&gain_table::Y1, Y1_DIMS, &upper);
+    (Matrix3::from_row_slice(&x), RowVector3::from_row_slice(&y))
 }
 
 /// Interpolated physical decision matrices `(X11, Y1)` at a point inside the box.
@@ -159,8 +236,7 @@ pub fn scheduled_gain(point: &SchedulePoint) -> Result<ScheduledGain, ScheduleEr
         return Err(ScheduleError::NonFinite);
     }
     let (inside, mask) = clamp_to_box(point);
-    let weights = vertex_weights(&inside);
-    let (x11, y1) = decision_at(&weights);
+    let (x11, y1) = decision_at_point(&inside);
     let gain = gain_from_decision(&x11, &y1).ok_or(ScheduleError::NotPositiveDefinite)?;
     Ok(ScheduledGain {
         gain,
@@ -206,6 +282,42 @@ mod tests {
         let x_hi = Matrix3::from_row_slice(&hi);
         let expect = (x_lo + x_hi) * 0.5;
         assert!((x - expect).norm() < 1e-9 * expect.norm());
+    }
+
+    #[test]
+    fn table_structure_is_that_of_the_synthesis() {
+        // X11(theta1), Y1(theta1, theta3): lmi_offline's parametrization
+        assert_eq!(X11_DIMS, 0b000_001);
+        assert_eq!(Y1_DIMS, 0b000_101);
+    }
+
+    #[test]
+    fn sub_box_interpolation_equals_the_64_vertex_sum() {
+        let b = gain_table::BOUNDS;
+        // a deterministic spread of points, corners and faces included
+        let mut state = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for n in 0..500 {
+            let theta = core::array::from_fn(|i| {
+                let f = match n % 5 {
+                    0 => 0.0,
+                    1 => 1.0,
+                    _ => next(),
+                };
+                b[i][0] + f * (b[i][1] - b[i][0])
+            });
+            let point = SchedulePoint { theta };
+            let (x_all, y_all) = decision_at(&vertex_weights(&point));
+            let (x, y) = decision_at_point(&point);
+            assert!((x - x_all).norm() <= 1e-14 * x_all.norm(), "{point:?}");
+            assert!((y - y_all).norm() <= 1e-14 * y_all.norm(), "{point:?}");
+            assert_eq!(x, x.transpose(), "X11 stays exactly symmetric");
+        }
     }
 
     #[test]
