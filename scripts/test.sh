@@ -34,6 +34,9 @@ cargo clippy --workspace --all-targets -- -D warnings
 step "cargo test (all workspace crates)"
 cargo test --workspace
 
+step "cargo doc -D warnings (broken intra-doc links fail)"
+RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps
+
 step "no_std crates for the microcontroller (thumbv7em-none-eabihf, no default features)"
 for crate in $(scripts/no_std_crates.sh); do
     cargo build -p "$crate" --no-default-features --target thumbv7em-none-eabihf

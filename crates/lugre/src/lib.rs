@@ -48,7 +48,7 @@ mod steady;
 
 pub use curve::{CurvePeak, fill_curve, find_peak};
 pub use dynamic::{BristleStep, DynamicModel, friction_mu, kappa_per_m};
-pub use params::{ALPHA_MAX, ALPHA_MIN, LugreParams, ParamError, RoadPreset};
+pub use params::{ALPHA_MAX, ALPHA_MIN, LugreParams, ParamError, RIG_FRICTION_SCALE, RoadPreset};
 pub use patch::{patch_fill, patch_kappa_factor};
 pub use steady::{patch_number, steady_state_mu, steady_state_z};
 

@@ -38,7 +38,7 @@ pub struct LugreParams {
 pub const RIG_FRICTION_SCALE: f64 = 0.1198;
 
 impl LugreParams {
-    /// The published LuGre set (Kayacan et al., ref. [2] of the paper). With the original
+    /// The published LuGre set (Kayacan et al., ref. \[2\] of the paper). With the original
     /// (distributed) form of Eq. (4) it gives `mu(0.2)` far above Table 2 (ERRATA 2); kept for
     /// reference and comparison only.
     pub const PUBLISHED: Self = Self {
