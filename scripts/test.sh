@@ -42,4 +42,7 @@ for crate in $(scripts/no_std_crates.sh); do
     cargo build -p "$crate" --no-default-features --target thumbv7em-none-eabihf
 done
 
+step "replay on an emulated Cortex-M7 (QEMU mps2-an500, both FPU configurations)"
+scripts/target_replay.sh both
+
 step "all gates passed"
