@@ -94,6 +94,10 @@ fn get(s: &ScenarioScore, kind: ControllerKind) -> &RunReport {
         .expect("every controller ran")
 }
 
+/// Above this fraction of saturated ticks `gs` cannot reach the target slip (dry), and the
+/// slip-RMSE check says so in its detail.
+const SATURATED_TARGET_OUT_OF_REACH: f64 = 0.9;
+
 fn checks(scores: &[ScenarioScore]) -> Vec<Check> {
     let mut out = Vec::new();
     for s in scores {
@@ -108,7 +112,18 @@ fn checks(scores: &[ScenarioScore]) -> Vec<Check> {
                 s.scenario
             ),
             pass: gs.slip_rmse <= best_other,
-            detail: format!("gs {:.5}, best other {:.5}", gs.slip_rmse, best_other),
+            detail: if gs.saturated_frac > SATURATED_TARGET_OUT_OF_REACH {
+                format!(
+                    "gs {:.5}, best other {:.5}; the brake is saturated {:.0}% of the stop, so \
+                     the target slip is out of reach and slip_rmse only ranks how late full \
+                     duty came (README scorecard notes, tests/dry_saturation.rs)",
+                    gs.slip_rmse,
+                    best_other,
+                    100.0 * gs.saturated_frac
+                )
+            } else {
+                format!("gs {:.5}, best other {:.5}", gs.slip_rmse, best_other)
+            },
         });
         let oracle = get(s, ControllerKind::Oracle);
         let rel = gs.stop_distance_m / oracle.stop_distance_m - 1.0;
