@@ -46,13 +46,13 @@
 //!
 //! | variant | ideal-slip max e | oracle max e, rec | release max e, back2 |
 //! |---|---|---|---|
-//! | as built (sigma1 0.593), 41 km/h | 0.000 / 0.004 | 0.016, 0 / 0.020, 0.039 s | 0.015, 0 / 0.020, 0.039 s |
-//! | sigma1 4.95 | 0.034 / 0.020 | 0.073, 0.148 s / 0.040, 0.095 s | 0.072, 0.145 s / 0.040, 0.095 s |
-//! | change at 0.2 s (46 km/h) | 0.000 / 0.004 | 0.024, 0.057 s / 0.026, 0.062 s | 0.023, 0.051 s / 0.026, 0.062 s |
-//! | change at 1.5 s (23 km/h) | 0.000 / 0.006 | 0.018, 0 / 0.036, 0.073 s | 0.015, 0 / 0.036, 0.073 s |
-//! | point contact | 0.000 / 0.004 | 0.019, 0 / 0.023, 0.059 s | 0.018, 0 / 0.023, 0.059 s |
+//! | as built (sigma1 0.593), 41 km/h | 0.000 / 0.004 | 0.016, 0 / 0.021, 0.048 s | 0.014, 0 / 0.020, 0.039 s |
+//! | sigma1 4.95 | 0.034 / 0.020 | 0.073, 0.148 s / 0.041, 0.098 s | 0.071, 0.142 s / 0.040, 0.095 s |
+//! | change at 0.2 s (46 km/h) | 0.000 / 0.004 | 0.024, 0.057 s / 0.026, 0.065 s | 0.022, 0.047 s / 0.026, 0.062 s |
+//! | change at 1.5 s (23 km/h) | 0.000 / 0.006 | 0.018, 0 / 0.037, 0.075 s | 0.013, 0 / 0.036, 0.073 s |
+//! | point contact | 0.000 / 0.004 | 0.019, 0 / 0.024, 0.063 s | 0.017, 0 / 0.023, 0.059 s |
 //!
-//! As built, `oracle` is within 0.001 of the `release` bound, `truth-zoh` within 0.0003 of
+//! As built, `oracle` is within 0.002 of the `release` bound, `truth-zoh` within 0.0003 of
 //! `ideal-slip`, and the encoder slip of `ideal-slip` (true error 0) already reaches 0.021.
 
 use abs_rt::controller::{Controller, ControllerKind, ControllerParams, Inputs};
@@ -181,13 +181,17 @@ fn outcome(samples: &[Sample], change_s: f64, period: f64, radii: (f64, f64)) ->
 }
 
 /// Closed loop with one of the project's controllers; `release_at_change`: duty 0 from the
-/// tick in which the boundary reaches the patch.
+/// tick that ends when the boundary reaches the patch (the earliest duty that can act on the
+/// new road).
 fn closed_loop(s: &Scenario, kind: ControllerKind, release_at_change: bool) -> Vec<Sample> {
     let mut params = ControllerParams::with_kind(kind);
     params.estimator.lugre = s.plant.friction.lugre;
     let mut controller = Controller::new(params).expect("controller");
     let mut sim = s.simulator();
     let lugre = s.plant.friction.lugre;
+    let change_s = s.road.changes[0]
+        .at_time_s
+        .expect("a time-triggered change");
     let mut duty = 0.0;
     let mut samples = Vec::new();
     loop {
@@ -204,7 +208,7 @@ fn closed_loop(s: &Scenario, kind: ControllerKind, release_at_change: bool) -> V
             brake_request: true,
             true_mu: lugre::steady_state_mu(&lugre, t.road_alpha, TARGET, t.road_speed_m_s),
         });
-        duty = if release_at_change && t.road_alpha > s.road.initial_alpha {
+        duty = if release_at_change && t.time_s >= change_s - 1e-9 {
             0.0
         } else {
             out.duty

@@ -197,7 +197,9 @@ impl RoadState {
         for &(entry, delta) in &self.entered {
             let fraction = if self.blend_length_m > 0.0 {
                 ((s_m - entry) / self.blend_length_m).clamp(0.0, 1.0)
-            } else if s_m >= entry {
+            } else if s_m > entry {
+                // left-continuous like the blend: the tick-end sample at which the boundary
+                // arrives still shows the old road, the next sub-step the new one
                 1.0
             } else {
                 0.0
@@ -251,8 +253,29 @@ mod tests {
         st.advance_to(0.4, 5.0);
         assert_eq!(st.alpha_at(5.0), 0.5);
         st.advance_to(0.5, 6.0);
-        assert_eq!(st.alpha_at(6.0), 1.0);
-        assert_eq!(st.alpha_at(6.001), 1.0);
+        assert_eq!(st.alpha_at(6.0), 0.5);
+        assert_eq!(st.alpha_at(6.0001), 1.0);
+        assert_eq!(st.alpha_at(100.0), 1.0);
+    }
+
+    #[test]
+    fn step_transition_with_a_distance_trigger() {
+        let profile = RoadProfile {
+            initial_alpha: 1.0,
+            changes: vec![RoadChange {
+                at_time_s: None,
+                at_distance_m: Some(3.0),
+                alpha: 0.5,
+            }],
+            transition: RoadTransition::Step,
+        };
+        let mut st = RoadState::new(&profile, 0.25);
+        st.advance_to(0.1, 2.9);
+        assert_eq!(st.alpha_at(2.95), 1.0);
+        st.advance_to(0.11, 3.1);
+        // the boundary entered at its own distance, 3.0 m
+        assert_eq!(st.alpha_at(3.0), 1.0);
+        assert_eq!(st.alpha_at(3.05), 0.5);
     }
 
     #[test]
