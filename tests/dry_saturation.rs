@@ -14,8 +14,10 @@
 //! 1. along the family, each tick of delay lowers `slip_rmse` and lengthens the stop;
 //! 2. every controller's stop distance falls between the family members whose speeds at
 //!    0.3 s bracket its own;
-//! 3. every controller's `slip_rmse` is within 1e-4 (0.3 %) of the family's at the same stop
-//!    distance (the `gs` / `lqr-fixed` gap on the scorecard is 7e-5);
+//! 3. every controller's `slip_rmse` is within 3.5e-5 of the family's at the same stop
+//!    distance (`gs` 1.4e-6, `lqr-fixed` 2.9e-5 below it, `oracle` and `bang-bang` exactly on
+//!    it: they are the 1 ms member). Of the 7.2e-5 by which `lqr-fixed` beats `gs`, 4.3e-5
+//!    is its later full duty along the curve and 2.9e-5 the shape of its softer start;
 //! 4. every run here with a smaller `slip_rmse` than `lqr-fixed` stops more than 1 % behind
 //!    `oracle`, which must-show 3 also requires of `gs`.
 
@@ -124,6 +126,18 @@ fn dry_slip_rmse_is_bought_with_stop_distance() {
     .into_iter()
     .map(|k| (k, closed_loop(&dry, k)))
     .collect();
+    // oracle knows the road is dry and brakes fully from its first step, like none; so does
+    // bang-bang, whose slip error never changes sign
+    for k in [ControllerKind::Oracle, ControllerKind::BangBang] {
+        let r = controllers.iter().find(|(c, _)| *c == k).unwrap().1;
+        assert_eq!(
+            r.slip_rmse.to_bits(),
+            d1.slip_rmse.to_bits(),
+            "{}",
+            k.name()
+        );
+        assert_eq!(r.stop_distance_m.to_bits(), d1.stop_distance_m.to_bits());
+    }
     for (k, r) in &controllers {
         // 2. After the start every one of them brakes at full capacity like the family: the
         //    speed left at 0.3 s fixes the stop distance (same order along the family).
@@ -138,11 +152,11 @@ fn dry_slip_rmse_is_bought_with_stop_distance() {
             "{}: {r:?}",
             k.name()
         );
-        // 3. ... and slip_rmse is, within 1e-4 (0.3 %), the family's value at the same stop
-        //    distance: what separates the controllers is when they reach full duty.
+        // 3. ... and slip_rmse is, within 3.5e-5, the family's value at the same stop
+        //    distance: what separates the controllers is mostly when they reach full duty.
         let curve = delay_curve_rmse(&family, r.stop_distance_m);
         assert!(
-            (r.slip_rmse - curve).abs() < 1e-4,
+            (r.slip_rmse - curve).abs() < 3.5e-5,
             "{}: rmse {} vs delay curve {curve}",
             k.name(),
             r.slip_rmse
