@@ -1,14 +1,19 @@
 //! Replay: the closed loop against golden trajectories, so that any change of behaviour shows
 //! (PX4-style replay test).
 //!
-//! Each case runs one controller on one built-in scenario and compares the trajectory (the
-//! `absrig run --csv` columns, every 10th tick and the last one) and the summary with the
-//! files in `tests/golden/closed_loop/`, to 1e-12 relative. The runs are deterministic (seeded
-//! noise, no threads, IEEE arithmetic without fused operations), so a difference means the
-//! code changed what the rig does.
+//! Each case runs one controller on one built-in scenario and compares, with the files in
+//! `tests/golden/closed_loop/`:
+//! * the trajectory (the `absrig run --csv` columns, every 10th tick and the last one) and
+//!   the summary, to 1e-12 relative, naming the columns that moved and by how much;
+//! * a 64-bit FNV-1a digest of the whole trajectory at full rate (every tick, every column,
+//!   as `absrig run --csv` writes it), exactly.
+//!
+//! The runs are deterministic (seeded noise, no threads, IEEE arithmetic without fused
+//! operations, transcendental functions from the pure-Rust `libm`), so any difference means
+//! the code changed what the rig does.
 //!
 //! When a change is intended, regenerate with `scripts/bless_replay.sh` (it sets
-//! `ABSRIG_BLESS_REPLAY=1` for this test), review `git diff --stat tests/golden`, and say in
+//! `ABSRIG_BLESS_REPLAY=1` for this test; any other value does not bless), review `git diff --stat tests/golden`, and say in
 //! the commit what moved and by how much: without it this test prints the largest deviation
 //! per column.
 
@@ -34,6 +39,15 @@ const CASES: [(&str, ControllerKind); 8] = [
 ];
 
 const SUMMARY_HEADER: &str = "case,stop_distance_m,stop_time_s,slip_rmse,slip_within_002,max_slip,wheel_lock_s,recovery_s,alpha_hat_final,alpha_settle_s,mu_hat_abs_err_rms,steps,saturated_frac,faults";
+
+const DIGEST_HEADER: &str = "case,fnv1a64_full_rate_csv";
+
+/// FNV-1a, 64 bit.
+fn fnv1a64(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, b| {
+        (h ^ u64::from(*b)).wrapping_mul(0x0000_0100_0000_01b3)
+    })
+}
 
 fn golden_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden/closed_loop")
@@ -106,6 +120,14 @@ fn compare(
     }
     let mut worst = vec![(0.0f64, 0usize); names.len()];
     for (row, (gr, ar)) in g.iter().zip(&a).enumerate() {
+        if gr.len() != names.len() || ar.len() != names.len() {
+            return Err(format!(
+                "{what}: row {row} has {} values, golden {}, header {}",
+                ar.len(),
+                gr.len(),
+                names.len()
+            ));
+        }
         for (col, (gv, av)) in gr.iter().zip(ar).enumerate() {
             let same = (gv.is_nan() && av.is_nan()) || (gv - av).abs() <= TOL * gv.abs().max(1.0);
             let dev = if same { 0.0 } else { (gv - av).abs() };
@@ -129,11 +151,12 @@ fn compare(
 
 #[test]
 fn closed_loop_matches_the_golden_runs() {
-    let bless = std::env::var_os("ABSRIG_BLESS_REPLAY").is_some();
+    let bless = std::env::var("ABSRIG_BLESS_REPLAY").is_ok_and(|v| v == "1");
     let dir = golden_dir();
     let scratch = std::env::temp_dir().join(format!("absrig-replay-{}", std::process::id()));
     std::fs::create_dir_all(&scratch).unwrap();
     let mut summary = vec![SUMMARY_HEADER.to_string()];
+    let mut digests = vec![DIGEST_HEADER.to_string()];
     let mut failures = Vec::new();
     for (scenario, kind) in CASES {
         let case = case_name(scenario, kind);
@@ -145,6 +168,12 @@ fn closed_loop_matches_the_golden_runs() {
         )
         .unwrap();
         summary.push(summary_row(&case, &run.report));
+        let full = scratch.join(format!("{case}-full.csv"));
+        write_csv(&full, &run.ticks).unwrap();
+        digests.push(format!(
+            "{case},{:016x}",
+            fnv1a64(&std::fs::read(&full).unwrap())
+        ));
         let file = format!("{case}.csv");
         let out = if bless {
             dir.join(&file)
@@ -162,12 +191,26 @@ fn closed_loop_matches_the_golden_runs() {
         }
     }
     let summary = summary.join("\n") + "\n";
+    let digests = digests.join("\n") + "\n";
     if bless {
         std::fs::write(dir.join("summary.csv"), summary).unwrap();
+        std::fs::write(dir.join("digests.csv"), digests).unwrap();
     } else {
         let golden = std::fs::read_to_string(dir.join("summary.csv")).unwrap();
         if let Err(e) = compare("summary", SUMMARY_HEADER, &golden, &summary, 1) {
             failures.push(e);
+        }
+        let golden = std::fs::read_to_string(dir.join("digests.csv")).unwrap();
+        for (g, a) in golden.lines().zip(digests.lines()).skip(1) {
+            if g != a {
+                failures.push(format!(
+                    "full-rate trajectory digest: {a}, golden {g} (a tick or column outside \
+                     the decimated files, or a change below 1e-12, differs)"
+                ));
+            }
+        }
+        if golden.lines().count() != digests.lines().count() {
+            failures.push("digests.csv: the list of cases changed".into());
         }
     }
     std::fs::remove_dir_all(&scratch).ok();
@@ -191,4 +234,15 @@ fn the_comparison_detects_a_change() {
     assert!(compare("x", header, golden, "a,b\n1,2\n", 0).is_err());
     assert!(compare("x", header, golden, "a,b\n1,2\n3,nan\n", 0).is_err());
     assert!(compare("x", header, "a,b\nnan,2\n", "a,b\nnan,2\n", 0).is_ok());
+    assert!(
+        compare("x", header, golden, "a,b\n1,2\n3\n", 0).is_err(),
+        "short row"
+    );
+    assert!(
+        compare("x", header, golden, "a,b\n1,2\n3,4,5\n", 0).is_err(),
+        "long row"
+    );
+    // FNV-1a reference values
+    assert_eq!(fnv1a64(b""), 0xcbf2_9ce4_8422_2325);
+    assert_eq!(fnv1a64(b"a"), 0xaf63_dc4c_8601_ec8c);
 }

@@ -64,7 +64,7 @@ fn duties(bytes: &[u8]) -> Vec<f64> {
 fn the_target_replay_record_matches_the_host() {
     let actual = encode();
     let file = data_file();
-    if std::env::var_os("ABSRIG_BLESS_TARGET_REPLAY").is_some() {
+    if std::env::var("ABSRIG_BLESS_TARGET_REPLAY").is_ok_and(|v| v == "1") {
         std::fs::create_dir_all(file.parent().unwrap()).unwrap();
         std::fs::write(&file, &actual).unwrap();
         return;
