@@ -7,17 +7,19 @@
 //! intended change of the controller, regenerate it with `ABSRIG_BLESS_TARGET_REPLAY=1 cargo
 //! test --test target_replay` (`scripts/bless_replay.sh` does it too).
 //!
-//! Format (little-endian): a 16-byte header `b"ABSRPL01"`, `u32` tick count, `u32` record
-//! size (44), then one record per tick: `u32 tick, i32 upper_counts, i32 lower_counts,
-//! f64 true_mu, f64 duty, f64 mu_hat, f64 alpha_hat`. `brake_request` is true throughout.
+//! Format (little-endian): a 16-byte header `b"ABSRPL02"`, `u32` tick count, `u32` record
+//! size (52), then one record per tick: `u32 tick, i32 upper_counts, i32 lower_counts,
+//! f64 true_mu, f64 duty, f64 mu_hat, f64 alpha_hat, u64 digest`, where `digest` is
+//! `Outputs::bits_digest` of all output fields (gain, theta, integral, phase, flags, ...).
+//! `brake_request` is true throughout.
 
 use abs_rt::controller::ControllerParams;
 use absrig::commands::run::run_closed_loop;
 use rig_sim::Scenario;
 use std::path::{Path, PathBuf};
 
-const MAGIC: &[u8; 8] = b"ABSRPL01";
-const RECORD_BYTES: usize = 44;
+const MAGIC: &[u8; 8] = b"ABSRPL02";
+const RECORD_BYTES: usize = 52;
 const SCENARIO: &str = "wet-to-frozen";
 
 fn data_file() -> PathBuf {
@@ -48,6 +50,7 @@ fn encode() -> Vec<u8> {
         for v in [t.true_mu, t.out.duty, t.out.mu_hat, t.out.alpha_hat] {
             bytes.extend_from_slice(&v.to_le_bytes());
         }
+        bytes.extend_from_slice(&t.out.bits_digest().to_le_bytes());
     }
     bytes
 }

@@ -205,6 +205,7 @@ impl Flags {
 
 /// Controller phase.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[repr(u8)]
 pub enum Phase {
     /// No brake request.
     #[default]
@@ -247,6 +248,45 @@ pub struct Outputs {
 }
 
 impl Outputs {
+    /// A 64-bit FNV-1a digest of the bits of every field (the floats by `to_bits`, the phase
+    /// and each flag as a byte), for replay tests on the host and on a target: equal digests
+    /// mean bit-identical outputs (up to a 2^-64 collision). Not for anything else.
+    pub fn bits_digest(&self) -> u64 {
+        const PRIME: u64 = 0x0000_0100_0000_01b3;
+        fn eat(h: u64, bytes: &[u8]) -> u64 {
+            bytes
+                .iter()
+                .fold(h, |h, b| (h ^ u64::from(*b)).wrapping_mul(PRIME))
+        }
+        let mut h = 0xcbf2_9ce4_8422_2325;
+        let scalars = [
+            self.duty,
+            self.torque_cmd_nm,
+            self.torque_ff_nm,
+            self.slip_hat,
+            self.slip_ref,
+            self.mu_hat,
+            self.alpha_hat,
+            self.road_speed_hat_m_s,
+            self.integral_s,
+        ];
+        for v in scalars.iter().chain(&self.gain).chain(&self.theta) {
+            h = eat(h, &v.to_bits().to_le_bytes());
+        }
+        let f = &self.flags;
+        let small = [
+            self.phase as u8,
+            u8::from(f.clamped),
+            u8::from(f.saturated),
+            u8::from(f.estimator_degraded),
+            u8::from(f.stale_input),
+            u8::from(f.non_finite),
+            u8::from(f.below_cutoff),
+            u8::from(f.gain_held),
+        ];
+        eat(h, &small)
+    }
+
     const IDLE: Self = Self {
         duty: 0.0,
         torque_cmd_nm: 0.0,
@@ -622,6 +662,28 @@ mod tests {
             lower_counts: (100.0 * t * per_rad) as i64,
             brake_request: true,
             true_mu: f64::NAN,
+        }
+    }
+
+    #[test]
+    fn the_digest_sees_every_field() {
+        let base = Outputs::IDLE;
+        let d = base.bits_digest();
+        assert_eq!(d, Outputs::IDLE.bits_digest());
+        let changed: [fn(&mut Outputs); 8] = [
+            |o| o.duty = 1e-300,
+            |o| o.integral_s = -0.0,
+            |o| o.gain[2] = 1.0,
+            |o| o.theta[5] = 1.0,
+            |o| o.road_speed_hat_m_s = 1.0,
+            |o| o.phase = Phase::Released,
+            |o| o.flags.gain_held = true,
+            |o| o.flags.clamped = true,
+        ];
+        for (i, change) in changed.iter().enumerate() {
+            let mut o = base;
+            change(&mut o);
+            assert_ne!(o.bits_digest(), d, "change {i}");
         }
     }
 

@@ -3,11 +3,13 @@
 //!
 //! The record `data/wet-to-frozen-gs.bin` (written and checked on the host by
 //! `tests/target_replay.rs`; format there) holds, for every tick of `gs` on `wet-to-frozen`,
-//! the controller's inputs and the host's `duty`, `mu_hat` and `alpha_hat`. This program
-//! steps its own `Controller` (default parameters) over the inputs, compares every output bit
-//! for bit, and reports over semihosting: ticks, mismatching ticks, largest deviations, the
+//! the controller's inputs, the host's `duty`, `mu_hat` and `alpha_hat`, and the host's
+//! `Outputs::bits_digest` of every output field. This program steps its own `Controller`
+//! (default parameters) over the inputs, compares the three values and the digest bit for
+//! bit, and reports over semihosting: ticks, mismatching ticks, largest deviations, the
 //! instruction count per step (SysTick under `-icount shift=0`, calibrated against a loop of
-//! known length) and the peak stack of the step. Exit code 0 only if nothing differs.
+//! known length) and the peak stack of the step. Exit code 0 only if nothing differs and, in
+//! a build for the double-precision FPU, the core reports one.
 #![no_std]
 #![no_main]
 
@@ -18,9 +20,9 @@ use cortex_m_rt::{ExceptionFrame, entry, exception};
 use cortex_m_semihosting::{debug, hprintln};
 
 static DATA: &[u8] = include_bytes!("../data/wet-to-frozen-gs.bin");
-const MAGIC: &[u8; 8] = b"ABSRPL01";
+const MAGIC: &[u8; 8] = b"ABSRPL02";
 const HEADER_BYTES: usize = 16;
-const RECORD_BYTES: usize = 44;
+const RECORD_BYTES: usize = 52;
 /// Stack paint pattern for the high-water mark.
 const PAINT: u32 = 0x5a5a_a5a5;
 /// Room left under `main`'s frame when painting (the painting loop's own frame).
@@ -35,6 +37,10 @@ unsafe extern "C" {
 
 fn u32_at(b: &[u8], at: usize) -> u32 {
     u32::from_le_bytes([b[at], b[at + 1], b[at + 2], b[at + 3]])
+}
+
+fn u64_at(b: &[u8], at: usize) -> u64 {
+    u64::from(u32_at(b, at)) | (u64::from(u32_at(b, at + 4)) << 32)
 }
 
 fn f64_at(b: &[u8], at: usize) -> f64 {
@@ -72,7 +78,8 @@ fn calibrate() -> f64 {
 #[entry]
 fn main() -> ! {
     // rustc exposes no cfg for the double-precision FPU: build.rs passes the flags on
-    let fpu = if env!("REPLAY_RUSTFLAGS").contains("target-cpu=cortex-m7") {
+    let built_for_dp = env!("REPLAY_RUSTFLAGS").contains("target-cpu=cortex-m7");
+    let fpu = if built_for_dp {
         "-C target-cpu=cortex-m7: FPv5 double-precision FPU, f64 in hardware"
     } else {
         "plain thumbv7em-none-eabihf: FPv4 single-precision FPU, f64 in software"
@@ -85,6 +92,10 @@ fn main() -> ! {
         mvfr0,
         if (mvfr0 >> 8) & 0xf != 0 { "yes" } else { "no" }
     );
+    if built_for_dp && (mvfr0 >> 8) & 0xf == 0 {
+        hprintln!("FAIL: built for the double-precision FPU, but the core has none");
+        fail();
+    }
 
     if DATA.len() < HEADER_BYTES
         || &DATA[..8] != MAGIC
@@ -136,6 +147,7 @@ fn main() -> ! {
             true_mu: f64_at(r, 12),
         };
         let (duty, mu_hat, alpha_hat) = (f64_at(r, 20), f64_at(r, 28), f64_at(r, 36));
+        let digest = u64_at(r, 44);
         let t0 = SYST::get_current();
         let out = core::hint::black_box(controller.step(core::hint::black_box(&inputs)));
         let dt = since(t0);
@@ -143,7 +155,8 @@ fn main() -> ! {
         counts_max = counts_max.max(dt);
         let same = out.duty.to_bits() == duty.to_bits()
             && out.mu_hat.to_bits() == mu_hat.to_bits()
-            && out.alpha_hat.to_bits() == alpha_hat.to_bits();
+            && out.alpha_hat.to_bits() == alpha_hat.to_bits()
+            && out.bits_digest() == digest;
         if !same {
             mismatches += 1;
             first_mismatch.get_or_insert(inputs.tick);
@@ -162,7 +175,7 @@ fn main() -> ! {
 
     hprintln!("ticks replayed:        {}", n);
     hprintln!(
-        "mismatching ticks:    {} (first at tick {:?})",
+        "mismatching ticks:    {} (first at tick {:?}; all output fields, by digest)",
         mismatches,
         first_mismatch
     );
