@@ -294,7 +294,7 @@ mod tests {
     #[test]
     fn sub_box_interpolation_equals_the_64_vertex_sum() {
         let b = gain_table::BOUNDS;
-        // a deterministic spread of points, corners and faces included
+        // a deterministic spread of points: every corner, faces and edges, the interior
         let mut state = 0x9e37_79b9_7f4a_7c15u64;
         let mut next = || {
             state ^= state << 13;
@@ -302,12 +302,20 @@ mod tests {
             state ^= state << 17;
             (state >> 11) as f64 / (1u64 << 53) as f64
         };
-        for n in 0..500 {
+        // n < 64: the 64 corners; 64 <= n < 448: each parameter at a bound or inside, chosen
+        // per parameter (faces and edges); then interior points
+        for n in 0..600usize {
             let theta = core::array::from_fn(|i| {
-                let f = match n % 5 {
-                    0 => 0.0,
-                    1 => 1.0,
-                    _ => next(),
+                let f = if n < 64 {
+                    ((n >> i) & 1) as f64
+                } else if n < 448 {
+                    match (n / 3usize.pow(i as u32)) % 3 {
+                        0 => 0.0,
+                        1 => 1.0,
+                        _ => next(),
+                    }
+                } else {
+                    next()
                 };
                 b[i][0] + f * (b[i][1] - b[i][0])
             });

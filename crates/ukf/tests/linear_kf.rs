@@ -251,3 +251,37 @@ fn update_linear_errors_leave_the_filter_unchanged() {
     assert!(a.is_err());
     assert_eq!(ukf, broken);
 }
+
+#[test]
+fn update_linear_repairs_a_stale_covariance_like_update() {
+    let model = Linear { damping: 0.05 };
+    let h = model.h_mat();
+    let x0 = Vector4::new(1.0, 0.5, -2.0, 0.0);
+    let p0 = Matrix4::from_diagonal(&Vector4::new(4.0, 1.0, 4.0, 1.0));
+    let mut ukf = Ukf::new(x0, p0, linear_q(), linear_r(), MerweParams::DEFAULT).unwrap();
+    ukf.set_recovery_policy(ukf::RecoveryPolicy::SymmetrizeAndJitter { jitter: 1e-9 })
+        .unwrap();
+    // the upper triangle is indefinite (3^2 > 4 * 1): the Cholesky of the stale points
+    // fails; (P + P^T) / 2 has 0.25 there and is positive definite
+    let mut p = p0;
+    p[(0, 1)] = 3.0;
+    p[(1, 0)] = -2.5;
+    ukf.set_covariance_unchecked(p);
+    let z = Vector2::new(1.2, -1.9);
+    let mut lin = ukf;
+    let a = ukf.update(&model, &z).unwrap();
+    let b = lin.update_linear(&h, &z).unwrap();
+    assert_eq!(a.recovery, ukf::Recovery::Symmetrized);
+    assert_eq!(b.recovery, a.recovery);
+    assert_eq!(a.accepted, b.accepted);
+    assert_rel(&b.innovation, &a.innovation, 1e-12, 1.0, "innovation");
+    assert_rel(
+        &b.innovation_cov,
+        &a.innovation_cov,
+        1e-12,
+        1.0,
+        "innovation covariance",
+    );
+    assert_rel(lin.x(), ukf.x(), 1e-12, 1.0, "posterior state");
+    assert_rel(lin.p(), ukf.p(), 1e-12, 1.0, "posterior covariance");
+}

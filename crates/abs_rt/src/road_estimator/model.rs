@@ -491,3 +491,19 @@ impl UkfModel<STATE_DIM, 1> for ProcessModel {
         SVector::<f64, 1>::new(x[IDX_TH1])
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_linear_measurement_matrices_are_h() {
+        let model = ProcessModel::new(&EstimatorParams::DEFAULT);
+        // every state distinct, so a wrong column shows
+        let x = StateVector::from_fn(|i, _| 1.0 + i as f64 * 0.37);
+        let both: SVector<f64, 2> = UkfModel::<STATE_DIM, 2>::h(&model, &x);
+        let upper: SVector<f64, 1> = UkfModel::<STATE_DIM, 1>::h(&model, &x);
+        assert_eq!(H_BOTH_ENCODERS * x, both);
+        assert_eq!(H_UPPER_ENCODER * x, upper);
+    }
+}
