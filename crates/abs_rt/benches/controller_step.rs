@@ -1,7 +1,8 @@
 //! One `Controller::step` (estimator predict + update, schedule, control law) in a braking
 //! state: the controller is warmed up for 300 ticks of a closed-loop wet stop against the
 //! simulated rig, then each iteration steps a copy of it with the next tick's inputs
-//! (`iter_batched`, so the copy is not timed).
+//! (`iter_batched_ref`: the copy is made in the untimed setup and the step works on it in
+//! place, so neither the copy nor a move of the 5.5 KB controller is timed).
 
 use abs_rt::controller::{Controller, ControllerKind, ControllerParams, Inputs};
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
@@ -39,9 +40,9 @@ fn controller_step(c: &mut Criterion) {
     for kind in [ControllerKind::GainScheduled, ControllerKind::Pi] {
         let (controller, next) = warmed(kind);
         group.bench_function(kind.name(), |b| {
-            b.iter_batched(
+            b.iter_batched_ref(
                 || controller,
-                |mut ctl| black_box(ctl.step(black_box(&next))),
+                |ctl| black_box(ctl.step(black_box(&next))),
                 BatchSize::SmallInput,
             )
         });
