@@ -100,3 +100,86 @@ fn scorecard_ranks_gs_first() {
         assert!(c.pass, "{}: {}", c.name, c.detail);
     }
 }
+
+/// What a brake request after `preroll_ticks` of free rolling (road wheel held at the initial
+/// speed by its motor, no brake request) gives: alpha_hat at the first braking tick, slip RMSE
+/// and share within 0.02 from 0.3 s after onset, and the stop distance from onset.
+fn brake_after_free_rolling(name: &str, preroll_ticks: u64) -> (f64, f64, f64, f64) {
+    use abs_rt::controller::{Controller, Inputs};
+    use rig_sim::{Command, Drive};
+    let s = Scenario::builtin(name).unwrap();
+    let mut sim = s.simulator();
+    let mut c = Controller::new(ControllerParams::DEFAULT).unwrap();
+    let hold = s.initial_speed_m_s() / s.plant.rig.lower_radius_m;
+    let (mut duty, mut k) = (0.0, 0u64);
+    let (mut sq, mut n, mut within) = (0.0, 0u64, 0u64);
+    let (mut alpha_at_onset, mut onset_distance) = (f64::NAN, 0.0);
+    loop {
+        let braking = k >= preroll_ticks;
+        let sample = sim.step(&Command {
+            brake_duty: duty,
+            drive: if braking {
+                Drive::Released
+            } else {
+                Drive::HoldSpeed { target_rad_s: hold }
+            },
+            ideal_slip: None,
+        });
+        let t = sample.truth;
+        let out = c.step(&Inputs {
+            tick: sample.measured.tick,
+            upper_counts: sample.measured.upper_counts,
+            lower_counts: sample.measured.lower_counts,
+            brake_request: braking,
+            true_mu: f64::NAN,
+        });
+        if k == preroll_ticks {
+            (alpha_at_onset, onset_distance) = (out.alpha_hat, t.road_distance_m);
+        }
+        duty = out.duty;
+        let since_onset = (k + 1).saturating_sub(preroll_ticks) as f64 * s.plant.period_s;
+        if braking && since_onset >= absrig::commands::run::SETTLE_WINDOW_S {
+            let e = t.slip - 0.2;
+            sq += e * e;
+            n += 1;
+            within += u64::from(e.abs() <= 0.02);
+        }
+        k += 1;
+        if sample.stop.is_some() {
+            return (
+                alpha_at_onset,
+                (sq / n as f64).sqrt(),
+                within as f64 / n as f64,
+                t.road_distance_m - onset_distance,
+            );
+        }
+    }
+}
+
+/// Engagement: 0.3 s and 1 s of driven free rolling before the request. During it alpha
+/// drifts (from 0.5 to about 0.72 in 1 s: the slip is near zero, where friction does not
+/// depend on alpha, and the estimator's model has no drive motor); at onset the controller
+/// puts it back to its prior, and the stop is the one that starts at t = 0.
+#[test]
+fn brake_request_after_free_rolling() {
+    for name in ["wet", "frozen"] {
+        let (_, _, _, stop0) = brake_after_free_rolling(name, 0);
+        for preroll in [300, 1000] {
+            let (alpha, rmse, within, stop) = brake_after_free_rolling(name, preroll);
+            // the road estimate starts from its prior at onset, whatever it did before
+            assert_eq!(
+                alpha,
+                ControllerParams::DEFAULT.estimator.initial_alpha,
+                "{name}"
+            );
+            assert!(
+                rmse <= 0.003 && within >= 0.99,
+                "{name} {preroll}: {rmse} {within}"
+            );
+            assert!(
+                (stop / stop0 - 1.0).abs() < 1e-3,
+                "{name} {preroll}: {stop} vs {stop0}"
+            );
+        }
+    }
+}

@@ -456,16 +456,28 @@ impl Controller {
         // A forward jump (lost samples) re-synchronizes on the new tick, flagged; the
         // estimator sees the larger count step (and may reject it once, also flagged).
         let resynchronized = skipped;
-        let est = self.estimator.step(&EstimatorInput {
+        let mut est = self.estimator.step(&EstimatorInput {
             duty: self.last_duty,
             upper_counts: inputs.upper_counts,
             lower_counts: inputs.lower_counts,
         });
+        let mut prior_reset_failed = false;
+        if inputs.brake_request && self.phase == Phase::Idle {
+            // Brake onset: start the road estimate from its prior (see
+            // `RoadEstimator::reset_road_prior`: what alpha did while rolling free is no
+            // information about the road). A failure (covariance not positive definite)
+            // leaves the estimate as it was, flagged as a degraded estimator.
+            match self.estimator.reset_road_prior() {
+                Ok(()) => est = *self.estimator.last_output(),
+                Err(_) => prior_reset_failed = true,
+            }
+        }
         let rig = self.p.estimator.rig;
         let omega2 = est.state.lower_omega_rad_s;
         let speed = omega2 * rig.lower_radius_m;
         let mut flags = Flags {
             stale_input: resynchronized,
+            estimator_degraded: prior_reset_failed,
             ..Flags::default()
         };
         let base = Outputs {

@@ -358,6 +358,45 @@ impl RoadEstimator {
         }
     }
 
+    /// Puts the road parameter back to its prior: `alpha_hat = initial_alpha` with standard
+    /// deviation `initial_alpha_std`, uncorrelated with the other states, which keep their
+    /// estimates. For the start of a brake application: before it the slip is near zero,
+    /// where the friction does not depend on alpha (the slope at zero slip is
+    /// `sigma0 L / 2 + sigma2 v`), and the road wheel may be driven by its motor, which the
+    /// model does not include, so whatever alpha did meanwhile is not information about the
+    /// road. Does nothing before the filter runs. Fails (state unchanged) only if the
+    /// covariance is not positive definite.
+    pub fn reset_road_prior(&mut self) -> Result<(), UkfError> {
+        if self.phase != Phase::Running {
+            return Ok(());
+        }
+        let prm = *self.params();
+        let mut x = self.state();
+        x[IDX_ALPHA] = prm.initial_alpha;
+        let mut p = self.covariance();
+        for i in 0..STATE_DIM {
+            p[(i, IDX_ALPHA)] = 0.0;
+            p[(IDX_ALPHA, i)] = 0.0;
+        }
+        p[(IDX_ALPHA, IDX_ALPHA)] = prm.initial_alpha_std * prm.initial_alpha_std;
+        let before = self.filter;
+        let result = match &mut self.filter {
+            Filter::Both(f) => f.reset_covariance(p).and_then(|()| f.set_state(x)),
+            Filter::Upper(f) => f.reset_covariance(p).and_then(|()| f.set_state(x)),
+        };
+        match result {
+            Ok(()) => {
+                let health = self.last_output.health;
+                self.last_output = self.output(self.last_output.nis, health);
+                Ok(())
+            }
+            Err(e) => {
+                self.filter = before;
+                Err(e)
+            }
+        }
+    }
+
     fn angle(&self, counts: i64) -> f64 {
         (counts as f64 + 0.5) * self.count_rad
     }
