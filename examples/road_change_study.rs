@@ -55,10 +55,10 @@
 //! As built, `oracle` is within 0.002 of the `release` bound, `truth-zoh` within 0.0003 of
 //! `ideal-slip`, and the encoder slip of `ideal-slip` (true error 0) already reaches 0.021.
 
-use abs_rt::controller::{Controller, ControllerKind, ControllerParams, Inputs};
-use absrig::commands::run::recovery_time;
+use abs_rt::controller::{Controller, ControllerKind, ControllerParams};
+use absrig::commands::run::{controller_inputs, recovery_time};
 use lugre::DynamicModel;
-use rig_sim::{Command, Drive, RoadProfile, RoadTransition, Sample, Scenario};
+use rig_sim::{Command, RoadProfile, RoadTransition, Sample, Scenario};
 
 const TARGET: f64 = 0.2;
 const WINDOW_S: f64 = 0.3;
@@ -195,19 +195,10 @@ fn closed_loop(s: &Scenario, kind: ControllerKind, release_at_change: bool) -> V
     let mut duty = 0.0;
     let mut samples = Vec::new();
     loop {
-        let sample = sim.step(&Command {
-            brake_duty: duty,
-            drive: Drive::Released,
-            ideal_slip: None,
-        });
+        let sample = sim.step(&Command::brake(duty));
         let t = sample.truth;
-        let out = controller.step(&Inputs {
-            tick: sample.measured.tick,
-            upper_counts: sample.measured.upper_counts,
-            lower_counts: sample.measured.lower_counts,
-            brake_request: true,
-            true_mu: lugre::steady_state_mu(&lugre, t.road_alpha, TARGET, t.road_speed_m_s),
-        });
+        let true_mu = lugre::steady_state_mu(&lugre, t.road_alpha, TARGET, t.road_speed_m_s);
+        let out = controller.step(&controller_inputs(&sample, true, true_mu));
         duty = if release_at_change && t.time_s >= change_s - 1e-9 {
             0.0
         } else {
@@ -232,11 +223,7 @@ fn truth_zoh(s: &Scenario) -> Vec<Sample> {
     let mut samples: Vec<Sample> = Vec::new();
     let mut duty = 0.0;
     loop {
-        let sample = sim.step(&Command {
-            brake_duty: duty,
-            drive: Drive::Released,
-            ideal_slip: None,
-        });
+        let sample = sim.step(&Command::brake(duty));
         let t = sample.truth;
         let (w1, w2, mu) = (t.upper_omega_rad_s, t.lower_omega_rad_s, t.mu);
         // dw1/dt - (w1 / w2) dw2/dt = -(r2 w2 / r1) dslip/dt, with dslip/dt the wanted return;

@@ -105,7 +105,7 @@ fn scorecard_ranks_gs_first() {
 /// speed by its motor, no brake request) gives: alpha_hat at the first braking tick, slip RMSE
 /// and share within 0.02 from 0.3 s after onset, and the stop distance from onset.
 fn brake_after_free_rolling(name: &str, preroll_ticks: u64) -> (f64, f64, f64, f64) {
-    use abs_rt::controller::{Controller, Inputs};
+    use abs_rt::controller::Controller;
     use rig_sim::{Command, Drive};
     let s = Scenario::builtin(name).unwrap();
     let mut sim = s.simulator();
@@ -126,13 +126,11 @@ fn brake_after_free_rolling(name: &str, preroll_ticks: u64) -> (f64, f64, f64, f
             ideal_slip: None,
         });
         let t = sample.truth;
-        let out = c.step(&Inputs {
-            tick: sample.measured.tick,
-            upper_counts: sample.measured.upper_counts,
-            lower_counts: sample.measured.lower_counts,
-            brake_request: braking,
-            true_mu: f64::NAN,
-        });
+        let out = c.step(&absrig::commands::run::controller_inputs(
+            &sample,
+            braking,
+            f64::NAN,
+        ));
         if k == preroll_ticks {
             (alpha_at_onset, onset_distance) = (out.alpha_hat, t.road_distance_m);
         }

@@ -23,7 +23,7 @@
 
 use abs_rt::controller::{ControllerKind, ControllerParams};
 use absrig::commands::run::{SETTLE_WINDOW_S, run_closed_loop};
-use rig_sim::{Command, Drive, Scenario};
+use rig_sim::{Command, Scenario};
 
 /// What the scorecard needs from one dry run.
 #[derive(Debug, Clone, Copy)]
@@ -42,11 +42,7 @@ fn delayed_full_brake(scenario: &Scenario, delay_ticks: u64) -> DryRun {
     loop {
         let duty = if tick < delay_ticks { 0.0 } else { 1.0 };
         tick += 1;
-        let s = sim.step(&Command {
-            brake_duty: duty,
-            drive: Drive::Released,
-            ideal_slip: None,
-        });
+        let s = sim.step(&Command::brake(duty));
         let t = s.truth;
         if t.time_s >= SETTLE_WINDOW_S {
             if speed_at_window.is_nan() {

@@ -24,7 +24,7 @@ use abs_rt::road_estimator::MeasurementMode;
 use abs_rt::{AlphaSettle, EstimatorInput, EstimatorParams, RoadEstimator};
 use anyhow::Context;
 use lugre::DynamicModel;
-use rig_sim::{Command, Drive, Scenario};
+use rig_sim::{Command, Scenario};
 use serde::Serialize;
 
 use crate::cli::{EstimateArgs, MeasureArg, ModelArg};
@@ -98,11 +98,7 @@ pub fn run(args: &EstimateArgs) -> anyhow::Result<EstimateReport> {
         Some(path) => Some(open_csv(path).with_context(|| format!("--csv {}", path.display()))?),
         None => None,
     };
-    let command = Command {
-        brake_duty: args.duty,
-        drive: Drive::Released,
-        ideal_slip: None,
-    };
+    let command = Command::brake(args.duty);
     let (mut sq_mu_hat, mut sq_mu_inst, mut slip_err, mut degraded, mut n) =
         (0.0, 0.0, 0.0f64, 0u64, 0u64);
     loop {

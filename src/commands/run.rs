@@ -33,7 +33,7 @@ use std::time::{Duration, Instant};
 use abs_rt::AlphaSettle;
 use abs_rt::controller::{Controller, ControllerKind, ControllerParams, Inputs, Outputs};
 use anyhow::Context;
-use rig_sim::{Command, Drive, Sample, Scenario};
+use rig_sim::{Command, Sample, Scenario};
 use serde::Serialize;
 
 use crate::report::Header;
@@ -136,6 +136,19 @@ pub struct ClosedLoopRun {
     pub ticks: Vec<Tick>,
 }
 
+/// The controller's inputs for a simulator sample: its tick and encoder counts (only what the
+/// rig measures), the brake request, and the true scheduling friction (read by `oracle`
+/// only; NaN where it is not known).
+pub fn controller_inputs(sample: &Sample, brake_request: bool, true_mu: f64) -> Inputs {
+    Inputs {
+        tick: sample.measured.tick,
+        upper_counts: sample.measured.upper_counts,
+        lower_counts: sample.measured.lower_counts,
+        brake_request,
+        true_mu,
+    }
+}
+
 /// Run `kind` on `scenario`. `record` keeps the trajectory; `realtime` paces the loop.
 pub fn run_closed_loop(
     scenario: &Scenario,
@@ -165,20 +178,10 @@ pub fn run_closed_loop(
     let mut misses = 0u64;
     let start = Instant::now();
     loop {
-        let sample = sim.step(&Command {
-            brake_duty: duty,
-            drive: Drive::Released,
-            ideal_slip: None,
-        });
+        let sample = sim.step(&Command::brake(duty));
         let t = sample.truth;
         let true_mu = lugre::steady_state_mu(&lugre, t.road_alpha, target, t.road_speed_m_s);
-        let inputs = Inputs {
-            tick: sample.measured.tick,
-            upper_counts: sample.measured.upper_counts,
-            lower_counts: sample.measured.lower_counts,
-            brake_request: true,
-            true_mu,
-        };
+        let inputs = controller_inputs(&sample, true, true_mu);
         if realtime {
             // sleep to within 200 us of the deadline, then spin: OS sleeps overshoot by tens of us
             let deadline = start + Duration::from_secs_f64(t.time_s - period);

@@ -6,7 +6,7 @@
 
 use abs_rt::controller::{Controller, ControllerKind, ControllerParams, Inputs};
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
-use rig_sim::{Command, Drive, Scenario};
+use rig_sim::{Command, Scenario};
 use std::hint::black_box;
 
 fn warmed(kind: ControllerKind) -> (Controller, Inputs) {
@@ -16,11 +16,7 @@ fn warmed(kind: ControllerKind) -> (Controller, Inputs) {
     let mut duty = 0.0;
     let mut inputs = None;
     for _ in 0..300 {
-        let s = sim.step(&Command {
-            brake_duty: duty,
-            drive: Drive::Released,
-            ideal_slip: None,
-        });
+        let s = sim.step(&Command::brake(duty));
         let i = Inputs {
             tick: s.measured.tick,
             upper_counts: s.measured.upper_counts,

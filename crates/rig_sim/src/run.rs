@@ -49,11 +49,7 @@ pub struct OpenLoopRun {
 /// Brake with constant `duty` from the free-rolling equilibrium at the scenario's initial
 /// speed (motor released at onset) until a stop condition holds. The scenario must be valid.
 pub fn run_open_loop(scenario: &Scenario, duty: f64, record: bool) -> OpenLoopRun {
-    let command = Command {
-        brake_duty: duty,
-        drive: Drive::Released,
-        ideal_slip: None,
-    };
+    let command = Command::brake(duty);
     run_constant(scenario, &command, record)
 }
 

@@ -98,6 +98,17 @@ pub struct Command {
     pub ideal_slip: Option<f64>,
 }
 
+impl Command {
+    /// A braking tick: the brake at `duty` through the actuator, the drive motor off.
+    pub const fn brake(duty: f64) -> Self {
+        Self {
+            brake_duty: duty,
+            drive: Drive::Released,
+            ideal_slip: None,
+        }
+    }
+}
+
 /// What the rig measures at the end of a tick: what a controller may use.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Measurement {

@@ -11,7 +11,7 @@
 //! exceed what the run started with.
 
 use proptest::prelude::*;
-use rig_sim::{Command, Drive, RoadProfile, Scenario};
+use rig_sim::{Command, RoadProfile, Scenario};
 
 fn duty() -> impl Strategy<Value = f64> {
     prop_oneof![
@@ -46,7 +46,7 @@ proptest! {
         let ke0 = sim.kinetic_energy_j();
         for (u, ticks) in duties {
             for _ in 0..ticks {
-                let s = sim.step(&Command { brake_duty: u, drive: Drive::Released, ideal_slip: None });
+                let s = sim.step(&Command::brake(u));
                 let t = s.truth;
                 prop_assert!(t.upper_omega_rad_s >= 0.0 && t.lower_omega_rad_s >= 0.0);
                 prop_assert!((-0.05..=1.0).contains(&t.slip), "slip {}", t.slip);

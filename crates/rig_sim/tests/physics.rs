@@ -493,11 +493,7 @@ fn non_finite_duty_is_rejected_and_flagged() {
     let scenario = Scenario::builtin("wet").unwrap();
     let mut sim = scenario.simulator();
     for duty in [f64::NAN, f64::INFINITY, -3.0, 7.0] {
-        let s = sim.step(&Command {
-            brake_duty: duty,
-            drive: Drive::Released,
-            ideal_slip: None,
-        });
+        let s = sim.step(&Command::brake(duty));
         assert_eq!(s.truth.command_rejected, !duty.is_finite());
         assert!(s.truth.upper_omega_rad_s.is_finite() && s.truth.mu.is_finite());
         assert!(s.truth.brake_capacity_nm <= scenario.plant.actuator.max_torque_nm());

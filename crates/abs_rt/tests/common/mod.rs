@@ -4,7 +4,7 @@
 
 use abs_rt::road_estimator::{BrakeActuator, RigMechanics};
 use abs_rt::{AlphaSettle, EstimatorInput, EstimatorParams, RoadEstimator};
-use rig_sim::{Command, Drive, InitialState, PlantParams, Scenario, Simulator};
+use rig_sim::{Command, InitialState, PlantParams, Scenario, Simulator};
 
 /// The estimator's parameters equal to a plant's (no mismatch).
 pub fn params_from_plant(plant: &PlantParams) -> EstimatorParams {
@@ -85,11 +85,7 @@ pub fn run_traced(
         scenario.stop_conditions(),
     );
     let mut est = RoadEstimator::new(est_params).unwrap();
-    let cmd = Command {
-        brake_duty: duty,
-        drive: Drive::Released,
-        ideal_slip: None,
-    };
+    let cmd = Command::brake(duty);
     let mut settle = AlphaSettle::default();
     let mut samples: Vec<(f64, f64, f64)> = Vec::new();
     let mut slip_sum = 0.0;
