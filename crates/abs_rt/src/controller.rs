@@ -6,10 +6,15 @@
 //! 1. **Input check.** `Inputs::tick` must advance by exactly one. A tick that does not
 //!    advance (repeated or older) is stale data: the previous duty is held for at most
 //!    `stale_hold_ticks`, then the brake is released (duty 0). A forward jump (lost samples)
-//!    re-synchronizes on the new tick. Both are flagged `stale_input`.
+//!    re-synchronizes on the new tick, and the estimator propagates its model over every
+//!    elapsed period with the held duty (`RoadEstimator::step_after`). Both are flagged
+//!    `stale_input`. `tests/closed_loop_faults.rs` injects spikes, lost, repeated and
+//!    stalled samples into a wet stop: the slip stays within 0.01 of the target.
 //! 2. **Estimator.** The road estimator runs on the encoder counts, with the duty that was
 //!    applied during the tick that just ended.
-//! 3. **Engagement.** Without a brake request the duty is 0 and the integrator is reset.
+//! 3. **Engagement.** Without a brake request the duty is 0 and the integrator is reset. At
+//!    the request the road estimate restarts from its prior
+//!    (`RoadEstimator::reset_road_prior`).
 //!    Below the cut-off road speed (default 10 km/h), where slip is ill-defined, the brake is
 //!    released until the request is withdrawn.
 //! 4. **Friction estimate.** `mu_hat` is the estimator's scheduling friction
@@ -452,15 +457,23 @@ impl Controller {
             return out;
         }
         self.stale_ticks = 0;
+        // periods since the last accepted sample (1 normally; more after lost samples)
+        let elapsed = self
+            .last_tick
+            .map_or(1, |t| u32::try_from(inputs.tick - t).unwrap_or(u32::MAX));
         self.last_tick = Some(inputs.tick);
         // A forward jump (lost samples) re-synchronizes on the new tick, flagged; the
-        // estimator sees the larger count step (and may reject it once, also flagged).
+        // estimator propagates its model over every elapsed period with the duty the brake
+        // held meanwhile (`RoadEstimator::step_after`) before it uses the counts.
         let resynchronized = skipped;
-        let mut est = self.estimator.step(&EstimatorInput {
-            duty: self.last_duty,
-            upper_counts: inputs.upper_counts,
-            lower_counts: inputs.lower_counts,
-        });
+        let mut est = self.estimator.step_after(
+            &EstimatorInput {
+                duty: self.last_duty,
+                upper_counts: inputs.upper_counts,
+                lower_counts: inputs.lower_counts,
+            },
+            elapsed,
+        );
         let mut prior_reset_failed = false;
         if inputs.brake_request && self.phase == Phase::Idle {
             // Brake onset: start the road estimate from its prior (see

@@ -57,6 +57,44 @@ fn encoder_glitch_skips_the_update() {
 }
 
 #[test]
+fn lost_samples_are_propagated_over() {
+    use abs_rt::road_estimator::{IDX_TH1, IDX_W1, MAX_GAP_TICKS};
+    let (est0, c1, c2) = running();
+    let w1 = est0.state()[IDX_W1];
+    // 5 samples lost: the next counts are 6 periods on; the speed estimate stays put
+    let mut est = est0;
+    let out = est.step_after(&input(0.0, c1 + 6 * 91, c2 + 6 * 92), 6);
+    assert!(
+        !out.health.measurement_rejected && out.nis.is_some(),
+        "{:?}",
+        out.health
+    );
+    assert!(
+        (out.state.upper_omega_rad_s - w1).abs() < 0.02 * w1,
+        "{}",
+        out.state.upper_omega_rad_s
+    );
+    // the same counts taken as one period: implausible, rejected
+    let mut one = est0;
+    assert!(
+        one.step(&input(0.0, c1 + 6 * 91, c2 + 6 * 92))
+            .health
+            .measurement_rejected
+    );
+    // a gap longer than MAX_GAP_TICKS: propagated MAX_GAP_TICKS periods, angles re-anchored
+    let n = i64::from(MAX_GAP_TICKS) + 20;
+    let mut long = est0;
+    let out = long.step_after(&input(0.0, c1 + n * 91, c2 + n * 92), n as u32);
+    assert!(out.health.measurement_rejected && !out.health.update_failed);
+    let measured = ((c1 + n * 91) as f64 + 0.5) * core::f64::consts::TAU / 4096.0;
+    assert_eq!(long.state()[IDX_TH1], measured);
+    assert!((out.state.upper_omega_rad_s - w1).abs() < 0.02 * w1);
+    // and the next ordinary tick updates again
+    let out = long.step(&input(0.0, c1 + (n + 1) * 91, c2 + (n + 1) * 92));
+    assert!(!out.health.measurement_rejected && out.nis.is_some());
+}
+
+#[test]
 fn bad_parameters_are_named() {
     let p = EstimatorParams {
         period_s: 0.0,

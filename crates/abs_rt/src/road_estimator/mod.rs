@@ -49,7 +49,9 @@
 //!
 //! `step` never panics. A non-finite duty rejects the whole tick (state unchanged,
 //! [`EstimatorHealth::input_rejected`]). An implausible encoder jump skips the measurement
-//! update. A failed UKF stage is retried with a symmetrized/jittered covariance; if it still
+//! update. After lost samples, [`RoadEstimator::step_after`] propagates the model over every
+//! elapsed period (at most [`MAX_GAP_TICKS`]; after a longer gap the angles are re-anchored
+//! to the measurement), so the count step of the gap is not read as a change of speed. A failed UKF stage is retried with a symmetrized/jittered covariance; if it still
 //! fails the state is kept and the covariance is reset to its initial value
 //! ([`EstimatorHealth::covariance_reset`]).
 
@@ -221,6 +223,9 @@ enum Phase {
     /// Filter running.
     Running,
 }
+
+/// Largest number of tick periods [`RoadEstimator::step_after`] propagates after lost samples.
+pub const MAX_GAP_TICKS: u32 = 10;
 
 /// Jitter of the automatic covariance repair (absolute, added to the diagonal).
 const REPAIR_JITTER: f64 = 1e-14;
@@ -403,6 +408,18 @@ impl RoadEstimator {
 
     /// One tick: predict over T with the duty, update with the encoder counts.
     pub fn step(&mut self, input: &EstimatorInput) -> EstimatorOutput {
+        self.step_after(input, 1)
+    }
+
+    /// A tick that ends `elapsed_ticks` periods after the last one (1 normally; more when
+    /// samples were lost on the way, with the brake holding `input.duty` meanwhile): predict
+    /// over every elapsed period, then update with the encoder counts, so the angle
+    /// measurement and the model's angles refer to the same time. At most
+    /// [`MAX_GAP_TICKS`] periods are propagated (bounded work per call); after a longer gap
+    /// the angle states are re-anchored to the measurement instead of updated (flagged as a
+    /// rejected measurement), since the model's angles are then too far behind. 0 counts as 1.
+    pub fn step_after(&mut self, input: &EstimatorInput, elapsed_ticks: u32) -> EstimatorOutput {
+        let elapsed = elapsed_ticks.max(1);
         let mut health = EstimatorHealth::default();
         if !input.duty.is_finite() {
             health.input_rejected = true;
@@ -469,7 +486,10 @@ impl RoadEstimator {
 
         let jump1 = libm::fabs(c1.wrapping_sub(self.last_counts.0) as f64);
         let jump2 = libm::fabs(c2.wrapping_sub(self.last_counts.1) as f64);
-        let plausible = jump1 <= self.max_count_jump && jump2 <= self.max_count_jump;
+        let max_jump = self.max_count_jump * f64::from(elapsed);
+        let plausible = jump1 <= max_jump && jump2 <= max_jump;
+        let propagated = elapsed.min(MAX_GAP_TICKS);
+        let re_anchor = elapsed > MAX_GAP_TICKS;
         self.last_counts = (c1, c2);
         let z = (self.angle(c1), self.angle(c2));
         let dt = self.params().period_s;
@@ -483,7 +503,8 @@ impl RoadEstimator {
                 &H_BOTH_ENCODERS,
                 input.duty,
                 dt,
-                plausible.then(|| SVector::<f64, 2>::new(z.0, z.1)),
+                propagated,
+                (plausible && !re_anchor).then(|| SVector::<f64, 2>::new(z.0, z.1)),
                 p0,
                 gate.is_some(),
                 &mut health,
@@ -494,7 +515,8 @@ impl RoadEstimator {
                 &H_UPPER_ENCODER,
                 input.duty,
                 dt,
-                plausible.then(|| SVector::<f64, 1>::new(z.0)),
+                propagated,
+                (plausible && !re_anchor).then(|| SVector::<f64, 1>::new(z.0)),
                 p0,
                 gate.is_some(),
                 &mut health,
@@ -502,6 +524,22 @@ impl RoadEstimator {
         };
         if !plausible {
             health.measurement_rejected = true;
+        }
+        if re_anchor && plausible {
+            // the model's angles are up to MAX_GAP_TICKS periods of rotation behind: take the
+            // measured ones (speeds, torque and alpha keep the model's propagation)
+            health.measurement_rejected = true;
+            let mut x = self.state();
+            x[IDX_TH1] = z.0;
+            let ok = match &mut self.filter {
+                Filter::Both(f) => {
+                    x[IDX_TH2] = z.1;
+                    f.set_state(x).is_ok()
+                }
+                // the lower encoder is not measured in this mode
+                Filter::Upper(f) => f.set_state(x).is_ok(),
+            };
+            health.update_failed |= !ok;
         }
         let out = self.output(nis, health);
         self.last_output = out;
@@ -584,6 +622,7 @@ fn run_step<const M: usize>(
     h: &SMatrix<f64, M, STATE_DIM>,
     duty: f64,
     dt: f64,
+    predicts: u32,
     z: Option<SVector<f64, M>>,
     p0: &StateMatrix,
     gated: bool,
@@ -592,14 +631,16 @@ fn run_step<const M: usize>(
 where
     ProcessModel: ukf::UkfModel<STATE_DIM, M, Input = f64>,
 {
-    match f.predict(model, &duty, dt) {
-        Ok(rep) => health.covariance_repaired |= rep.recovery != ukf::Recovery::None,
-        Err(_) => {
-            health.predict_failed = true;
-            if f.reset_covariance(*p0).is_ok() {
-                health.covariance_reset = true;
+    for _ in 0..predicts {
+        match f.predict(model, &duty, dt) {
+            Ok(rep) => health.covariance_repaired |= rep.recovery != ukf::Recovery::None,
+            Err(_) => {
+                health.predict_failed = true;
+                if f.reset_covariance(*p0).is_ok() {
+                    health.covariance_reset = true;
+                }
+                return None;
             }
-            return None;
         }
     }
     let z = z?;

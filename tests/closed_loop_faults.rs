@@ -1,0 +1,149 @@
+//! Faults injected between the simulated rig and the controller during a wet stop with `gs`:
+//! the controller's documented safe actions (issue 6) flag the fault and keep the slip in the
+//! +-0.02 band, and the stop is the clean one within 1e-4.
+//!
+//! Each fault starts at 1.0 s after onset (about 33 km/h, slip held at 0.2):
+//! * `spike`: one tick's upper encoder count is off by +1000 counts (a glitch);
+//! * `dropped`: 5 samples never reach the controller (the brake keeps the last duty); the
+//!   estimator propagates its model over the 6 elapsed periods before it uses the counts;
+//! * `dropped-long`: 30 samples lost, more than `MAX_GAP_TICKS` (10): the estimator
+//!   propagates 10 periods and re-anchors its angles to the measurement;
+//! * `repeated`: the same sample arrives 3 times (the rig's clock stalls);
+//! * `stalled`: the same sample arrives 20 times, longer than `stale_hold_ticks`, so the
+//!   controller releases the brake;
+//! * `nan-mu`: `true_mu` is NaN for 50 ticks (ignored by `gs`; an `oracle` input).
+
+use abs_rt::controller::{Controller, ControllerParams, Inputs};
+use absrig::commands::run::controller_inputs;
+use rig_sim::{Command, Scenario};
+
+const FAULT_TICK: u64 = 1000;
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Fault {
+    None,
+    Spike,
+    Dropped,
+    DroppedLong,
+    Repeated,
+    Stalled,
+    NanMu,
+}
+
+#[derive(Debug)]
+struct Outcome {
+    stop_distance_m: f64,
+    /// Largest |slip - 0.2| in the 0.3 s from the fault.
+    max_error_after_fault: f64,
+    flagged_ticks: u64,
+    /// Time after the fault until |slip - 0.2| <= 0.02 holds for 50 ms (0 if never left).
+    back_in_band_s: f64,
+}
+
+fn run(fault: Fault) -> Outcome {
+    let s = Scenario::builtin("wet").unwrap();
+    let mut sim = s.simulator();
+    let mut c = Controller::new(ControllerParams::DEFAULT).unwrap();
+    let mut duty = 0.0;
+    let (mut max_error, mut flagged) = (0.0f64, 0u64);
+    let mut last_inputs: Option<Inputs> = None;
+    let (mut last_out_of_band, mut in_band_run) = (None::<u64>, 0u64);
+    let mut back = None;
+    loop {
+        let sample = sim.step(&Command::brake(duty));
+        let t = sample.truth;
+        let k = sample.measured.tick;
+        let mut inputs = controller_inputs(&sample, true, 0.17);
+        let since = k.saturating_sub(FAULT_TICK);
+        let in_fault = k >= FAULT_TICK;
+        let deliveries: u64 = match fault {
+            Fault::Spike if k == FAULT_TICK => {
+                inputs.upper_counts += 1000;
+                1
+            }
+            Fault::Dropped if in_fault && since < 5 => 0,
+            Fault::DroppedLong if in_fault && since < 30 => 0,
+            Fault::Repeated if in_fault && since < 3 => 1,
+            Fault::Stalled if in_fault && since < 20 => 1,
+            Fault::NanMu if in_fault && since < 50 => {
+                inputs.true_mu = f64::NAN;
+                1
+            }
+            _ => 1,
+        };
+        let stale = matches!(fault, Fault::Repeated | Fault::Stalled)
+            && in_fault
+            && since < if fault == Fault::Repeated { 3 } else { 20 };
+        if stale && let Some(prev) = last_inputs {
+            inputs = prev; // the old sample again
+        }
+        for _ in 0..deliveries {
+            let out = c.step(&inputs);
+            assert!(out.duty.is_finite() && (0.0..=1.0).contains(&out.duty));
+            duty = out.duty;
+            flagged += u64::from(out.flags.fault());
+        }
+        if !stale {
+            last_inputs = Some(inputs);
+        }
+        if (FAULT_TICK..FAULT_TICK + 300).contains(&k) {
+            max_error = max_error.max((t.slip - 0.2).abs());
+        }
+        if k >= FAULT_TICK && back.is_none() {
+            if (t.slip - 0.2).abs() > 0.02 {
+                last_out_of_band = Some(k);
+                in_band_run = 0;
+            } else {
+                in_band_run += 1;
+                if in_band_run >= 50 {
+                    back =
+                        Some(last_out_of_band.map_or(0.0, |o| (o + 1 - FAULT_TICK) as f64 * 1e-3));
+                }
+            }
+        }
+        if sample.stop.is_some() {
+            return Outcome {
+                stop_distance_m: t.road_distance_m,
+                max_error_after_fault: max_error,
+                flagged_ticks: flagged,
+                back_in_band_s: back.unwrap_or(f64::INFINITY),
+            };
+        }
+    }
+}
+
+#[test]
+fn injected_faults_are_flagged_and_survived() {
+    let clean = run(Fault::None);
+    assert_eq!(clean.flagged_ticks, 0);
+    for fault in [
+        Fault::Spike,
+        Fault::Dropped,
+        Fault::DroppedLong,
+        Fault::Repeated,
+        Fault::Stalled,
+        Fault::NanMu,
+    ] {
+        let r = run(fault);
+        // the slip stays in the band: the estimate does not jump after a gap
+        assert!(
+            r.max_error_after_fault < 0.01,
+            "{fault:?}: slip error {} after the fault",
+            r.max_error_after_fault
+        );
+        assert_eq!(r.back_in_band_s, 0.0, "{fault:?}");
+        let rel = r.stop_distance_m / clean.stop_distance_m - 1.0;
+        assert!(
+            rel.abs() < 1e-4,
+            "{fault:?}: stop {} ({rel:+.2e})",
+            r.stop_distance_m
+        );
+        if fault == Fault::NanMu {
+            // gs does not read true_mu: nothing to flag, nothing changes
+            assert_eq!(r.flagged_ticks, 0, "{fault:?}");
+            assert_eq!(r.stop_distance_m, clean.stop_distance_m);
+        } else {
+            assert!(r.flagged_ticks > 0, "{fault:?}: not flagged");
+        }
+    }
+}
