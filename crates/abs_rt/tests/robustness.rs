@@ -95,6 +95,46 @@ fn lost_samples_are_propagated_over() {
 }
 
 #[test]
+fn backward_counts_are_glitches_and_a_new_origin_is_taken_after_five() {
+    use abs_rt::road_estimator::{IDX_TH1, MAX_REJECTED_IN_ROW};
+    let (mut est, c1, c2) = running();
+    // 100 counts back: within the speed limit, but wheels do not turn backwards
+    assert!(
+        est.step(&input(0.0, c1 - 100, c2 - 100))
+            .health
+            .measurement_rejected
+    );
+    // the next good sample is checked against the last good one, two periods back
+    let out = est.step(&input(0.0, c1 + 2 * 91, c2 + 2 * 92));
+    assert!(
+        !out.health.measurement_rejected && out.nis.is_some(),
+        "{:?}",
+        out.health
+    );
+    // an encoder reset: the counts restart near 0 and keep counting
+    let (mut r1, mut r2) = (7i64, 9i64);
+    for k in 1..=MAX_REJECTED_IN_ROW {
+        let out = est.step(&input(0.0, r1, r2));
+        assert!(out.health.measurement_rejected, "sample {k}");
+        assert!(
+            out.state.upper_omega_rad_s > 100.0,
+            "the model carries the speed"
+        );
+        r1 += 91;
+        r2 += 92;
+    }
+    // the fifth was taken as the new origin (angles re-anchored); from then on: updates
+    let anchored = ((r1 - 91) as f64 + 0.5) * core::f64::consts::TAU / 4096.0;
+    assert_eq!(est.state()[IDX_TH1], anchored);
+    let out = est.step(&input(0.0, r1, r2));
+    assert!(
+        !out.health.measurement_rejected && out.nis.is_some(),
+        "{:?}",
+        out.health
+    );
+}
+
+#[test]
 fn bad_parameters_are_named() {
     let p = EstimatorParams {
         period_s: 0.0,

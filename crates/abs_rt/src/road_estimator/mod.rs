@@ -48,8 +48,10 @@
 //! ## Failure handling
 //!
 //! `step` never panics. A non-finite duty rejects the whole tick (state unchanged,
-//! [`EstimatorHealth::input_rejected`]). An implausible encoder jump skips the measurement
-//! update. After lost samples, [`RoadEstimator::step_after`] propagates the model over every
+//! [`EstimatorHealth::input_rejected`]). An implausible encoder step (backwards by more than
+//! 2 counts, or faster than `max_wheel_speed_rad_s`, against the last accepted counts) skips
+//! the measurement update; after [`MAX_REJECTED_IN_ROW`] in a row the counts are taken as a
+//! new origin and the angles re-anchored. After lost samples, [`RoadEstimator::step_after`] propagates the model over every
 //! elapsed period (at most [`MAX_GAP_TICKS`]; after a longer gap the angles are re-anchored
 //! to the measurement), so the count step of the gap is not read as a change of speed. A failed UKF stage is retried with a symmetrized/jittered covariance; if it still
 //! fails the state is kept and the covariance is reset to its initial value
@@ -227,6 +229,14 @@ enum Phase {
 /// Largest number of tick periods [`RoadEstimator::step_after`] propagates after lost samples.
 pub const MAX_GAP_TICKS: u32 = 10;
 
+/// Implausible encoder samples in a row after which their counts are accepted as the new
+/// reference and the angles re-anchored to them.
+pub const MAX_REJECTED_IN_ROW: u32 = 5;
+
+/// Largest backward count step accepted (counts): the wheels do not turn backwards, so more
+/// is a glitch.
+const BACKWARD_TOLERANCE_COUNTS: f64 = 2.0;
+
 /// Jitter of the automatic covariance repair (absolute, added to the diagonal).
 const REPAIR_JITTER: f64 = 1e-14;
 
@@ -237,7 +247,12 @@ pub struct RoadEstimator {
     filter: Filter,
     p0: StateMatrix,
     phase: Phase,
+    /// The last accepted encoder counts.
     last_counts: (i64, i64),
+    /// Tick periods since `last_counts` were taken (0 right after).
+    periods_since_counts: u32,
+    /// Implausible samples in a row.
+    rejected_in_row: u32,
     count_rad: f64,
     max_count_jump: f64,
     last_output: EstimatorOutput,
@@ -310,6 +325,8 @@ impl RoadEstimator {
             p0,
             phase: Phase::Empty,
             last_counts: (0, 0),
+            periods_since_counts: 0,
+            rejected_in_row: 0,
             count_rad,
             max_count_jump: params.max_wheel_speed_rad_s * params.period_s / count_rad + 2.0,
             last_output: EstimatorOutput {
@@ -484,13 +501,29 @@ impl RoadEstimator {
             Phase::Running => {}
         }
 
-        let jump1 = libm::fabs(c1.wrapping_sub(self.last_counts.0) as f64);
-        let jump2 = libm::fabs(c2.wrapping_sub(self.last_counts.1) as f64);
-        let max_jump = self.max_count_jump * f64::from(elapsed);
-        let plausible = jump1 <= max_jump && jump2 <= max_jump;
+        // Plausibility against the last accepted counts, over the periods since them: the
+        // wheels never turn backwards (ERRATA 12: a locked wheel stands still), and no faster
+        // than `max_wheel_speed_rad_s`. A rejected sample does not become the reference, so a
+        // single glitch costs one update; after `MAX_REJECTED_IN_ROW` rejections in a row the
+        // counts are taken as the new reference (an encoder reset, say) and the angles are
+        // re-anchored to them.
+        let periods = self.periods_since_counts.saturating_add(elapsed);
+        let d1 = c1.wrapping_sub(self.last_counts.0) as f64;
+        let d2 = c2.wrapping_sub(self.last_counts.1) as f64;
+        let max_jump = self.max_count_jump * f64::from(periods);
+        let in_range = |d: f64| (-BACKWARD_TOLERANCE_COUNTS..=max_jump).contains(&d);
+        let plausible = in_range(d1) && in_range(d2);
+        let give_up = !plausible && self.rejected_in_row + 1 >= MAX_REJECTED_IN_ROW;
+        if plausible || give_up {
+            self.last_counts = (c1, c2);
+            self.periods_since_counts = 0;
+            self.rejected_in_row = 0;
+        } else {
+            self.periods_since_counts = periods;
+            self.rejected_in_row += 1;
+        }
         let propagated = elapsed.min(MAX_GAP_TICKS);
-        let re_anchor = elapsed > MAX_GAP_TICKS;
-        self.last_counts = (c1, c2);
+        let re_anchor = (elapsed > MAX_GAP_TICKS && plausible) || give_up;
         let z = (self.angle(c1), self.angle(c2));
         let dt = self.params().period_s;
         let model = &self.model;
@@ -525,9 +558,10 @@ impl RoadEstimator {
         if !plausible {
             health.measurement_rejected = true;
         }
-        if re_anchor && plausible {
-            // the model's angles are up to MAX_GAP_TICKS periods of rotation behind: take the
-            // measured ones (speeds, torque and alpha keep the model's propagation)
+        if re_anchor {
+            // after a long gap the model's angles are up to MAX_GAP_TICKS periods of rotation
+            // behind, after repeated glitches the counts have a new origin: take the measured
+            // angles (speeds, torque and alpha keep the model's propagation)
             health.measurement_rejected = true;
             let mut x = self.state();
             x[IDX_TH1] = z.0;
