@@ -195,3 +195,44 @@ fn injected_faults_at_the_road_change_are_flagged_and_survived() {
     // the wet duty on the frozen road
     check("wet-to-frozen", 500, 0.03, 0.1);
 }
+
+/// The driver releases the brake for 0.1 s mid-stop and brakes again: the controller goes
+/// idle (duty 0, integral reset), and at the new request starts over (road estimate from
+/// its prior, ramp). Returns the largest slip and |slip - 0.2| from 0.3 s after the new
+/// request to the stop, and the largest slip anywhere after it.
+fn release_and_reapply(scenario: &str) -> (f64, f64) {
+    let s = Scenario::builtin(scenario).unwrap();
+    let mut sim = s.simulator();
+    let mut c = Controller::new(ControllerParams::DEFAULT).unwrap();
+    let (release, reapply) = (1000u64, 1100u64);
+    let (mut duty, mut max_slip, mut max_error) = (0.0, 0.0f64, 0.0f64);
+    loop {
+        let sample = sim.step(&Command::brake(duty));
+        let k = sample.measured.tick;
+        let request = !(release..reapply).contains(&k);
+        let out = c.step(&controller_inputs(&sample, request, f64::NAN));
+        duty = out.duty;
+        let t = sample.truth;
+        if k >= reapply {
+            max_slip = max_slip.max(t.slip);
+        }
+        if k >= reapply + 300 {
+            max_error = max_error.max((t.slip - 0.2).abs());
+        }
+        if sample.stop.is_some() {
+            return (max_slip, max_error);
+        }
+    }
+}
+
+#[test]
+fn brake_released_and_reapplied_mid_stop() {
+    for scenario in ["wet", "frozen"] {
+        let (max_slip, max_error) = release_and_reapply(scenario);
+        eprintln!(
+            "{scenario}: max slip after re-application {max_slip}, error from 0.3 s {max_error}"
+        );
+        assert!(max_slip < 0.3, "{scenario}: {max_slip}");
+        assert!(max_error <= 0.02, "{scenario}: {max_error}");
+    }
+}
