@@ -198,8 +198,9 @@ fn injected_faults_at_the_road_change_are_flagged_and_survived() {
 
 /// The driver releases the brake for 0.1 s mid-stop and brakes again: the controller goes
 /// idle (duty 0, integral reset), and at the new request starts over (road estimate from
-/// its prior, ramp). Returns the largest slip and |slip - 0.2| from 0.3 s after the new
-/// request to the stop, and the largest slip anywhere after it.
+/// its prior, ramp). Returns the largest slip after the new request, and the largest
+/// |slip - 0.2| from 0.3 s after it to the stop (measured: 0.230 / 0.0018 on wet, 0.212 /
+/// 0.0027 on frozen).
 fn release_and_reapply(scenario: &str) -> (f64, f64) {
     let s = Scenario::builtin(scenario).unwrap();
     let mut sim = s.simulator();
@@ -229,9 +230,6 @@ fn release_and_reapply(scenario: &str) -> (f64, f64) {
 fn brake_released_and_reapplied_mid_stop() {
     for scenario in ["wet", "frozen"] {
         let (max_slip, max_error) = release_and_reapply(scenario);
-        eprintln!(
-            "{scenario}: max slip after re-application {max_slip}, error from 0.3 s {max_error}"
-        );
         assert!(max_slip < 0.3, "{scenario}: {max_slip}");
         assert!(max_error <= 0.02, "{scenario}: {max_error}");
     }
