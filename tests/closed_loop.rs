@@ -102,9 +102,10 @@ fn scorecard_ranks_gs_first() {
 }
 
 /// What a brake request after `preroll_ticks` of free rolling (road wheel held at the initial
-/// speed by its motor, no brake request) gives: alpha_hat at the first braking tick, slip RMSE
+/// speed by its motor, no brake request) gives: alpha_hat on the last tick before onset and at
+/// the first braking tick, slip RMSE
 /// and share within 0.02 from 0.3 s after onset, and the stop distance from onset.
-fn brake_after_free_rolling(name: &str, preroll_ticks: u64) -> (f64, f64, f64, f64) {
+fn brake_after_free_rolling(name: &str, preroll_ticks: u64) -> (f64, f64, f64, f64, f64) {
     use abs_rt::controller::Controller;
     use rig_sim::{Command, Drive};
     let s = Scenario::builtin(name).unwrap();
@@ -114,6 +115,7 @@ fn brake_after_free_rolling(name: &str, preroll_ticks: u64) -> (f64, f64, f64, f
     let (mut duty, mut k) = (0.0, 0u64);
     let (mut sq, mut n, mut within) = (0.0, 0u64, 0u64);
     let (mut alpha_at_onset, mut onset_distance) = (f64::NAN, 0.0);
+    let mut alpha_before_onset = f64::NAN;
     loop {
         let braking = k >= preroll_ticks;
         let sample = sim.step(&Command {
@@ -133,6 +135,8 @@ fn brake_after_free_rolling(name: &str, preroll_ticks: u64) -> (f64, f64, f64, f
         ));
         if k == preroll_ticks {
             (alpha_at_onset, onset_distance) = (out.alpha_hat, t.road_distance_m);
+        } else if k + 1 == preroll_ticks {
+            alpha_before_onset = out.alpha_hat;
         }
         duty = out.duty;
         let since_onset = (k + 1).saturating_sub(preroll_ticks) as f64 * s.plant.period_s;
@@ -145,6 +149,7 @@ fn brake_after_free_rolling(name: &str, preroll_ticks: u64) -> (f64, f64, f64, f
         k += 1;
         if sample.stop.is_some() {
             return (
+                alpha_before_onset,
                 alpha_at_onset,
                 (sq / n as f64).sqrt(),
                 within as f64 / n as f64,
@@ -161,9 +166,13 @@ fn brake_after_free_rolling(name: &str, preroll_ticks: u64) -> (f64, f64, f64, f
 #[test]
 fn brake_request_after_free_rolling() {
     for name in ["wet", "frozen"] {
-        let (_, _, _, stop0) = brake_after_free_rolling(name, 0);
+        let (_, _, _, _, stop0) = brake_after_free_rolling(name, 0);
         for preroll in [300, 1000] {
-            let (alpha, rmse, within, stop) = brake_after_free_rolling(name, preroll);
+            let (before, alpha, rmse, within, stop) = brake_after_free_rolling(name, preroll);
+            if preroll == 1000 {
+                // the drift the reset undoes did happen
+                assert!(before - alpha > 0.1, "{name}: alpha {before} before onset");
+            }
             // the road estimate starts from its prior at onset, whatever it did before
             assert_eq!(
                 alpha,

@@ -7,7 +7,7 @@
 //!    advance (repeated or older) is stale data: the previous duty is held for at most
 //!    `stale_hold_ticks`, then the brake is released (duty 0). A forward jump (lost samples)
 //!    re-synchronizes on the new tick, and the estimator propagates its model over every
-//!    elapsed period with the held duty (`RoadEstimator::step_after`). Both are flagged
+//!    elapsed period with the last commanded duty (`RoadEstimator::step_after`). Both are flagged
 //!    `stale_input`. `tests/closed_loop_faults.rs` injects spikes, lost, repeated and
 //!    stalled samples into a wet stop: the slip stays within 0.01 of the target.
 //! 2. **Estimator.** The road estimator runs on the encoder counts, with the duty that was
@@ -172,9 +172,10 @@ impl Default for ControllerParams {
 pub struct Inputs {
     /// Tick counter of the sample (must advance by one per call).
     pub tick: u64,
-    /// Upper-wheel encoder count.
+    /// Upper-wheel encoder count, accumulated (unwrapped): a hardware counter of fewer bits
+    /// must be extended to 64 bits by the caller, or each wrap reads as a backward glitch.
     pub upper_counts: i64,
-    /// Lower-wheel encoder count.
+    /// Lower-wheel encoder count, accumulated like `upper_counts`.
     pub lower_counts: i64,
     /// The driver (or test bench) requests braking.
     pub brake_request: bool,
@@ -336,6 +337,8 @@ pub struct Controller {
     stale_ticks: u32,
     phase: Phase,
     braking_ticks: u64,
+    /// The next brake request starts the road estimate from its prior (set while idle).
+    road_prior_pending: bool,
     integral_s: f64,
     mu_hat: f64,
     last_s: f64,
@@ -384,6 +387,7 @@ impl Controller {
             stale_ticks: 0,
             phase: Phase::Idle,
             braking_ticks: 0,
+            road_prior_pending: true,
             integral_s: 0.0,
             mu_hat: mu0,
             last_s: s_of_mu(mu0).unwrap_or(0.0),
@@ -463,8 +467,9 @@ impl Controller {
             .map_or(1, |t| u32::try_from(inputs.tick - t).unwrap_or(u32::MAX));
         self.last_tick = Some(inputs.tick);
         // A forward jump (lost samples) re-synchronizes on the new tick, flagged; the
-        // estimator propagates its model over every elapsed period with the duty the brake
-        // held meanwhile (`RoadEstimator::step_after`) before it uses the counts.
+        // estimator propagates its model over every elapsed period with the last duty
+        // commanded (`RoadEstimator::step_after`; after a stall past `stale_hold_ticks` that
+        // is the release, 0, for the whole gap: an approximation) before it uses the counts.
         let resynchronized = skipped;
         let mut est = self.estimator.step_after(
             &EstimatorInput {
@@ -475,7 +480,8 @@ impl Controller {
             elapsed,
         );
         let mut prior_reset_failed = false;
-        if inputs.brake_request && self.phase == Phase::Idle {
+        if inputs.brake_request && self.road_prior_pending {
+            self.road_prior_pending = false;
             // Brake onset: start the road estimate from its prior (see
             // `RoadEstimator::reset_road_prior`: what alpha did while rolling free is no
             // information about the road). A failure (covariance not positive definite)
@@ -503,6 +509,7 @@ impl Controller {
             ..Outputs::IDLE
         };
         if !inputs.brake_request {
+            self.road_prior_pending = true;
             self.phase = Phase::Idle;
             self.braking_ticks = 0;
             self.integral_s = 0.0;

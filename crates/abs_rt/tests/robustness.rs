@@ -61,9 +61,10 @@ fn lost_samples_are_propagated_over() {
     use abs_rt::road_estimator::{IDX_TH1, IDX_W1, MAX_GAP_TICKS};
     let (est0, c1, c2) = running();
     let w1 = est0.state()[IDX_W1];
-    // 5 samples lost: the next counts are 6 periods on; the speed estimate stays put
+    // samples lost: the next counts are MAX_GAP_TICKS periods on; the speed estimate stays put
+    let g = i64::from(MAX_GAP_TICKS);
     let mut est = est0;
-    let out = est.step_after(&input(0.0, c1 + 6 * 91, c2 + 6 * 92), 6);
+    let out = est.step_after(&input(0.0, c1 + g * 91, c2 + g * 92), MAX_GAP_TICKS);
     assert!(
         !out.health.measurement_rejected && out.nis.is_some(),
         "{:?}",
@@ -77,7 +78,7 @@ fn lost_samples_are_propagated_over() {
     // the same counts taken as one period: implausible, rejected
     let mut one = est0;
     assert!(
-        one.step(&input(0.0, c1 + 6 * 91, c2 + 6 * 92))
+        one.step(&input(0.0, c1 + g * 91, c2 + g * 92))
             .health
             .measurement_rejected
     );
@@ -132,6 +133,84 @@ fn backward_counts_are_glitches_and_a_new_origin_is_taken_after_five() {
         "{:?}",
         out.health
     );
+}
+
+#[test]
+fn a_long_gap_ending_in_a_glitch_re_anchors_at_the_next_good_sample() {
+    use abs_rt::road_estimator::MAX_GAP_TICKS;
+    let (mut est, c1, c2) = running();
+    let n = i64::from(MAX_GAP_TICKS) + 20;
+    // the first sample after the gap is a glitch: rejected, the angles still lag
+    let out = est.step_after(&input(0.0, c1 + n * 91 + 100_000, c2 + n * 92), n as u32);
+    assert!(out.health.measurement_rejected);
+    // the next good one re-anchors instead of updating against lagging angles ...
+    let out = est.step(&input(0.0, c1 + (n + 1) * 91, c2 + (n + 1) * 92));
+    assert!(
+        out.health.measurement_rejected && out.nis.is_none(),
+        "{:?}",
+        out.health
+    );
+    // ... and from then on the updates are ordinary
+    for k in 2..10 {
+        let out = est.step(&input(0.0, c1 + (n + k) * 91, c2 + (n + k) * 92));
+        assert!(!out.health.measurement_rejected, "tick {k}");
+        assert!(out.nis.unwrap() < 50.0, "tick {k}: NIS {:?}", out.nis);
+        let w1 = out.state.upper_omega_rad_s;
+        assert!((w1 - 139.6).abs() < 3.0, "tick {k}: w1 {w1}");
+    }
+}
+
+#[test]
+fn upper_only_mode_ignores_a_broken_lower_encoder() {
+    let params = EstimatorParams {
+        measurement: MeasurementMode::UpperEncoderOnly,
+        ..EstimatorParams::DEFAULT
+    };
+    let mut est = RoadEstimator::new(params).unwrap();
+    let (mut c1, mut c2) = (0i64, 0i64);
+    let mut updates = 0;
+    for k in 0..200 {
+        c1 += 91;
+        // from tick 50 the lower counter runs backwards
+        c2 += if k < 50 { 92 } else { -92 };
+        let out = est.step(&input(0.0, c1, c2));
+        updates += usize::from(out.nis.is_some());
+    }
+    assert_eq!(
+        updates, 198,
+        "every tick after the two initializing ones updates"
+    );
+}
+
+#[test]
+fn initialization_after_a_gap_divides_by_the_periods() {
+    let mut est = RoadEstimator::new(EstimatorParams::DEFAULT).unwrap();
+    est.step(&input(0.0, 0, 0));
+    let out = est.step_after(&input(0.0, 2 * 91, 2 * 92), 2);
+    let w1 = 91.0 * core::f64::consts::TAU / 4.096;
+    assert!(
+        (out.state.upper_omega_rad_s - w1).abs() < 1e-9,
+        "{}",
+        out.state.upper_omega_rad_s
+    );
+    // and a backward first step is not a speed
+    let mut est = RoadEstimator::new(EstimatorParams::DEFAULT).unwrap();
+    est.step(&input(0.0, 1000, 1000));
+    assert!(est.step(&input(0.0, 900, 1092)).health.measurement_rejected);
+}
+
+#[test]
+fn a_reversed_encoder_is_reported_as_an_encoder_fault() {
+    let (mut est, c1, c2) = running();
+    let mut faulted = false;
+    // the upper counter runs backwards, forever (a stopped counter would read as a locked
+    // wheel, which counts alone cannot tell apart)
+    for k in 1..40 {
+        let out = est.step(&input(0.0, c1 - k * 91, c2 + k * 92));
+        faulted |= out.health.encoder_fault;
+        assert!(out.state.upper_omega_rad_s.is_finite());
+    }
+    assert!(faulted, "reported");
 }
 
 #[test]

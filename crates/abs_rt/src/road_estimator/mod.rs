@@ -136,6 +136,10 @@ pub struct EstimatorHealth {
     pub alpha_at_bound: bool,
     /// The estimated upper wheel is locked (`omega1_hat = 0`).
     pub wheel_locked: bool,
+    /// The encoder counts were implausible again right after they had been taken as a new
+    /// origin (`MAX_REJECTED_IN_ROW` rejections twice in a row): the encoder looks broken;
+    /// the estimate runs on the model alone.
+    pub encoder_fault: bool,
 }
 
 impl EstimatorHealth {
@@ -146,6 +150,7 @@ impl EstimatorHealth {
             || self.predict_failed
             || self.update_failed
             || self.covariance_reset
+            || self.encoder_fault
     }
 }
 
@@ -227,7 +232,9 @@ enum Phase {
 }
 
 /// Largest number of tick periods [`RoadEstimator::step_after`] propagates after lost samples.
-pub const MAX_GAP_TICKS: u32 = 10;
+/// It bounds the work of one call to this many predicts plus one update (about 3.5 normal
+/// steps: on the Cortex-M7 replay a normal step is 48k instructions).
+pub const MAX_GAP_TICKS: u32 = 4;
 
 /// Implausible encoder samples in a row after which their counts are accepted as the new
 /// reference and the angles re-anchored to them.
@@ -253,6 +260,11 @@ pub struct RoadEstimator {
     periods_since_counts: u32,
     /// Implausible samples in a row.
     rejected_in_row: u32,
+    /// New origins taken with no plausible sample in between.
+    give_ups_in_row: u32,
+    /// The model's angles lag the counts (fewer periods propagated than elapsed): re-anchor
+    /// at the next plausible sample instead of updating.
+    angles_stale: bool,
     count_rad: f64,
     max_count_jump: f64,
     last_output: EstimatorOutput,
@@ -327,6 +339,8 @@ impl RoadEstimator {
             last_counts: (0, 0),
             periods_since_counts: 0,
             rejected_in_row: 0,
+            give_ups_in_row: 0,
+            angles_stale: false,
             count_rad,
             max_count_jump: params.max_wheel_speed_rad_s * params.period_s / count_rad + 2.0,
             last_output: EstimatorOutput {
@@ -401,22 +415,20 @@ impl RoadEstimator {
             p[(IDX_ALPHA, i)] = 0.0;
         }
         p[(IDX_ALPHA, IDX_ALPHA)] = prm.initial_alpha_std * prm.initial_alpha_std;
-        let before = self.filter;
-        let result = match &mut self.filter {
+        // `reset_covariance` checks before it changes anything, and `set_state` can only
+        // fail on a non-finite state, ruled out first: on an error nothing has changed
+        if !x.iter().all(|v| v.is_finite()) {
+            return Err(UkfError::NonFinite {
+                stage: ukf::Stage::Reset,
+            });
+        }
+        match &mut self.filter {
             Filter::Both(f) => f.reset_covariance(p).and_then(|()| f.set_state(x)),
             Filter::Upper(f) => f.reset_covariance(p).and_then(|()| f.set_state(x)),
-        };
-        match result {
-            Ok(()) => {
-                let health = self.last_output.health;
-                self.last_output = self.output(self.last_output.nis, health);
-                Ok(())
-            }
-            Err(e) => {
-                self.filter = before;
-                Err(e)
-            }
-        }
+        }?;
+        let health = self.last_output.health;
+        self.last_output = self.output(self.last_output.nis, health);
+        Ok(())
     }
 
     fn angle(&self, counts: i64) -> f64 {
@@ -429,12 +441,13 @@ impl RoadEstimator {
     }
 
     /// A tick that ends `elapsed_ticks` periods after the last one (1 normally; more when
-    /// samples were lost on the way, with the brake holding `input.duty` meanwhile): predict
-    /// over every elapsed period, then update with the encoder counts, so the angle
-    /// measurement and the model's angles refer to the same time. At most
+    /// samples were lost on the way): predict over every elapsed period with `input.duty`
+    /// (the caller's best knowledge of what the brake held meanwhile), then update with the
+    /// encoder counts, so the angle measurement and the model's angles refer to the same time. At most
     /// [`MAX_GAP_TICKS`] periods are propagated (bounded work per call); after a longer gap
-    /// the angle states are re-anchored to the measurement instead of updated (flagged as a
-    /// rejected measurement), since the model's angles are then too far behind. 0 counts as 1.
+    /// the angle states are re-anchored to the next plausible measurement instead of updated
+    /// (flagged as a rejected measurement), since the model's angles are then behind. 0
+    /// counts as 1.
     pub fn step_after(&mut self, input: &EstimatorInput, elapsed_ticks: u32) -> EstimatorOutput {
         let elapsed = elapsed_ticks.max(1);
         let mut health = EstimatorHealth::default();
@@ -462,7 +475,9 @@ impl RoadEstimator {
             Phase::Latched { upper, lower } => {
                 let d1 = c1.wrapping_sub(upper) as f64;
                 let d2 = c2.wrapping_sub(lower) as f64;
-                if libm::fabs(d1) > self.max_count_jump || libm::fabs(d2) > self.max_count_jump {
+                let max_jump = self.max_count_jump * f64::from(elapsed);
+                let in_range = |d: f64| (-BACKWARD_TOLERANCE_COUNTS..=max_jump).contains(&d);
+                if !(in_range(d1) && in_range(d2)) {
                     // implausible: latch again
                     self.phase = Phase::Latched {
                         upper: c1,
@@ -474,7 +489,8 @@ impl RoadEstimator {
                     self.last_output = out;
                     return out;
                 }
-                let scale = self.count_rad / self.params().period_s;
+                // mean speeds over the elapsed periods
+                let scale = self.count_rad / (self.params().period_s * f64::from(elapsed));
                 let mut x = self.state();
                 x[IDX_W1] = if d1 > 0.0 { d1 * scale } else { 0.0 };
                 x[IDX_W2] = if d2 > 0.0 { d2 * scale } else { 0.0 };
@@ -512,7 +528,9 @@ impl RoadEstimator {
         let d2 = c2.wrapping_sub(self.last_counts.1) as f64;
         let max_jump = self.max_count_jump * f64::from(periods);
         let in_range = |d: f64| (-BACKWARD_TOLERANCE_COUNTS..=max_jump).contains(&d);
-        let plausible = in_range(d1) && in_range(d2);
+        // the upper-encoder-only mode does not measure the lower wheel: its counts do not
+        // count
+        let plausible = in_range(d1) && (matches!(self.filter, Filter::Upper(_)) || in_range(d2));
         let give_up = !plausible && self.rejected_in_row + 1 >= MAX_REJECTED_IN_ROW;
         if plausible || give_up {
             self.last_counts = (c1, c2);
@@ -522,8 +540,18 @@ impl RoadEstimator {
             self.periods_since_counts = periods;
             self.rejected_in_row += 1;
         }
+        if give_up {
+            // a second new origin with no good sample since the first: the encoder is broken
+            self.give_ups_in_row = self.give_ups_in_row.saturating_add(1);
+            health.encoder_fault = self.give_ups_in_row >= 2;
+        } else if plausible {
+            self.give_ups_in_row = 0;
+        }
         let propagated = elapsed.min(MAX_GAP_TICKS);
-        let re_anchor = (elapsed > MAX_GAP_TICKS && plausible) || give_up;
+        // the model's angles lag the counts when fewer periods were propagated than elapsed
+        // (now or at an earlier call whose sample was rejected)
+        let lagging = self.angles_stale || elapsed > MAX_GAP_TICKS;
+        let re_anchor = (lagging && plausible) || give_up;
         let z = (self.angle(c1), self.angle(c2));
         let dt = self.params().period_s;
         let model = &self.model;
@@ -558,6 +586,8 @@ impl RoadEstimator {
         if !plausible {
             health.measurement_rejected = true;
         }
+        // a failed predict did not advance the state: its angles lag too
+        self.angles_stale = (lagging && !re_anchor) || health.predict_failed;
         if re_anchor {
             // after a long gap the model's angles are up to MAX_GAP_TICKS periods of rotation
             // behind, after repeated glitches the counts have a new origin: take the measured
