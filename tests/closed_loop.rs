@@ -102,9 +102,9 @@ fn scorecard_ranks_gs_first() {
 }
 
 /// What a brake request after `preroll_ticks` of free rolling (road wheel held at the initial
-/// speed by its motor, no brake request) gives: alpha_hat on the last tick before onset and at
-/// the first braking tick, slip RMSE
-/// and share within 0.02 from 0.3 s after onset, and the stop distance from onset.
+/// speed by its motor, no brake request) gives: alpha_hat on the last tick before onset and
+/// at the first braking tick, slip RMSE and share within 0.02 from 0.3 s after onset, and the
+/// stop distance from onset.
 fn brake_after_free_rolling(name: &str, preroll_ticks: u64) -> (f64, f64, f64, f64, f64) {
     use abs_rt::controller::Controller;
     use rig_sim::{Command, Drive};
