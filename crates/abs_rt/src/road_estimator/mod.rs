@@ -523,6 +523,9 @@ impl RoadEstimator {
         // single glitch costs one update; after `MAX_REJECTED_IN_ROW` rejections in a row the
         // counts are taken as the new reference (an encoder reset, say) and the angles are
         // re-anchored to them.
+        // (the window grows with the periods since the last accepted counts: after a long
+        // gap a large forward glitch can pass as the new reference; the next good samples are
+        // then rejected until the give-up re-anchors, a bounded cost)
         let periods = self.periods_since_counts.saturating_add(elapsed);
         let d1 = c1.wrapping_sub(self.last_counts.0) as f64;
         let d2 = c2.wrapping_sub(self.last_counts.1) as f64;
