@@ -180,6 +180,15 @@ fn upper_only_mode_ignores_a_broken_lower_encoder() {
         updates, 198,
         "every tick after the two initializing ones updates"
     );
+    // broken from the start, too
+    let mut est = RoadEstimator::new(params).unwrap();
+    let (mut c1, mut c2, mut updates) = (0i64, 0i64, 0);
+    for _ in 0..200 {
+        c1 += 91;
+        c2 -= 92;
+        updates += usize::from(est.step(&input(0.0, c1, c2)).nis.is_some());
+    }
+    assert_eq!(updates, 198);
 }
 
 #[test]
@@ -202,15 +211,19 @@ fn initialization_after_a_gap_divides_by_the_periods() {
 #[test]
 fn a_reversed_encoder_is_reported_as_an_encoder_fault() {
     let (mut est, c1, c2) = running();
-    let mut faulted = false;
     // the upper counter runs backwards, forever (a stopped counter would read as a locked
-    // wheel, which counts alone cannot tell apart)
+    // wheel, which counts alone cannot tell apart): reported from the second new origin on,
+    // on every tick
     for k in 1..40 {
         let out = est.step(&input(0.0, c1 - k * 91, c2 + k * 92));
-        faulted |= out.health.encoder_fault;
+        assert_eq!(out.health.encoder_fault, k >= 10, "tick {k}");
+        assert!(out.health.degraded() || k < 5);
         assert!(out.state.upper_omega_rad_s.is_finite());
     }
-    assert!(faulted, "reported");
+    // a plausible sample clears it
+    // (forward from the last origin, taken at tick 35)
+    let out = est.step(&input(0.0, c1 - 30 * 91, c2 + 40 * 92));
+    assert!(!out.health.encoder_fault && !out.health.measurement_rejected);
 }
 
 #[test]

@@ -447,7 +447,8 @@ impl RoadEstimator {
     /// [`MAX_GAP_TICKS`] periods are propagated (bounded work per call); after a longer gap
     /// the angle states are re-anchored to the next plausible measurement instead of updated
     /// (flagged as a rejected measurement), since the model's angles are then behind. 0
-    /// counts as 1.
+    /// counts as 1. A call with a non-finite duty is rejected whole and does not count as a
+    /// tick: the caller passes the periods it covered with the next call.
     pub fn step_after(&mut self, input: &EstimatorInput, elapsed_ticks: u32) -> EstimatorOutput {
         let elapsed = elapsed_ticks.max(1);
         let mut health = EstimatorHealth::default();
@@ -477,7 +478,8 @@ impl RoadEstimator {
                 let d2 = c2.wrapping_sub(lower) as f64;
                 let max_jump = self.max_count_jump * f64::from(elapsed);
                 let in_range = |d: f64| (-BACKWARD_TOLERANCE_COUNTS..=max_jump).contains(&d);
-                if !(in_range(d1) && in_range(d2)) {
+                let upper_only = matches!(self.filter, Filter::Upper(_));
+                if !(in_range(d1) && (upper_only || in_range(d2))) {
                     // implausible: latch again
                     self.phase = Phase::Latched {
                         upper: c1,
@@ -493,7 +495,15 @@ impl RoadEstimator {
                 let scale = self.count_rad / (self.params().period_s * f64::from(elapsed));
                 let mut x = self.state();
                 x[IDX_W1] = if d1 > 0.0 { d1 * scale } else { 0.0 };
-                x[IDX_W2] = if d2 > 0.0 { d2 * scale } else { 0.0 };
+                x[IDX_W2] = if !in_range(d2) {
+                    // upper-only mode with implausible lower counts: start at zero slip
+                    let r = &self.params().rig;
+                    x[IDX_W1] * r.upper_radius_m / r.lower_radius_m
+                } else if d2 > 0.0 {
+                    d2 * scale
+                } else {
+                    0.0
+                };
                 x[IDX_TH1] = self.angle(c1);
                 x[IDX_TH2] = self.angle(c2);
                 x[IDX_TORQUE] = self.params().initial_brake_torque_nm;
@@ -544,12 +554,13 @@ impl RoadEstimator {
             self.rejected_in_row += 1;
         }
         if give_up {
-            // a second new origin with no good sample since the first: the encoder is broken
             self.give_ups_in_row = self.give_ups_in_row.saturating_add(1);
-            health.encoder_fault = self.give_ups_in_row >= 2;
         } else if plausible {
             self.give_ups_in_row = 0;
         }
+        // a second new origin with no good sample since the first: the encoder is broken;
+        // reported on every tick until a plausible sample clears it
+        health.encoder_fault = self.give_ups_in_row >= 2;
         let propagated = elapsed.min(MAX_GAP_TICKS);
         // the model's angles lag the counts when fewer periods were propagated than elapsed
         // (now or at an earlier call whose sample was rejected)
@@ -607,6 +618,8 @@ impl RoadEstimator {
                 Filter::Upper(f) => f.set_state(x).is_ok(),
             };
             health.update_failed |= !ok;
+            // not re-anchored after all: the angles still lag
+            self.angles_stale |= !ok;
         }
         let out = self.output(nis, health);
         self.last_output = out;
