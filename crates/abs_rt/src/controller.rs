@@ -333,7 +333,6 @@ pub struct Controller {
     p: ControllerParams,
     estimator: RoadEstimator,
     last_tick: Option<u64>,
-    last_duty: f64,
     stale_ticks: u32,
     phase: Phase,
     braking_ticks: u64,
@@ -383,7 +382,6 @@ impl Controller {
             p: params,
             estimator,
             last_tick: None,
-            last_duty: 0.0,
             stale_ticks: 0,
             phase: Phase::Idle,
             braking_ticks: 0,
@@ -437,16 +435,12 @@ impl Controller {
                 out.flags.non_finite = true;
             }
         }
-        self.last_duty = out.duty;
         self.last = out;
         out
     }
 
     fn step_inner(&mut self, inputs: &Inputs) -> Outputs {
         let advanced = self.last_tick.is_none_or(|t| inputs.tick > t);
-        let skipped = self
-            .last_tick
-            .is_some_and(|t| inputs.tick > t.saturating_add(1));
         if !advanced {
             // stale, repeated or out-of-order sample: hold, then release
             self.stale_ticks = self.stale_ticks.saturating_add(1);
@@ -470,10 +464,10 @@ impl Controller {
         // estimator propagates its model over every elapsed period with the last duty
         // commanded (`RoadEstimator::step_after`; after a stall past `stale_hold_ticks` that
         // is the release, 0, for the whole gap: an approximation) before it uses the counts.
-        let resynchronized = skipped;
+        let resynchronized = elapsed > 1;
         let mut est = self.estimator.step_after(
             &EstimatorInput {
-                duty: self.last_duty,
+                duty: self.last.duty,
                 upper_counts: inputs.upper_counts,
                 lower_counts: inputs.lower_counts,
             },
@@ -559,7 +553,7 @@ impl Controller {
             } else if error < -self.p.bang_bang_band {
                 1.0
             } else {
-                self.last_duty
+                self.last.duty
             };
             flags.saturated = duty == 0.0 || duty == 1.0;
             return Outputs {
@@ -588,11 +582,7 @@ impl Controller {
             let s = s_of_mu(self.mu_hat).unwrap_or(self.last_s);
             let g = input_gain(s);
             let theta3 = omega2 * g;
-            let omega2_rate = self.estimator.model().lower_accel(
-                est.normal_force_n,
-                est.instantaneous_mu,
-                omega2,
-            );
+            let omega2_rate = est.lower_accel_rad_s2;
             let theta = [
                 omega2,
                 s,

@@ -51,11 +51,12 @@
 //! [`EstimatorHealth::input_rejected`]). An implausible encoder step (backwards by more than
 //! 2 counts, or faster than `max_wheel_speed_rad_s`, against the last accepted counts) skips
 //! the measurement update; after [`MAX_REJECTED_IN_ROW`] in a row the counts are taken as a
-//! new origin and the angles re-anchored. After lost samples, [`RoadEstimator::step_after`] propagates the model over every
-//! elapsed period (at most [`MAX_GAP_TICKS`]; after a longer gap the angles are re-anchored
-//! to the measurement), so the count step of the gap is not read as a change of speed. A failed UKF stage is retried with a symmetrized/jittered covariance; if it still
-//! fails the state is kept and the covariance is reset to its initial value
-//! ([`EstimatorHealth::covariance_reset`]).
+//! new origin and the angles re-anchored. After lost samples,
+//! [`RoadEstimator::step_after`] propagates the model over every elapsed period (at most
+//! [`MAX_GAP_TICKS`]; after a longer gap the angles are re-anchored to the measurement), so
+//! the count step of the gap is not read as a change of speed. A failed UKF stage is retried
+//! with a symmetrized/jittered covariance; if it still fails the state is kept and the
+//! covariance is reset to its initial value ([`EstimatorHealth::covariance_reset`]).
 
 mod model;
 mod params;
@@ -205,6 +206,8 @@ pub struct EstimatorOutput {
     pub slip: f64,
     /// Normal force of the estimated state, Eq. (8) (N).
     pub normal_force_n: f64,
+    /// Road-wheel acceleration of the estimated state, Eq. (6) with bearings (rad/s^2).
+    pub lower_accel_rad_s2: f64,
     /// The state.
     pub state: EstimatedState,
     /// The state covariance.
@@ -350,6 +353,7 @@ impl RoadEstimator {
                 instantaneous_mu: 0.0,
                 slip: 0.0,
                 normal_force_n: 0.0,
+                lower_accel_rad_s2: 0.0,
                 state: EstimatedState::from_vector(&x0),
                 covariance: p0,
                 nis: None,
@@ -406,15 +410,19 @@ impl RoadEstimator {
         if self.phase != Phase::Running {
             return Ok(());
         }
-        let prm = *self.params();
+        let prm = self.params();
+        let (alpha0, alpha_var) = (
+            prm.initial_alpha,
+            prm.initial_alpha_std * prm.initial_alpha_std,
+        );
         let mut x = self.state();
-        x[IDX_ALPHA] = prm.initial_alpha;
+        x[IDX_ALPHA] = alpha0;
         let mut p = self.covariance();
         for i in 0..STATE_DIM {
             p[(i, IDX_ALPHA)] = 0.0;
             p[(IDX_ALPHA, i)] = 0.0;
         }
-        p[(IDX_ALPHA, IDX_ALPHA)] = prm.initial_alpha_std * prm.initial_alpha_std;
+        p[(IDX_ALPHA, IDX_ALPHA)] = alpha_var;
         // `reset_covariance` checks before it changes anything, and `set_state` can only
         // fail on a non-finite state, ruled out first: on an error nothing has changed
         if !x.iter().all(|v| v.is_finite()) {
@@ -429,6 +437,19 @@ impl RoadEstimator {
         let health = self.last_output.health;
         self.last_output = self.output(self.last_output.nis, health);
         Ok(())
+    }
+
+    /// A count step `d` over `periods` tick periods is physical: not backwards (beyond the
+    /// tolerance) and no faster than `max_wheel_speed_rad_s`.
+    fn count_step_in_range(&self, d: f64, periods: u32) -> bool {
+        (-BACKWARD_TOLERANCE_COUNTS..=self.max_count_jump * f64::from(periods)).contains(&d)
+    }
+
+    /// Both count steps are physical; the upper-encoder-only mode does not measure the lower
+    /// wheel, so its counts do not count there.
+    fn counts_plausible(&self, d1: f64, d2: f64, periods: u32) -> bool {
+        self.count_step_in_range(d1, periods)
+            && (matches!(self.filter, Filter::Upper(_)) || self.count_step_in_range(d2, periods))
     }
 
     fn angle(&self, counts: i64) -> f64 {
@@ -469,17 +490,13 @@ impl RoadEstimator {
                 };
                 self.last_counts = (c1, c2);
                 health.initializing = true;
-                let out = self.output(None, health);
-                self.last_output = out;
-                return out;
+                return self.emit(None, health);
             }
             Phase::Latched { upper, lower } => {
                 let d1 = c1.wrapping_sub(upper) as f64;
                 let d2 = c2.wrapping_sub(lower) as f64;
-                let max_jump = self.max_count_jump * f64::from(elapsed);
-                let in_range = |d: f64| (-BACKWARD_TOLERANCE_COUNTS..=max_jump).contains(&d);
-                let upper_only = matches!(self.filter, Filter::Upper(_));
-                if !(in_range(d1) && (upper_only || in_range(d2))) {
+                let in_range = |d: f64| self.count_step_in_range(d, elapsed);
+                if !self.counts_plausible(d1, d2, elapsed) {
                     // implausible: latch again
                     self.phase = Phase::Latched {
                         upper: c1,
@@ -487,9 +504,7 @@ impl RoadEstimator {
                     };
                     health.initializing = true;
                     health.measurement_rejected = true;
-                    let out = self.output(None, health);
-                    self.last_output = out;
-                    return out;
+                    return self.emit(None, health);
                 }
                 // mean speeds over the elapsed periods
                 let scale = self.count_rad / (self.params().period_s * f64::from(elapsed));
@@ -514,15 +529,11 @@ impl RoadEstimator {
                 if !ok {
                     health.initializing = true;
                     health.update_failed = true;
-                    let out = self.output(None, health);
-                    self.last_output = out;
-                    return out;
+                    return self.emit(None, health);
                 }
                 self.phase = Phase::Running;
                 self.last_counts = (c1, c2);
-                let out = self.output(None, health);
-                self.last_output = out;
-                return out;
+                return self.emit(None, health);
             }
             Phase::Running => {}
         }
@@ -539,11 +550,7 @@ impl RoadEstimator {
         let periods = self.periods_since_counts.saturating_add(elapsed);
         let d1 = c1.wrapping_sub(self.last_counts.0) as f64;
         let d2 = c2.wrapping_sub(self.last_counts.1) as f64;
-        let max_jump = self.max_count_jump * f64::from(periods);
-        let in_range = |d: f64| (-BACKWARD_TOLERANCE_COUNTS..=max_jump).contains(&d);
-        // the upper-encoder-only mode does not measure the lower wheel: its counts do not
-        // count
-        let plausible = in_range(d1) && (matches!(self.filter, Filter::Upper(_)) || in_range(d2));
+        let plausible = self.counts_plausible(d1, d2, periods);
         let give_up = !plausible && self.rejected_in_row + 1 >= MAX_REJECTED_IN_ROW;
         if plausible || give_up {
             self.last_counts = (c1, c2);
@@ -569,7 +576,6 @@ impl RoadEstimator {
         let z = (self.angle(c1), self.angle(c2));
         let dt = self.params().period_s;
         let model = &self.model;
-        let gate = self.params().nis_gate;
         let p0 = &self.p0;
         let nis = match &mut self.filter {
             Filter::Both(f) => run_step(
@@ -581,7 +587,6 @@ impl RoadEstimator {
                 propagated,
                 (plausible && !re_anchor).then(|| SVector::<f64, 2>::new(z.0, z.1)),
                 p0,
-                gate.is_some(),
                 &mut health,
             ),
             Filter::Upper(f) => run_step(
@@ -593,7 +598,6 @@ impl RoadEstimator {
                 propagated,
                 (plausible && !re_anchor).then(|| SVector::<f64, 1>::new(z.0)),
                 p0,
-                gate.is_some(),
                 &mut health,
             ),
         };
@@ -621,6 +625,11 @@ impl RoadEstimator {
             // not re-anchored after all: the angles still lag
             self.angles_stale |= !ok;
         }
+        self.emit(nis, health)
+    }
+
+    /// The output of this step, kept as `last_output`.
+    fn emit(&mut self, nis: Option<f64>, health: EstimatorHealth) -> EstimatorOutput {
         let out = self.output(nis, health);
         self.last_output = out;
         out
@@ -640,17 +649,12 @@ impl RoadEstimator {
         } else {
             0.0
         };
-        let alpha_mu = if alpha < prm.alpha_min {
-            prm.alpha_min
-        } else if alpha > prm.alpha_max {
-            prm.alpha_max
-        } else {
-            alpha
-        };
+        let alpha_mu = self.model.friction_alpha(alpha);
         health.alpha_at_bound = alpha <= prm.alpha_min || alpha >= prm.alpha_max;
         health.wheel_locked = self.phase == Phase::Running && w1 == 0.0;
         let var_alpha = p[(IDX_ALPHA, IDX_ALPHA)];
         let instantaneous_mu = self.model.instantaneous_mu(&x);
+        let loads = self.model.loads_with_mu(&x, instantaneous_mu);
         EstimatorOutput {
             road_alpha: alpha,
             road_alpha_std: if var_alpha > 0.0 {
@@ -661,10 +665,8 @@ impl RoadEstimator {
             scheduling_mu: lugre::steady_state_mu(&prm.lugre, alpha_mu, prm.scheduling_slip, v),
             instantaneous_mu,
             slip,
-            normal_force_n: self
-                .model
-                .loads_with_mu(&x, instantaneous_mu)
-                .normal_force_n,
+            normal_force_n: loads.normal_force_n,
+            lower_accel_rad_s2: loads.lower_accel_rad_s2,
             state: EstimatedState::from_vector(&x),
             covariance: p,
             nis,
@@ -705,7 +707,6 @@ fn run_step<const M: usize>(
     predicts: u32,
     z: Option<SVector<f64, M>>,
     p0: &StateMatrix,
-    gated: bool,
     health: &mut EstimatorHealth,
 ) -> Option<f64>
 where
@@ -727,7 +728,8 @@ where
     match f.update_linear(h, &z) {
         Ok(rep) => {
             health.covariance_repaired |= rep.recovery != ukf::Recovery::None;
-            if gated && !rep.accepted {
+            // `accepted` is false only with a NIS gate set
+            if !rep.accepted {
                 health.measurement_rejected = true;
             }
             Some(rep.nis)

@@ -140,7 +140,7 @@ impl ProcessModel {
 
     /// The road parameter used in the friction law: the state clamped into the box bounds
     /// (sigma points may lie outside them).
-    fn friction_alpha(&self, alpha: f64) -> f64 {
+    pub(crate) fn friction_alpha(&self, alpha: f64) -> f64 {
         if alpha < self.p.alpha_min {
             self.p.alpha_min
         } else if alpha > self.p.alpha_max {
