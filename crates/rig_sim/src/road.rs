@@ -130,11 +130,6 @@ impl RoadProfile {
         }
         Ok(())
     }
-
-    /// Times (s) of the time-triggered changes.
-    pub fn change_times(&self) -> impl Iterator<Item = f64> + '_ {
-        self.changes.iter().filter_map(|c| c.at_time_s)
-    }
 }
 
 fn check_alpha(key: &str, alpha: f64) -> Result<(), ConfigError> {

@@ -88,13 +88,9 @@ fn run_constant(scenario: &Scenario, command: &Command, record: bool) -> OpenLoo
     let mut max_slip: f64 = 0.0;
     let mut locked_ticks = 0u64;
     let mut lock_onset = None;
-    let mut first: Option<Sample> = None;
     loop {
         let sample = sim.step(command);
         let t = &sample.truth;
-        if first.is_none() {
-            first = Some(sample);
-        }
         max_slip = max_slip.max(t.slip);
         if t.locked {
             locked_ticks += 1;

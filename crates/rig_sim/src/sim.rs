@@ -64,7 +64,6 @@
 use crate::params::PlantParams;
 use crate::rng::SplitMix64;
 use crate::road::{RoadProfile, RoadState};
-use lugre::DynamicModel;
 
 /// What the drive motor of the road wheel does.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -300,7 +299,6 @@ struct Loads {
 #[derive(Debug, Clone)]
 pub struct Simulator {
     p: PlantParams,
-    model: DynamicModel,
     sin_phi: f64,
     cos_phi: f64,
     stop: StopConditions,
@@ -332,7 +330,6 @@ impl Simulator {
         let (sin_phi, cos_phi) = params.rig.lever_sin_cos();
         let mut sim = Self {
             p: params,
-            model: params.friction.model,
             sin_phi,
             cos_phi,
             stop,
@@ -406,6 +403,8 @@ impl Simulator {
         let alpha = self.road.alpha_at(0.0);
         let residual = |slip: f64| {
             let mu = self
+                .p
+                .friction
                 .model
                 .steady_state_mu(lugre, alpha, slip, road_speed_m_s);
             let fn_n = r.lever_torque_nm / (r.lever_length_m * (self.sin_phi - mu * self.cos_phi));
@@ -427,6 +426,8 @@ impl Simulator {
         let v_rel = slip * road_speed_m_s;
         let z_m = v_rel
             / self
+                .p
+                .friction
                 .model
                 .relaxation_rate(lugre, alpha, v_rel, (1.0 - slip) * road_speed_m_s)
                 .max(f64::MIN_POSITIVE);
@@ -457,14 +458,15 @@ impl Simulator {
         if self.st.w1 < w1_c {
             return false;
         }
-        self.st.e_brake += 0.5 * rig.upper_inertia_kg_m2 * (self.st.w1 * self.st.w1 - w1_c * w1_c);
-        self.st.w1 = w1_c;
+        self.snap_upper_to(w1_c);
         self.st.locked = w1_c <= 0.0;
         let v_rel = r2 * self.st.w2 - r1 * w1_c;
         let alpha = self.road.alpha_at(self.st.s_road);
-        let rate = self
-            .model
-            .relaxation_rate(&self.p.friction.lugre, alpha, v_rel, r1 * w1_c);
+        let rate =
+            self.p
+                .friction
+                .model
+                .relaxation_rate(&self.p.friction.lugre, alpha, v_rel, r1 * w1_c);
         if rate > 0.0 {
             self.st.z = v_rel / rate;
         }
@@ -522,9 +524,7 @@ impl Simulator {
         let c = (1.0 - slip) * rig.lower_radius_m / rig.upper_radius_m;
         let w1_c = c * self.st.w2;
         if self.st.w1 > w1_c {
-            self.st.e_brake +=
-                0.5 * rig.upper_inertia_kg_m2 * (self.st.w1 * self.st.w1 - w1_c * w1_c);
-            self.st.w1 = w1_c;
+            self.snap_upper_to(w1_c);
         }
         if self.st.w1 >= w1_c && self.primitive_ideal(h, target_nm, drive, c) {
             self.st.locked = self.st.w1 <= 0.0;
@@ -550,9 +550,7 @@ impl Simulator {
                 return;
             }
             let free = self.st;
-            self.st.e_brake +=
-                0.5 * rig.upper_inertia_kg_m2 * (self.st.w1 * self.st.w1 - w1_c * w1_c);
-            self.st.w1 = w1_c;
+            self.snap_upper_to(w1_c);
             if rest <= 0.0 || self.primitive_ideal(rest, target_nm, drive, c) {
                 self.st.locked = self.st.w1 <= 0.0;
                 self.ideal_engaged = true;
@@ -648,6 +646,8 @@ impl Simulator {
         for _ in 0..2 {
             let v_rel = r2 * w2_mid - r1 * w1_mid;
             let bristle = self
+                .p
+                .friction
                 .model
                 .advance(&lugre, alpha, s0.z, v_rel, r1 * w1_mid, h);
             let loads = self.loads(bristle.mu_mean, w1_mid, w2_mid, cap_mean, locked, drive);
@@ -701,6 +701,8 @@ impl Simulator {
             let w1_mid = c * w2_mid;
             let v_rel = r2 * w2_mid - r1 * w1_mid;
             let bristle = self
+                .p
+                .friction
                 .model
                 .advance(&lugre, alpha, s0.z, v_rel, r1 * w1_mid, h);
             let loads = self.ideal_loads(bristle.mu_mean, w1_mid, w2_mid, c, drive);
@@ -873,11 +875,21 @@ impl Simulator {
         }
     }
 
+    /// The ideal brake sets the upper wheel to `w1_c` at once; the kinetic energy it takes
+    /// is booked as brake dissipation.
+    fn snap_upper_to(&mut self, w1_c: f64) {
+        let j1 = self.p.rig.upper_inertia_kg_m2;
+        self.st.e_brake += 0.5 * j1 * (self.st.w1 * self.st.w1 - w1_c * w1_c);
+        self.st.w1 = w1_c;
+    }
+
     /// Instantaneous friction at a state.
     fn instant_mu(&self, s: &State, alpha: f64) -> f64 {
         let (r1, r2) = (self.p.rig.upper_radius_m, self.p.rig.lower_radius_m);
         let v_rel = r2 * s.w2 - r1 * s.w1;
-        self.model
+        self.p
+            .friction
+            .model
             .mu(&self.p.friction.lugre, alpha, s.z, v_rel, r1 * s.w1)
     }
 
@@ -946,8 +958,7 @@ impl Simulator {
             road_alpha: alpha,
             road_distance_m: s.s_road,
             locked: s.locked,
-            kinetic_energy_j: 0.5 * rig.upper_inertia_kg_m2 * s.w1 * s.w1
-                + 0.5 * rig.lower_inertia_kg_m2 * s.w2 * s.w2,
+            kinetic_energy_j: self.kinetic_energy_j(),
             tire_dissipated_j: s.e_tire,
             brake_dissipated_j: s.e_brake,
             bearing_dissipated_j: s.e_bearing,
