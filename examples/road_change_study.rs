@@ -56,7 +56,7 @@
 //! `ideal-slip`, and the encoder slip of `ideal-slip` (true error 0) already reaches 0.021.
 
 use abs_rt::controller::{Controller, ControllerKind, ControllerParams};
-use absrig::commands::run::{controller_inputs, recovery_time};
+use absrig::commands::run::{controller_inputs, recovery_time, run_closed_loop};
 use lugre::DynamicModel;
 use rig_sim::{Command, RoadProfile, RoadTransition, Sample, Scenario};
 
@@ -186,6 +186,10 @@ fn outcome(samples: &[Sample], change_s: f64, period: f64, radii: (f64, f64)) ->
 fn closed_loop(s: &Scenario, kind: ControllerKind, release_at_change: bool) -> Vec<Sample> {
     let mut params = ControllerParams::with_kind(kind);
     params.estimator.lugre = s.plant.friction.lugre;
+    if !release_at_change {
+        let run = run_closed_loop(s, params, true, false).expect("closed loop");
+        return run.ticks.iter().map(|t| t.sample).collect();
+    }
     let mut controller = Controller::new(params).expect("controller");
     let mut sim = s.simulator();
     let lugre = s.plant.friction.lugre;
@@ -199,7 +203,7 @@ fn closed_loop(s: &Scenario, kind: ControllerKind, release_at_change: bool) -> V
         let t = sample.truth;
         let true_mu = lugre::steady_state_mu(&lugre, t.road_alpha, TARGET, t.road_speed_m_s);
         let out = controller.step(&controller_inputs(&sample, true, true_mu));
-        duty = if release_at_change && t.time_s >= change_s - 1e-9 {
+        duty = if t.time_s >= change_s - 1e-9 {
             0.0
         } else {
             out.duty

@@ -1,6 +1,6 @@
 //! The `absrig` command-line program. See the README for the subcommands.
 
-use absrig::cli::{Cli, Command};
+use absrig::cli::{Cli, Command, RunArgs};
 use absrig::commands::{compare, curves, estimate, open_loop, run};
 use absrig::report::print_json;
 use clap::Parser;
@@ -37,22 +37,7 @@ fn dispatch(cli: Cli) -> anyhow::Result<()> {
                 Ok(())
             }
         }
-        Some(Command::Run(args)) => {
-            let scenario = rig_sim::Scenario::resolve(&args.scenario)?;
-            let kind = run::controller_kind(args.controller.as_deref(), &scenario)?;
-            let params = run::controller_params(kind, &scenario)?;
-            let result =
-                run::run_closed_loop(&scenario, params, args.csv.is_some(), args.realtime)?;
-            if let Some(path) = &args.csv {
-                run::write_csv(path, &result.ticks)?;
-            }
-            if args.json {
-                print_json(&result.report)
-            } else {
-                run::print_text(&result.report, args.csv.as_deref());
-                Ok(())
-            }
-        }
+        Some(Command::Run(args)) => run_command(&args),
         Some(Command::Compare(args)) => {
             let report = compare::run()?;
             if args.json {
@@ -79,18 +64,31 @@ fn dispatch(cli: Cli) -> anyhow::Result<()> {
                 "on the simulated rig (scenario 'wet', 50 -> 10 km/h, gain-scheduled controller 'gs')."
             );
             println!("See `absrig --help` for the other commands.\n");
-            let scenario = rig_sim::Scenario::resolve("wet")?;
-            let result = run::run_closed_loop(
-                &scenario,
-                abs_rt::controller::ControllerParams::DEFAULT,
-                true,
-                false,
-            )?;
-            let path = std::path::Path::new(DEMO_CSV);
-            run::write_csv(path, &result.ticks)?;
-            run::print_text(&result.report, Some(path));
-            Ok(())
+            run_command(&RunArgs {
+                scenario: "wet".into(),
+                controller: None,
+                json: false,
+                csv: Some(DEMO_CSV.into()),
+                realtime: false,
+            })
         }
+    }
+}
+
+/// `absrig run` (also the main job, with the demo's arguments).
+fn run_command(args: &RunArgs) -> anyhow::Result<()> {
+    let scenario = rig_sim::Scenario::resolve(&args.scenario)?;
+    let kind = run::controller_kind(args.controller.as_deref(), &scenario)?;
+    let params = run::controller_params(kind, &scenario)?;
+    let result = run::run_closed_loop(&scenario, params, args.csv.is_some(), args.realtime)?;
+    if let Some(path) = &args.csv {
+        run::write_csv(path, &result.ticks)?;
+    }
+    if args.json {
+        print_json(&result.report)
+    } else {
+        run::print_text(&result.report, args.csv.as_deref());
+        Ok(())
     }
 }
 

@@ -34,6 +34,21 @@ enum Fault {
     NanMu,
 }
 
+impl Fault {
+    /// How many ticks the fault lasts.
+    fn ticks(self) -> u64 {
+        match self {
+            Self::None => 0,
+            Self::Spike | Self::LowerSpike | Self::Backwards => 1,
+            Self::Repeated => 3,
+            Self::Dropped => 5,
+            Self::Stalled => 20,
+            Self::DroppedLong => 30,
+            Self::NanMu => 50,
+        }
+    }
+}
+
 #[derive(Debug)]
 struct Outcome {
     stop_distance_m: f64,
@@ -58,36 +73,32 @@ fn run(scenario: &str, fault_tick: u64, fault: Fault) -> Outcome {
         let t = sample.truth;
         let k = sample.measured.tick;
         let mut inputs = controller_inputs(&sample, true, 0.17);
-        let since = k.saturating_sub(fault_tick);
-        let in_fault = k >= fault_tick;
+        // the fault acts on the ticks [fault_tick, fault_tick + fault.ticks())
+        let active = k >= fault_tick && k - fault_tick < fault.ticks();
         let deliveries: u64 = match fault {
-            Fault::Spike if k == fault_tick => {
+            _ if !active => 1,
+            Fault::Spike => {
                 inputs.upper_counts += 1000;
                 1
             }
-            Fault::LowerSpike if k == fault_tick => {
+            Fault::LowerSpike => {
                 inputs.lower_counts -= 1000;
                 1
             }
-            Fault::Backwards if k == fault_tick => {
+            Fault::Backwards => {
                 // one sample whose counts went back (a wrap or a reversed glitch)
                 inputs.upper_counts -= 200;
                 inputs.lower_counts -= 200;
                 1
             }
-            Fault::Dropped if in_fault && since < 5 => 0,
-            Fault::DroppedLong if in_fault && since < 30 => 0,
-            Fault::Repeated if in_fault && since < 3 => 1,
-            Fault::Stalled if in_fault && since < 20 => 1,
-            Fault::NanMu if in_fault && since < 50 => {
+            Fault::Dropped | Fault::DroppedLong => 0,
+            Fault::NanMu => {
                 inputs.true_mu = f64::NAN;
                 1
             }
-            _ => 1,
+            Fault::None | Fault::Repeated | Fault::Stalled => 1,
         };
-        let stale = matches!(fault, Fault::Repeated | Fault::Stalled)
-            && in_fault
-            && since < if fault == Fault::Repeated { 3 } else { 20 };
+        let stale = active && matches!(fault, Fault::Repeated | Fault::Stalled);
         if stale && let Some(prev) = last_inputs {
             inputs = prev; // the old sample again
         }

@@ -96,7 +96,8 @@ fn dry_slip_rmse_is_bought_with_stop_distance() {
     // The closed loop applies the controller's output one tick later, so `none` (full duty
     // from its first step) is the delay-1 member of the family: same metric, same numbers.
     let none = closed_loop(&dry, ControllerKind::None);
-    let d1 = delayed_full_brake(&dry, 1);
+    let family: Vec<DryRun> = (0..=12).map(|d| delayed_full_brake(&dry, d)).collect();
+    let d1 = family[1];
     assert!(
         (none.slip_rmse - d1.slip_rmse).abs() < 1e-12,
         "{none:?} vs {d1:?}"
@@ -104,7 +105,6 @@ fn dry_slip_rmse_is_bought_with_stop_distance() {
     assert!((none.stop_distance_m - d1.stop_distance_m).abs() < 1e-12);
 
     // 1. The trade-off: each tick of delay lowers slip_rmse and lengthens the stop.
-    let family: Vec<DryRun> = (0..=12).map(|d| delayed_full_brake(&dry, d)).collect();
     for (d, w) in family.windows(2).enumerate() {
         assert!(w[1].slip_rmse < w[0].slip_rmse, "delay {d}: {w:?}");
         assert!(

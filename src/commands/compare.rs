@@ -10,7 +10,7 @@ use abs_rt::controller::{ControllerKind, ControllerParams};
 use rig_sim::{BUILTIN_SCENARIOS, Scenario, run_ideal_slip};
 use serde::Serialize;
 
-use crate::commands::run::{RunReport, run_closed_loop};
+use crate::commands::run::{RunReport, controller_params, run_closed_loop};
 use crate::report::Header;
 
 /// Schema version of the `compare` report.
@@ -70,7 +70,8 @@ pub fn run() -> anyhow::Result<CompareReport> {
         let mut runs = Vec::new();
         for kind in ControllerKind::ALL {
             runs.push(
-                run_closed_loop(&scenario, ControllerParams::with_kind(kind), false, false)?.report,
+                run_closed_loop(&scenario, controller_params(kind, &scenario)?, false, false)?
+                    .report,
             );
         }
         scenarios.push(ScenarioScore {
