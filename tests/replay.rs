@@ -18,7 +18,7 @@
 //! per column.
 
 use abs_rt::controller::{ControllerKind, ControllerParams};
-use absrig::commands::run::{CSV_HEADER, RunReport, Tick, run_closed_loop, write_csv};
+use absrig::commands::run::{CSV_HEADER, RunReport, Tick, run_closed_loop, write_csv_to};
 use rig_sim::Scenario;
 use std::path::{Path, PathBuf};
 
@@ -47,6 +47,13 @@ fn fnv1a64(bytes: &[u8]) -> u64 {
     bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, b| {
         (h ^ u64::from(*b)).wrapping_mul(0x0000_0100_0000_01b3)
     })
+}
+
+/// What `absrig run --csv` writes for these ticks.
+fn csv_bytes(ticks: &[Tick]) -> Vec<u8> {
+    let mut bytes = Vec::new();
+    write_csv_to(&mut bytes, ticks).unwrap();
+    bytes
 }
 
 fn golden_dir() -> PathBuf {
@@ -153,8 +160,6 @@ fn compare(
 fn closed_loop_matches_the_golden_runs() {
     let bless = std::env::var("ABSRIG_BLESS_REPLAY").is_ok_and(|v| v == "1");
     let dir = golden_dir();
-    let scratch = std::env::temp_dir().join(format!("absrig-replay-{}", std::process::id()));
-    std::fs::create_dir_all(&scratch).unwrap();
     let mut summary = vec![SUMMARY_HEADER.to_string()];
     let mut digests = vec![DIGEST_HEADER.to_string()];
     let mut failures = Vec::new();
@@ -168,23 +173,15 @@ fn closed_loop_matches_the_golden_runs() {
         )
         .unwrap();
         summary.push(summary_row(&case, &run.report));
-        let full = scratch.join(format!("{case}-full.csv"));
-        write_csv(&full, &run.ticks).unwrap();
-        digests.push(format!(
-            "{case},{:016x}",
-            fnv1a64(&std::fs::read(&full).unwrap())
-        ));
-        let file = format!("{case}.csv");
-        let out = if bless {
-            dir.join(&file)
+        digests.push(format!("{case},{:016x}", fnv1a64(&csv_bytes(&run.ticks))));
+        let file = dir.join(format!("{case}.csv"));
+        let actual = csv_bytes(&decimated(&run.ticks));
+        if bless {
+            std::fs::write(&file, &actual).unwrap();
         } else {
-            scratch.join(&file)
-        };
-        write_csv(&out, &decimated(&run.ticks)).unwrap();
-        if !bless {
-            let golden = std::fs::read_to_string(dir.join(&file))
-                .unwrap_or_else(|e| panic!("{file}: {e}; run scripts/bless_replay.sh"));
-            let actual = std::fs::read_to_string(&out).unwrap();
+            let golden = std::fs::read_to_string(&file)
+                .unwrap_or_else(|e| panic!("{}: {e}; run scripts/bless_replay.sh", file.display()));
+            let actual = String::from_utf8(actual).unwrap();
             if let Err(e) = compare(&case, CSV_HEADER, &golden, &actual, 0) {
                 failures.push(e);
             }
@@ -213,7 +210,6 @@ fn closed_loop_matches_the_golden_runs() {
             failures.push("digests.csv: the list of cases changed".into());
         }
     }
-    std::fs::remove_dir_all(&scratch).ok();
     assert!(
         failures.is_empty(),
         "behaviour changed (if intended, run scripts/bless_replay.sh and explain the diff):\n{}",

@@ -336,6 +336,14 @@ pub fn write_csv(path: &Path, ticks: &[Tick]) -> anyhow::Result<()> {
     let mut w = std::io::BufWriter::new(
         std::fs::File::create(path).with_context(|| format!("{}", path.display()))?,
     );
+    write_csv_to(&mut w, ticks)?;
+    w.flush()?;
+    Ok(())
+}
+
+/// The `--csv` trajectory (header and one row per tick) into any writer; [`write_csv`] puts
+/// it in a file.
+pub fn write_csv_to(w: &mut impl Write, ticks: &[Tick]) -> std::io::Result<()> {
     writeln!(w, "{CSV_HEADER}")?;
     for k in ticks {
         let (t, o) = (&k.sample.truth, &k.out);
@@ -364,7 +372,6 @@ pub fn write_csv(path: &Path, ticks: &[Tick]) -> anyhow::Result<()> {
             u8::from(o.flags.clamped)
         )?;
     }
-    w.flush()?;
     Ok(())
 }
 
