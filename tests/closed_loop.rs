@@ -113,7 +113,7 @@ fn brake_after_free_rolling(name: &str, preroll_ticks: u64) -> (f64, f64, f64, f
     let mut c = Controller::new(ControllerParams::DEFAULT).unwrap();
     let hold = s.initial_speed_m_s() / s.plant.rig.lower_radius_m;
     let (mut duty, mut k) = (0.0, 0u64);
-    let (mut sq, mut n, mut within) = (0.0, 0u64, 0u64);
+    let mut window = absrig::commands::run::SlipWindow::default();
     let (mut alpha_at_onset, mut onset_distance) = (f64::NAN, 0.0);
     let mut alpha_before_onset = f64::NAN;
     loop {
@@ -141,18 +141,15 @@ fn brake_after_free_rolling(name: &str, preroll_ticks: u64) -> (f64, f64, f64, f
         duty = out.duty;
         let since_onset = (k + 1).saturating_sub(preroll_ticks) as f64 * s.plant.period_s;
         if braking && since_onset >= absrig::commands::run::SETTLE_WINDOW_S {
-            let e = t.slip - 0.2;
-            sq += e * e;
-            n += 1;
-            within += u64::from(e.abs() <= 0.02);
+            window.record(t.slip - 0.2);
         }
         k += 1;
         if sample.stop.is_some() {
             return (
                 alpha_before_onset,
                 alpha_at_onset,
-                (sq / n as f64).sqrt(),
-                within as f64 / n as f64,
+                window.rmse(),
+                window.within_band(),
                 t.road_distance_m - onset_distance,
             );
         }

@@ -22,7 +22,7 @@
 //!    `oracle`, which must-show 3 also requires of `gs`.
 
 use abs_rt::controller::{ControllerKind, ControllerParams};
-use absrig::commands::run::{SETTLE_WINDOW_S, run_closed_loop};
+use absrig::commands::run::{SETTLE_WINDOW_S, SlipWindow, run_closed_loop};
 use rig_sim::{Command, Scenario};
 
 /// What the scorecard needs from one dry run.
@@ -38,7 +38,7 @@ struct DryRun {
 /// changes on dry, so the window is simply [0.3 s, stop]).
 fn delayed_full_brake(scenario: &Scenario, delay_ticks: u64) -> DryRun {
     let mut sim = scenario.simulator();
-    let (mut sq, mut n, mut tick, mut speed_at_window) = (0.0, 0u64, 0u64, f64::NAN);
+    let (mut window, mut tick, mut speed_at_window) = (SlipWindow::default(), 0u64, f64::NAN);
     loop {
         let duty = if tick < delay_ticks { 0.0 } else { 1.0 };
         tick += 1;
@@ -48,13 +48,12 @@ fn delayed_full_brake(scenario: &Scenario, delay_ticks: u64) -> DryRun {
             if speed_at_window.is_nan() {
                 speed_at_window = t.road_speed_m_s;
             }
-            sq += (t.slip - 0.2).powi(2);
-            n += 1;
+            window.record(t.slip - 0.2);
         }
         if s.stop.is_some() {
             return DryRun {
                 stop_distance_m: t.road_distance_m,
-                slip_rmse: (sq / n as f64).sqrt(),
+                slip_rmse: window.rmse(),
                 speed_at_window_m_s: speed_at_window,
             };
         }

@@ -170,8 +170,8 @@ pub fn run_closed_loop(
     let mut ticks = Vec::new();
     let mut step_ns: Vec<u64> = Vec::new();
     let mut duty = 0.0;
-    let (mut sq, mut n_window, mut within, mut max_slip, mut lock_ticks) =
-        (0.0, 0u64, 0u64, 0.0f64, 0u64);
+    let mut window = SlipWindow::default();
+    let (mut max_slip, mut lock_ticks) = (0.0f64, 0u64);
     let (mut mu_sq, mut saturated, mut braking, mut faults) = (0.0, 0u64, 0u64, 0u64);
     let mut settle = AlphaSettle::new(AlphaSettle::DEFAULT_TOLERANCE);
     let mut lateness_us: Vec<f64> = Vec::new();
@@ -225,9 +225,7 @@ pub fn run_closed_loop(
             .any(|c| time >= *c && time < c + CHANGE_EXCLUSION_S);
         if time >= SETTLE_WINDOW_S && !excluded {
             let e = t.slip - target;
-            sq += e * e;
-            n_window += 1;
-            within += u64::from(e.abs() <= SLIP_BAND);
+            window.record(e);
         }
         max_slip = max_slip.max(t.slip);
         lock_ticks += u64::from(t.slip > 0.9);
@@ -272,16 +270,8 @@ pub fn run_closed_loop(
                 stop_distance_m: t.road_distance_m,
                 stop_time_s: t.time_s,
                 slip_target: target,
-                slip_rmse: if n_window > 0 {
-                    (sq / n_window as f64).sqrt()
-                } else {
-                    f64::NAN
-                },
-                slip_within_002: if n_window > 0 {
-                    within as f64 / n_window as f64
-                } else {
-                    f64::NAN
-                },
+                slip_rmse: window.rmse(),
+                slip_within_002: window.within_band(),
                 max_slip,
                 wheel_lock_s: lock_ticks as f64 * period,
                 recovery_s: recovery,
@@ -302,6 +292,41 @@ pub fn run_closed_loop(
                 realtime: realtime_report,
             };
             return Ok(ClosedLoopRun { report, ticks });
+        }
+    }
+}
+
+/// The slip-error statistics of `slip_rmse` and `slip_within_002` over the ticks recorded.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct SlipWindow {
+    sum_sq: f64,
+    ticks: u64,
+    in_band: u64,
+}
+
+impl SlipWindow {
+    /// One tick with slip error `e` (true slip minus target).
+    pub fn record(&mut self, e: f64) {
+        self.sum_sq += e * e;
+        self.ticks += 1;
+        self.in_band += u64::from(e.abs() <= SLIP_BAND);
+    }
+
+    /// Root mean square of the errors; NaN before the first tick.
+    pub fn rmse(&self) -> f64 {
+        if self.ticks > 0 {
+            (self.sum_sq / self.ticks as f64).sqrt()
+        } else {
+            f64::NAN
+        }
+    }
+
+    /// Share of the ticks with |e| <= [`SLIP_BAND`]; NaN before the first tick.
+    pub fn within_band(&self) -> f64 {
+        if self.ticks > 0 {
+            self.in_band as f64 / self.ticks as f64
+        } else {
+            f64::NAN
         }
     }
 }
