@@ -20,16 +20,12 @@ case "$variants" in
     *) echo "usage: $0 [sp|dp|both]" >&2; exit 2 ;;
 esac
 
-step() { printf '\n==> %s\n' "$*"; }
+. scripts/lib.sh
 
 step "toolchain: thumbv7em-none-eabihf; emulator: qemu-system-arm"
 rustup target add thumbv7em-none-eabihf >/dev/null
 if ! command -v qemu-system-arm >/dev/null 2>&1; then
-    if [ "$(id -u)" = 0 ]; then
-        apt-get update -q && DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends qemu-system-arm
-    else
-        sudo apt-get update -q && sudo DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends qemu-system-arm
-    fi
+    apt_install --no-install-recommends qemu-system-arm
 fi
 qemu-system-arm --version | head -n 1
 

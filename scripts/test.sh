@@ -4,7 +4,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-step() { printf '\n==> %s\n' "$*"; }
+. scripts/lib.sh
 
 step "toolchain: rustfmt, clippy, thumbv7em-none-eabihf"
 rustup component add rustfmt clippy >/dev/null
@@ -13,11 +13,7 @@ rustup target add thumbv7em-none-eabihf >/dev/null
 step "system libraries: OpenBLAS for lmi_offline's Clarabel SDP solver"
 # the -dev package provides the unversioned libopenblas.so that build.rs links against
 if ! dpkg -s libopenblas-dev >/dev/null 2>&1; then
-    if [ "$(id -u)" = 0 ]; then
-        apt-get update -q && DEBIAN_FRONTEND=noninteractive apt-get install -y -q libopenblas-dev
-    else
-        sudo apt-get update -q && sudo DEBIAN_FRONTEND=noninteractive apt-get install -y -q libopenblas-dev
-    fi
+    apt_install libopenblas-dev
 fi
 
 # One build job at a time shares the single target directory (two cores on CI).
