@@ -92,10 +92,13 @@ pub fn verify(config: &DesignConfig, synthesis: &Synthesis) -> Verification {
             let s = rig.s_of_mu(mu).expect("mu range validated");
             let theta3 = omega2 * (c.c3 * s + c.c4);
             let (x11, y1) = physical_decision(synthesis, &model, omega2, theta3);
-            let Some(k) = gain(&x11, &y1) else {
+            // one factorization for the gain (K = Y1 X11^-1, as `descriptor::gain`) and the
+            // congruence below
+            let Some(chol) = x11.cholesky() else {
                 worst_decrease = f64::INFINITY;
                 continue;
             };
+            let k = chol.solve(&y1.transpose()).transpose();
             for (g, m) in k.iter().zip(max_gain.iter_mut()) {
                 *m = m.max(g.abs());
             }
@@ -105,7 +108,6 @@ pub fn verify(config: &DesignConfig, synthesis: &Synthesis) -> Verification {
                 worst_decrease = f64::INFINITY;
                 continue;
             };
-            let chol = x11.cholesky().expect("X11 > 0 on the box (vertex LMI 30)");
             let cl = chol.l();
             for rate in model.bounds.theta4 {
                 let x11_dot = tp * synthesis.decision.xd * tp * (rate / half1);
