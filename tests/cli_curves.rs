@@ -1,11 +1,11 @@
 //! `absrig curves`: output keys, agreement with the library, and bad input.
 
 mod common;
-use common::{absrig, assert_rejected};
+use common::{absrig, absrig_ok, assert_rejected};
 
 #[test]
 fn json_has_the_documented_keys_and_table2_value() {
-    let out = absrig(&[
+    let out = absrig_ok(&[
         "curves",
         "--alpha",
         "0.5",
@@ -15,11 +15,6 @@ fn json_has_the_documented_keys_and_table2_value() {
         "11",
         "--json",
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
     let text = String::from_utf8(out.stdout).unwrap();
     assert_eq!(text.lines().count(), 1, "one JSON object on one line");
     let v: serde_json::Value = serde_json::from_str(&text).unwrap();

@@ -2,17 +2,12 @@
 //! three roads (issue 4: alpha_settle_s <= 0.3 s with both encoders), and bad input.
 
 mod common;
-use common::{absrig, assert_rejected};
+use common::{absrig_ok, assert_rejected};
 
 fn estimate(scenario: &str, duty: &str, extra: &[&str]) -> serde_json::Value {
     let mut args = vec!["estimate", "--scenario", scenario, "--duty", duty, "--json"];
     args.extend_from_slice(extra);
-    let out = absrig(&args);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let out = absrig_ok(&args);
     serde_json::from_slice(&out.stdout).unwrap()
 }
 

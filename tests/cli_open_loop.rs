@@ -1,14 +1,14 @@
 //! `absrig open-loop` and the default run: output keys, CSV, and bad input.
 
 mod common;
-use common::{Scratch, absrig, assert_rejected};
+use common::{Scratch, absrig_ok, assert_rejected};
 use std::process::Command;
 
 #[test]
 fn json_summary_and_csv() {
     let dir = Scratch::new("open-loop");
     let csv = dir.join("run.csv");
-    let out = absrig(&[
+    let out = absrig_ok(&[
         "open-loop",
         "--scenario",
         "frozen",
@@ -18,11 +18,6 @@ fn json_summary_and_csv() {
         "--csv",
         csv.to_str().unwrap(),
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     for key in [
         "version",
@@ -51,12 +46,7 @@ fn json_summary_and_csv() {
 #[test]
 fn scenario_file_is_accepted() {
     let file = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/wet-to-frozen.toml");
-    let out = absrig(&["open-loop", "--scenario", file, "--duty", "0.48"]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let out = absrig_ok(&["open-loop", "--scenario", file, "--duty", "0.48"]);
     assert!(String::from_utf8_lossy(&out.stdout).contains("stop distance"));
 }
 

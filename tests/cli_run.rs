@@ -2,13 +2,13 @@
 //! trajectory file, `--realtime`, and bad input.
 
 mod common;
-use common::{Scratch, absrig, assert_rejected};
+use common::{Scratch, absrig, absrig_ok, assert_rejected};
 
 #[test]
 fn run_json_has_every_documented_key() {
     let dir = Scratch::new("run");
     let csv = dir.join("t.csv");
-    let out = absrig(&[
+    let out = absrig_ok(&[
         "run",
         "--scenario",
         "frozen-to-wet",
@@ -16,11 +16,6 @@ fn run_json_has_every_documented_key() {
         "--csv",
         csv.to_str().unwrap(),
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
     let text = String::from_utf8(out.stdout).unwrap();
     assert_eq!(text.lines().count(), 1);
     let v: serde_json::Value = serde_json::from_str(&text).unwrap();
@@ -75,18 +70,13 @@ fn realtime_run_reports_its_pacing() {
         "initial_speed_kmh = 12.0\n[road]\ninitial_alpha = 0.5\n",
     )
     .unwrap();
-    let out = absrig(&[
+    let out = absrig_ok(&[
         "run",
         "--scenario",
         file.to_str().unwrap(),
         "--realtime",
         "--json",
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let rt = &v["realtime"];
     for key in ["jitter_us_p99", "jitter_us_max", "deadline_misses"] {

@@ -12,6 +12,18 @@ pub fn absrig(args: &[&str]) -> Output {
         .expect("the binary runs")
 }
 
+/// Run the `absrig` binary with `args` and require success (stderr shown if not).
+#[track_caller]
+pub fn absrig_ok(args: &[&str]) -> Output {
+    let out = absrig(args);
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out
+}
+
 /// The command fails (non-zero exit), does not panic, and its stderr names every needle.
 pub fn assert_rejected(args: &[&str], needles: &[&str]) {
     let out = absrig(args);
