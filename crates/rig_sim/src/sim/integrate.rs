@@ -1,0 +1,181 @@
+//! Integration of one sub-step in ordinary mode: the split at lock events, the exact brake
+//! actuator, the predictor-corrector interval and the commit of its result (see the `sim`
+//! module docs, "Brake stiction" and "Numerics").
+
+use super::Simulator;
+use super::loads::Loads;
+use super::records::Drive;
+
+/// One integration interval's result, committed by `Simulator::commit`.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Interval {
+    pub(super) loads: Loads,
+    pub(super) mu_mean: f64,
+    pub(super) z_end: f64,
+    pub(super) v_rel: f64,
+    pub(super) w1_in: f64,
+    pub(super) w2_in: f64,
+    pub(super) w1_new: f64,
+    pub(super) w2_new: f64,
+    pub(super) m_end: f64,
+}
+
+impl Simulator {
+    /// Integrate over `h`, splitting at lock events. `released`: the brake transmits nothing
+    /// (the ideal brake released), whatever the actuator state.
+    pub(super) fn integrate(&mut self, h: f64, target_nm: f64, drive: Drive, released: bool) {
+        let mut remaining = h;
+        // at most: one lock event and one unlock per sub-step
+        for _ in 0..4 {
+            if remaining <= 0.0 {
+                return;
+            }
+            if self.st.locked {
+                if self.primitive(remaining, target_nm, drive, true, released) {
+                    return;
+                }
+                self.st.locked = false; // the brake cannot hold: continue turning
+                continue;
+            }
+            let before = self.st;
+            let _ = self.primitive(remaining, target_nm, drive, false, released);
+            if self.st.w1 >= 0.0 {
+                return;
+            }
+            if before.w1 <= 0.0 {
+                // Just unlocked but the mean friction still cannot turn it forward: hold at
+                // zero for this interval (the next one re-checks the lock).
+                self.st.w1 = 0.0;
+                return;
+            }
+            // The wheel would turn backwards: redo up to the crossing, then lock.
+            let w1_end = self.st.w1;
+            self.st = before;
+            let fraction = (before.w1 / (before.w1 - w1_end)).clamp(0.0, 1.0);
+            let part = fraction * remaining;
+            let _ = self.primitive(part, target_nm, drive, false, released);
+            self.st.w1 = 0.0;
+            self.st.locked = true;
+            remaining -= part;
+        }
+    }
+
+    /// Brake actuator over `h`, exact: `M(t) = b + (M0 - b) e^{-c t}`; returns
+    /// `(e^{-c h}, mean of e^{-c t} over h)`.
+    pub(super) fn actuator_factors(&mut self, h: f64) -> (f64, f64) {
+        if h == self.actuator_cache.0 {
+            (self.actuator_cache.1, self.actuator_cache.2)
+        } else {
+            let x = self.p.actuator.rate_per_s * h;
+            let factors = (
+                libm::exp(-x),
+                if x > 1e-12 { -libm::expm1(-x) / x } else { 1.0 },
+            );
+            self.actuator_cache = (h, factors.0, factors.1);
+            factors
+        }
+    }
+
+    /// One integration interval in one mode. Returns false (state untouched) if in locked
+    /// mode the brake cannot hold the wheel.
+    fn primitive(
+        &mut self,
+        h: f64,
+        target_nm: f64,
+        drive: Drive,
+        locked: bool,
+        released: bool,
+    ) -> bool {
+        let (decay, mean_factor) = self.actuator_factors(h);
+        let p = &self.p;
+        let lugre = p.friction.lugre;
+        let (r1, r2) = (p.rig.upper_radius_m, p.rig.lower_radius_m);
+        let s0 = self.st;
+        let m_end = target_nm + (s0.brake_m - target_nm) * decay;
+        let cap_mean = if released {
+            0.0
+        } else {
+            (target_nm + (s0.brake_m - target_nm) * mean_factor + self.brake_noise_nm).max(0.0)
+        };
+        let alpha = self.road.alpha_at(s0.s_road + 0.5 * h * r2 * s0.w2);
+
+        // Predictor with the start speeds, corrector with the predicted mid-interval speeds.
+        let mut w1_mid = s0.w1;
+        let mut w2_mid = s0.w2;
+        let mut result = None;
+        for _ in 0..2 {
+            let v_rel = r2 * w2_mid - r1 * w1_mid;
+            let bristle = self
+                .p
+                .friction
+                .model
+                .advance(&lugre, alpha, s0.z, v_rel, r1 * w1_mid, h);
+            let loads = self.loads(bristle.mu_mean, w1_mid, w2_mid, cap_mean, locked, drive);
+            if locked && !loads.holds {
+                return false;
+            }
+            let w1_new = if locked {
+                0.0
+            } else {
+                s0.w1 + h * loads.w1_dot
+            };
+            let w2_new = (s0.w2 + h * loads.w2_dot).max(0.0);
+            result = Some((bristle, loads, v_rel, w1_mid, w2_mid, w1_new, w2_new));
+            w1_mid = 0.5 * (s0.w1 + w1_new);
+            w2_mid = 0.5 * (s0.w2 + w2_new);
+        }
+        let Some((bristle, loads, v_rel, w1_in, w2_in, w1_new, w2_new)) = result else {
+            return false;
+        };
+        self.commit(
+            h,
+            Interval {
+                loads,
+                mu_mean: bristle.mu_mean,
+                z_end: bristle.z_end_m,
+                v_rel,
+                w1_in,
+                w2_in,
+                w1_new,
+                w2_new,
+                m_end,
+            },
+        );
+        true
+    }
+
+    /// Book the dissipation of an interval and move the state to its end.
+    pub(super) fn commit(&mut self, h: f64, iv: Interval) {
+        let Interval {
+            loads,
+            mu_mean,
+            z_end,
+            v_rel,
+            w1_in,
+            w2_in,
+            w1_new,
+            w2_new,
+            m_end,
+        } = iv;
+        let s0 = self.st;
+        let r2 = self.p.rig.lower_radius_m;
+        self.tick_guard |= loads.guard;
+        // Dissipation of this interval from its mean friction and the speeds the wheels were
+        // integrated with (midpoint rule). The kinetic energy is computed independently from
+        // the final speeds; the energy test compares the two.
+        let rig = &self.p.rig;
+        let bearing = rig.upper_bearing_nm(w1_in) * w1_in + rig.lower_bearing_nm(w2_in) * w2_in;
+        let st = &mut self.st;
+        st.e_tire += h * loads.normal_n * mu_mean * v_rel;
+        st.e_brake += h * loads.brake_nm * w1_in;
+        st.e_bearing += h * bearing;
+        st.e_motor += h * loads.motor_nm * w2_in;
+        st.z = z_end;
+        st.w1 = w1_new;
+        st.w2 = w2_new;
+        st.th1 += h * 0.5 * (s0.w1 + w1_new);
+        st.th2 += h * 0.5 * (s0.w2 + w2_new);
+        st.s_road += h * r2 * 0.5 * (s0.w2 + w2_new);
+        st.brake_m = m_end;
+    }
+}

@@ -1,0 +1,96 @@
+//! Wheel loads: Eq. (5), (6) and (8) for a given friction coefficient, with the brake
+//! turning or locked, and the drive motor's speed loop.
+
+use super::Simulator;
+use super::records::Drive;
+
+/// Time constant of the drive motor's speed loop (s).
+const MOTOR_LOOP_TIME_CONSTANT_S: f64 = 0.01;
+
+/// Loads on the wheels for a given friction coefficient.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Loads {
+    pub(super) normal_n: f64,
+    pub(super) brake_nm: f64,
+    pub(super) motor_nm: f64,
+    pub(super) w1_dot: f64,
+    pub(super) w2_dot: f64,
+    /// Locked mode: the brake can hold the wheel. Ideal-slip mode: `tau >= 0`.
+    pub(super) holds: bool,
+    pub(super) guard: bool,
+}
+
+impl Simulator {
+    /// Road-wheel acceleration imposed by the drive motor's speed loop (rad/s^2).
+    pub(super) fn motor_accel(&self, target_rad_s: f64, w2: f64) -> f64 {
+        let a_max = self.p.sensors.motor_max_accel_rad_s2;
+        ((target_rad_s - w2) / MOTOR_LOOP_TIME_CONSTANT_S).clamp(-a_max, a_max)
+    }
+
+    /// Lever denominator of Eq. (8), `L (sin phi - mu cos phi)`, guarded; and its floor.
+    pub(super) fn lever_denominator(&self, mu: f64) -> (f64, f64, bool) {
+        let lever = self.p.rig.lever_length_m;
+        let denom = lever * (self.sin_phi - mu * self.cos_phi);
+        let min_denom = 0.05 * lever * self.sin_phi;
+        if denom.is_nan() || denom < min_denom {
+            (min_denom, min_denom, true)
+        } else {
+            (denom, min_denom, false)
+        }
+    }
+
+    /// Wheel loads for a friction coefficient `mu` and brake capacity `cap_nm`.
+    pub(super) fn loads(
+        &self,
+        mu: f64,
+        w1: f64,
+        w2: f64,
+        cap_nm: f64,
+        locked: bool,
+        drive: Drive,
+    ) -> Loads {
+        let rig = &self.p.rig;
+        let (r1, r2) = (rig.upper_radius_m, rig.lower_radius_m);
+        let (denom, min_denom, mut guard) = self.lever_denominator(mu);
+        let (normal_n, brake_nm, holds) = if locked {
+            // Holding torque: Fn r1 mu - M10, and Fn from Eq. (8) loaded by it.
+            let free_fn = rig.lever_torque_nm / denom;
+            if free_fn * r1 * mu <= rig.upper_static_nm {
+                (free_fn, 0.0, true)
+            } else {
+                let mut d = denom - r1 * mu;
+                if d < min_denom {
+                    d = min_denom;
+                    guard = true;
+                }
+                let fn_n = (rig.lever_torque_nm - rig.upper_static_nm) / d;
+                let hold = fn_n * r1 * mu - rig.upper_static_nm;
+                (fn_n, hold, hold <= cap_nm)
+            }
+        } else {
+            ((rig.lever_torque_nm + cap_nm) / denom, cap_nm, false)
+        };
+        let w1_dot = if locked {
+            0.0
+        } else {
+            (normal_n * r1 * mu - brake_nm - rig.upper_bearing_nm(w1)) / rig.upper_inertia_kg_m2
+        };
+        let road_load = normal_n * r2 * mu + rig.lower_bearing_nm(w2);
+        let (w2_dot, motor_nm) = match drive {
+            Drive::Released => (-road_load / rig.lower_inertia_kg_m2, 0.0),
+            Drive::HoldSpeed { target_rad_s } => {
+                let accel = self.motor_accel(target_rad_s, w2);
+                (accel, rig.lower_inertia_kg_m2 * accel + road_load)
+            }
+        };
+        Loads {
+            normal_n,
+            brake_nm,
+            motor_nm,
+            w1_dot,
+            w2_dot,
+            holds,
+            guard,
+        }
+    }
+}
