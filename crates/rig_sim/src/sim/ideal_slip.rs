@@ -94,7 +94,7 @@ impl Simulator {
     /// One interval of the ideal-slip constraint `w1 = c w2` (`sim` module docs). Returns
     /// false (state untouched) if the constraint would need a driving torque (`tau < 0`).
     fn primitive_ideal(&mut self, h: f64, target_nm: f64, drive: Drive, c: f64) -> bool {
-        let (decay, _) = self.actuator_factors(h);
+        let decay = self.actuator_factors(h).decay;
         let lugre = self.p.friction.lugre;
         let (r1, r2) = (self.p.rig.upper_radius_m, self.p.rig.lower_radius_m);
         let s0 = self.st;
@@ -147,10 +147,11 @@ impl Simulator {
         let rig = &self.p.rig;
         let (r1, r2) = (rig.upper_radius_m, rig.lower_radius_m);
         let (j1, j2) = (rig.upper_inertia_kg_m2, rig.lower_inertia_kg_m2);
-        let (denom, min_denom, mut guard) = self.lever_denominator(mu);
+        let lever = self.lever_denominator(mu);
+        let mut guard = lever.guarded;
         let b1 = rig.upper_bearing_nm(w1);
         let b2 = rig.lower_bearing_nm(w2);
-        // tau = Fn mu k + t0 (affine in Fn); Fn (denom - mu k) = Mg + t0.
+        // tau = Fn mu k + t0 (affine in Fn); Fn (L (sin phi - mu cos phi) - mu k) = Mg + t0.
         let (k, t0, motor_accel) = match drive {
             Drive::Released => (r1 + j1 * c * r2 / j2, -b1 + j1 * c * b2 / j2, None),
             Drive::HoldSpeed { target_rad_s } => {
@@ -158,9 +159,9 @@ impl Simulator {
                 (r1, -b1 - j1 * c * accel, Some(accel))
             }
         };
-        let mut d = denom - mu * k;
-        if d.is_nan() || d < min_denom {
-            d = min_denom;
+        let mut d = lever.value - mu * k;
+        if d.is_nan() || d < lever.floor {
+            d = lever.floor;
             guard = true;
         }
         let normal_n = (rig.lever_torque_nm + t0) / d;

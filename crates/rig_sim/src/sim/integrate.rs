@@ -20,6 +20,26 @@ pub(super) struct Interval {
     pub(super) m_end: f64,
 }
 
+/// The exact brake actuator over a sub-step of length `h`: `M(t) = b + (M0 - b) e^{-c t}`.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct ActuatorFactors {
+    /// The sub-step length these factors are for (s); NaN: none computed yet.
+    h: f64,
+    /// `e^{-c h}`: what is left of `M0 - b` at the end of the sub-step.
+    pub(super) decay: f64,
+    /// `(1 - e^{-c h}) / (c h)`: the mean of `e^{-c t}` over the sub-step.
+    pub(super) mean: f64,
+}
+
+impl ActuatorFactors {
+    /// No sub-step length yet: the first `Simulator::actuator_factors` computes them.
+    pub(super) const NONE: Self = Self {
+        h: f64::NAN,
+        decay: 1.0,
+        mean: 1.0,
+    };
+}
+
 impl Simulator {
     /// Integrate over `h`, splitting at lock events. `released`: the brake transmits nothing
     /// (the ideal brake released), whatever the actuator state.
@@ -60,20 +80,17 @@ impl Simulator {
         }
     }
 
-    /// Brake actuator over `h`, exact: `M(t) = b + (M0 - b) e^{-c t}`; returns
-    /// `(e^{-c h}, mean of e^{-c t} over h)`.
-    pub(super) fn actuator_factors(&mut self, h: f64) -> (f64, f64) {
-        if h == self.actuator_cache.0 {
-            (self.actuator_cache.1, self.actuator_cache.2)
-        } else {
+    /// Brake actuator factors over `h` (kept for the next sub-step of the same length).
+    pub(super) fn actuator_factors(&mut self, h: f64) -> ActuatorFactors {
+        if h != self.actuator_cache.h {
             let x = self.p.actuator.rate_per_s * h;
-            let factors = (
-                libm::exp(-x),
-                if x > 1e-12 { -libm::expm1(-x) / x } else { 1.0 },
-            );
-            self.actuator_cache = (h, factors.0, factors.1);
-            factors
+            self.actuator_cache = ActuatorFactors {
+                h,
+                decay: libm::exp(-x),
+                mean: if x > 1e-12 { -libm::expm1(-x) / x } else { 1.0 },
+            };
         }
+        self.actuator_cache
     }
 
     /// One integration interval in one mode. Returns false (state untouched) if in locked
@@ -86,16 +103,16 @@ impl Simulator {
         locked: bool,
         released: bool,
     ) -> bool {
-        let (decay, mean_factor) = self.actuator_factors(h);
+        let actuator = self.actuator_factors(h);
         let p = &self.p;
         let lugre = p.friction.lugre;
         let (r1, r2) = (p.rig.upper_radius_m, p.rig.lower_radius_m);
         let s0 = self.st;
-        let m_end = target_nm + (s0.brake_m - target_nm) * decay;
+        let m_end = target_nm + (s0.brake_m - target_nm) * actuator.decay;
         let cap_mean = if released {
             0.0
         } else {
-            (target_nm + (s0.brake_m - target_nm) * mean_factor + self.brake_noise_nm).max(0.0)
+            (target_nm + (s0.brake_m - target_nm) * actuator.mean + self.brake_noise_nm).max(0.0)
         };
         let alpha = self.road.alpha_at(s0.s_road + 0.5 * h * r2 * s0.w2);
 

@@ -20,6 +20,17 @@ pub(super) struct Loads {
     pub(super) guard: bool,
 }
 
+/// The lever denominator of Eq. (8) at a friction coefficient, `L (sin phi - mu cos phi)`.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct LeverDenominator {
+    /// The denominator, or `floor` where it would fall below it (or be NaN).
+    pub(super) value: f64,
+    /// Its floor, `0.05 L sin phi`: Eq. (8) near its singularity.
+    pub(super) floor: f64,
+    /// `value` is the floor, not the denominator (`Truth::lever_guard`).
+    pub(super) guarded: bool,
+}
+
 impl Simulator {
     /// Road-wheel acceleration imposed by the drive motor's speed loop (rad/s^2).
     pub(super) fn motor_accel(&self, target_rad_s: f64, w2: f64) -> f64 {
@@ -27,15 +38,16 @@ impl Simulator {
         ((target_rad_s - w2) / MOTOR_LOOP_TIME_CONSTANT_S).clamp(-a_max, a_max)
     }
 
-    /// Lever denominator of Eq. (8), `L (sin phi - mu cos phi)`, guarded; and its floor.
-    pub(super) fn lever_denominator(&self, mu: f64) -> (f64, f64, bool) {
+    /// Lever denominator of Eq. (8), `L (sin phi - mu cos phi)`, guarded by its floor.
+    pub(super) fn lever_denominator(&self, mu: f64) -> LeverDenominator {
         let lever = self.p.rig.lever_length_m;
         let denom = lever * (self.sin_phi - mu * self.cos_phi);
-        let min_denom = 0.05 * lever * self.sin_phi;
-        if denom.is_nan() || denom < min_denom {
-            (min_denom, min_denom, true)
-        } else {
-            (denom, min_denom, false)
+        let floor = 0.05 * lever * self.sin_phi;
+        let guarded = denom.is_nan() || denom < floor;
+        LeverDenominator {
+            value: if guarded { floor } else { denom },
+            floor,
+            guarded,
         }
     }
 
@@ -51,16 +63,17 @@ impl Simulator {
     ) -> Loads {
         let rig = &self.p.rig;
         let (r1, r2) = (rig.upper_radius_m, rig.lower_radius_m);
-        let (denom, min_denom, mut guard) = self.lever_denominator(mu);
+        let lever = self.lever_denominator(mu);
+        let mut guard = lever.guarded;
         let (normal_n, brake_nm, holds) = if locked {
             // Holding torque: Fn r1 mu - M10, and Fn from Eq. (8) loaded by it.
-            let free_fn = rig.lever_torque_nm / denom;
+            let free_fn = rig.lever_torque_nm / lever.value;
             if free_fn * r1 * mu <= rig.upper_static_nm {
                 (free_fn, 0.0, true)
             } else {
-                let mut d = denom - r1 * mu;
-                if d < min_denom {
-                    d = min_denom;
+                let mut d = lever.value - r1 * mu;
+                if d < lever.floor {
+                    d = lever.floor;
                     guard = true;
                 }
                 let fn_n = (rig.lever_torque_nm - rig.upper_static_nm) / d;
@@ -68,7 +81,7 @@ impl Simulator {
                 (fn_n, hold, hold <= cap_nm)
             }
         } else {
-            ((rig.lever_torque_nm + cap_nm) / denom, cap_nm, false)
+            ((rig.lever_torque_nm + cap_nm) / lever.value, cap_nm, false)
         };
         let w1_dot = if locked {
             0.0

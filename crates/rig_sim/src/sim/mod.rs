@@ -75,6 +75,8 @@ pub use records::{
 use crate::params::PlantParams;
 use crate::rng::SplitMix64;
 use crate::road::{RoadProfile, RoadState};
+use integrate::ActuatorFactors;
+use sensors::EncoderCounts;
 
 /// The integrated state: bristle, wheel speeds and angles, brake capacity, lock, road
 /// distance and the energy integrals.
@@ -106,13 +108,13 @@ pub struct Simulator {
     rng: SplitMix64,
     st: State,
     tick: u64,
-    last_counts: (i64, i64),
+    last_counts: EncoderCounts,
     locked_since_s: Option<f64>,
     stopped: bool,
     tick_guard: bool,
     brake_noise_nm: f64,
-    /// `(h, exp(-c31 h), (1 - exp(-c31 h)) / (c31 h))` of the last sub-step length.
-    actuator_cache: (f64, f64, f64),
+    /// The brake actuator's factors for the last sub-step length.
+    actuator_cache: ActuatorFactors,
     /// Ideal slip of the current tick (clamped), if any.
     ideal_slip: Option<f64>,
     /// The last sub-step of the tick held the ideal-slip constraint (not released).
@@ -150,12 +152,12 @@ impl Simulator {
                 e_motor: 0.0,
             },
             tick: 0,
-            last_counts: (0, 0),
+            last_counts: EncoderCounts::default(),
             locked_since_s: None,
             stopped: false,
             tick_guard: false,
             brake_noise_nm: 0.0,
-            actuator_cache: (f64::NAN, 1.0, 1.0),
+            actuator_cache: ActuatorFactors::NONE,
             ideal_slip: None,
             ideal_engaged: false,
         };

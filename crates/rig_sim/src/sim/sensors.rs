@@ -3,6 +3,15 @@
 use super::records::{Drive, Measurement, Sample, StopReason, Truth};
 use super::{Simulator, State};
 
+/// The two encoder counts at the end of a tick.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub(super) struct EncoderCounts {
+    /// Upper-wheel encoder (pulses).
+    pub(super) upper: i64,
+    /// Lower-wheel encoder (pulses).
+    pub(super) lower: i64,
+}
+
 impl Simulator {
     /// Instantaneous friction at a state.
     fn instant_mu(&self, s: &State, alpha: f64) -> f64 {
@@ -51,10 +60,13 @@ impl Simulator {
             tick: self.tick,
             upper_counts: c1,
             lower_counts: c2,
-            upper_speed_rad_s: (c1 - self.last_counts.0) as f64 * per_count,
-            lower_speed_rad_s: (c2 - self.last_counts.1) as f64 * per_count,
+            upper_speed_rad_s: (c1 - self.last_counts.upper) as f64 * per_count,
+            lower_speed_rad_s: (c2 - self.last_counts.lower) as f64 * per_count,
         };
-        self.last_counts = (c1, c2);
+        self.last_counts = EncoderCounts {
+            upper: c1,
+            lower: c2,
+        };
         let road_speed = rig.lower_radius_m * s.w2;
         let v_rel = road_speed - rig.upper_radius_m * s.w1;
         let truth = Truth {
