@@ -2,7 +2,7 @@
 //! `w1 = c w2` held by an ideal brake, its engagement and its release.
 
 use super::Simulator;
-use super::integrate::Interval;
+use super::integrate::Mode;
 use super::loads::Loads;
 use super::records::Drive;
 
@@ -57,87 +57,66 @@ impl Simulator {
             self.snap_upper_to(w1_c);
         }
         if self.st.w1 >= w1_c && self.primitive_ideal(h, target_nm, drive, c) {
-            self.st.locked = self.st.w1 <= 0.0;
-            self.ideal_engaged = true;
+            self.hold_engaged();
             return;
         }
         self.ideal_engaged = false;
+        self.integrate_released(h, target_nm, drive, c);
+    }
+
+    /// The ideal brake released over `h`: the wheels move freely. If the upper wheel catches
+    /// up with the constraint `w1 = c w2` during the interval, redo up to the crossing (linear
+    /// in the gap `w1 - c w2`), then hold the constraint for the rest.
+    fn integrate_released(&mut self, h: f64, target_nm: f64, drive: Drive, c: f64) {
         let before = self.st;
         self.integrate(h, target_nm, drive, true);
-        // The free upper wheel caught up with the constraint during the interval: redo up to
-        // the crossing (linear in the gap w1 - c w2), then hold the constraint.
         let gap0 = before.w1 - c * before.w2;
         let gap1 = self.st.w1 - c * self.st.w2;
-        if gap0 < 0.0 && gap1 > 0.0 {
-            self.st = before;
-            let part = (gap0 / (gap0 - gap1)).clamp(0.0, 1.0) * h;
-            self.integrate(part, target_nm, drive, true);
-            let rest = h - part;
-            let w1_c = c * self.st.w2;
-            if self.st.w1 < w1_c {
-                // the interpolated crossing fell just short: stay free for the rest
-                self.integrate(rest, target_nm, drive, true);
-                return;
-            }
-            let free = self.st;
-            self.snap_upper_to(w1_c);
-            if rest <= 0.0 || self.primitive_ideal(rest, target_nm, drive, c) {
-                self.st.locked = self.st.w1 <= 0.0;
-                self.ideal_engaged = true;
-            } else {
-                self.st = free;
-                self.integrate(rest, target_nm, drive, true);
-            }
+        if !(gap0 < 0.0 && gap1 > 0.0) {
+            return;
         }
+        self.st = before;
+        let part = (gap0 / (gap0 - gap1)).clamp(0.0, 1.0) * h;
+        self.integrate(part, target_nm, drive, true);
+        let rest = h - part;
+        let w1_c = c * self.st.w2;
+        if self.st.w1 < w1_c {
+            // the interpolated crossing fell just short: stay free for the rest
+            self.integrate(rest, target_nm, drive, true);
+            return;
+        }
+        let free = self.st;
+        self.snap_upper_to(w1_c);
+        if rest <= 0.0 || self.primitive_ideal(rest, target_nm, drive, c) {
+            self.hold_engaged();
+        } else {
+            self.st = free;
+            self.integrate(rest, target_nm, drive, true);
+        }
+    }
+
+    /// The sub-step ended on the constraint: at `lambda = 1` the upper wheel is at rest and
+    /// reported locked.
+    fn hold_engaged(&mut self) {
+        self.st.locked = self.st.w1 <= 0.0;
+        self.ideal_engaged = true;
     }
 
     /// One interval of the ideal-slip constraint `w1 = c w2` (`sim` module docs). Returns
     /// false (state untouched) if the constraint would need a driving torque (`tau < 0`).
     fn primitive_ideal(&mut self, h: f64, target_nm: f64, drive: Drive, c: f64) -> bool {
-        let decay = self.actuator_factors(h).decay;
-        let lugre = self.p.friction.lugre;
-        let (r1, r2) = (self.p.rig.upper_radius_m, self.p.rig.lower_radius_m);
-        let s0 = self.st;
-        let m_end = target_nm + (s0.brake_m - target_nm) * decay;
-        let alpha = self.road.alpha_at(s0.s_road + 0.5 * h * r2 * s0.w2);
-        // Predictor with the start speeds, corrector with the predicted mid-interval speeds;
-        // at each stage the algebraic loop Fn <-> tau is solved exactly (`ideal_loads`).
-        let mut w2_mid = s0.w2;
-        let mut result = None;
-        for _ in 0..2 {
-            let w1_mid = c * w2_mid;
-            let v_rel = r2 * w2_mid - r1 * w1_mid;
-            let bristle = self
-                .p
-                .friction
-                .model
-                .advance(&lugre, alpha, s0.z, v_rel, r1 * w1_mid, h);
-            let loads = self.ideal_loads(bristle.mu_mean, w1_mid, w2_mid, c, drive);
-            let w2_new = (s0.w2 + h * loads.w2_dot).max(0.0);
-            result = Some((bristle, loads, v_rel, w1_mid, w2_mid, w2_new));
-            w2_mid = 0.5 * (s0.w2 + w2_new);
+        // the actuator state keeps following the duty (`sim` module docs)
+        let m_end = self
+            .actuator_factors(h)
+            .capacity_end(self.st.brake_m, target_nm);
+        match self.predictor_corrector(h, Mode::Ideal { c }, drive) {
+            // the corrector's tau decides (the predictor's is not checked)
+            Some(iv) if iv.loads.holds => {
+                self.commit(h, iv, m_end);
+                true
+            }
+            _ => false,
         }
-        let Some((bristle, loads, v_rel, w1_in, w2_in, w2_new)) = result else {
-            return false;
-        };
-        if !loads.holds {
-            return false;
-        }
-        self.commit(
-            h,
-            Interval {
-                loads,
-                mu_mean: bristle.mu_mean,
-                z_end: bristle.z_end_m,
-                v_rel,
-                w1_in,
-                w2_in,
-                w1_new: c * w2_new,
-                w2_new,
-                m_end,
-            },
-        );
-        true
     }
 
     /// Loads under the ideal-slip constraint `w1 = c w2` (`sim` module docs): Eq. (8) loaded

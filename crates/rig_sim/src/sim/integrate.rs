@@ -6,18 +6,44 @@ use super::Simulator;
 use super::loads::Loads;
 use super::records::Drive;
 
-/// One integration interval's result, committed by `Simulator::commit`.
+/// One integration interval's result (a stage of the predictor-corrector), committed by
+/// `Simulator::commit`.
 #[derive(Debug, Clone, Copy)]
 pub(super) struct Interval {
+    /// Loads at the stage's mean friction and speeds.
     pub(super) loads: Loads,
+    /// Mean friction coefficient over the interval (`DynamicModel::advance`).
     pub(super) mu_mean: f64,
+    /// Bristle deflection at the end (m).
     pub(super) z_end: f64,
+    /// Relative speed the bristle was advanced with (m/s).
     pub(super) v_rel: f64,
+    /// Upper-wheel speed the stage was evaluated at (rad/s).
     pub(super) w1_in: f64,
+    /// Road-wheel speed the stage was evaluated at (rad/s).
     pub(super) w2_in: f64,
+    /// Upper-wheel speed at the end (rad/s).
     pub(super) w1_new: f64,
+    /// Road-wheel speed at the end (rad/s).
     pub(super) w2_new: f64,
-    pub(super) m_end: f64,
+}
+
+/// What moves the upper wheel over an interval.
+#[derive(Debug, Clone, Copy)]
+pub(super) enum Mode {
+    /// Eq. (5) with the brake's mean capacity `cap_nm` over the interval; `locked`: the brake
+    /// holds the wheel at `w1 = 0` (if it can).
+    Free {
+        /// Mean brake capacity over the interval (N m).
+        cap_nm: f64,
+        /// The wheel is locked.
+        locked: bool,
+    },
+    /// The ideal-slip constraint `w1 = c w2`.
+    Ideal {
+        /// `(1 - lambda) r2 / r1`.
+        c: f64,
+    },
 }
 
 /// The exact brake actuator over a sub-step of length `h`: `M(t) = b + (M0 - b) e^{-c t}`.
@@ -38,6 +64,16 @@ impl ActuatorFactors {
         decay: 1.0,
         mean: 1.0,
     };
+
+    /// Capacity at the end of the sub-step from `m0_nm` towards `target_nm`.
+    pub(super) fn capacity_end(self, m0_nm: f64, target_nm: f64) -> f64 {
+        target_nm + (m0_nm - target_nm) * self.decay
+    }
+
+    /// Mean capacity over the sub-step from `m0_nm` towards `target_nm`.
+    fn capacity_mean(self, m0_nm: f64, target_nm: f64) -> f64 {
+        target_nm + (m0_nm - target_nm) * self.mean
+    }
 }
 
 impl Simulator {
@@ -104,65 +140,87 @@ impl Simulator {
         released: bool,
     ) -> bool {
         let actuator = self.actuator_factors(h);
-        let p = &self.p;
-        let lugre = p.friction.lugre;
-        let (r1, r2) = (p.rig.upper_radius_m, p.rig.lower_radius_m);
         let s0 = self.st;
-        let m_end = target_nm + (s0.brake_m - target_nm) * actuator.decay;
-        let cap_mean = if released {
+        let m_end = actuator.capacity_end(s0.brake_m, target_nm);
+        let cap_nm = if released {
             0.0
         } else {
-            (target_nm + (s0.brake_m - target_nm) * actuator.mean + self.brake_noise_nm).max(0.0)
+            (actuator.capacity_mean(s0.brake_m, target_nm) + self.brake_noise_nm).max(0.0)
         };
-        let alpha = self.road.alpha_at(s0.s_road + 0.5 * h * r2 * s0.w2);
-
-        // Predictor with the start speeds, corrector with the predicted mid-interval speeds.
-        let mut w1_mid = s0.w1;
-        let mut w2_mid = s0.w2;
-        let mut result = None;
-        for _ in 0..2 {
-            let v_rel = r2 * w2_mid - r1 * w1_mid;
-            let bristle = self
-                .p
-                .friction
-                .model
-                .advance(&lugre, alpha, s0.z, v_rel, r1 * w1_mid, h);
-            let loads = self.loads(bristle.mu_mean, w1_mid, w2_mid, cap_mean, locked, drive);
-            if locked && !loads.holds {
-                return false;
-            }
-            let w1_new = if locked {
-                0.0
-            } else {
-                s0.w1 + h * loads.w1_dot
-            };
-            let w2_new = (s0.w2 + h * loads.w2_dot).max(0.0);
-            result = Some((bristle, loads, v_rel, w1_mid, w2_mid, w1_new, w2_new));
-            w1_mid = 0.5 * (s0.w1 + w1_new);
-            w2_mid = 0.5 * (s0.w2 + w2_new);
-        }
-        let Some((bristle, loads, v_rel, w1_in, w2_in, w1_new, w2_new)) = result else {
+        let Some(iv) = self.predictor_corrector(h, Mode::Free { cap_nm, locked }, drive) else {
             return false;
         };
-        self.commit(
-            h,
-            Interval {
-                loads,
-                mu_mean: bristle.mu_mean,
-                z_end: bristle.z_end_m,
-                v_rel,
-                w1_in,
-                w2_in,
-                w1_new,
-                w2_new,
-                m_end,
-            },
-        );
+        self.commit(h, iv, m_end);
         true
     }
 
-    /// Book the dissipation of an interval and move the state to its end.
-    pub(super) fn commit(&mut self, h: f64, iv: Interval) {
+    /// The wheels over an interval `h` from the current state (state untouched): predictor
+    /// with the start speeds, corrector with the predicted mid-interval speeds. `None` if in
+    /// locked mode the brake cannot hold the wheel at either stage.
+    pub(super) fn predictor_corrector(&self, h: f64, mode: Mode, drive: Drive) -> Option<Interval> {
+        let s0 = self.st;
+        let r2 = self.p.rig.lower_radius_m;
+        let alpha = self.road.alpha_at(s0.s_road + 0.5 * h * r2 * s0.w2);
+        let predictor = self.stage(h, alpha, mode, drive, s0.w1, s0.w2)?;
+        let w1_mid = 0.5 * (s0.w1 + predictor.w1_new);
+        let w2_mid = 0.5 * (s0.w2 + predictor.w2_new);
+        self.stage(h, alpha, mode, drive, w1_mid, w2_mid)
+    }
+
+    /// One stage of the predictor-corrector: the bristle advanced over `h` and the loads at
+    /// the speeds `w1_mid`, `w2_mid` (in ideal mode `w1_mid` is `c w2_mid`, and the loop
+    /// `Fn <-> tau` is solved exactly, `ideal_loads`), and the speeds at the end. `None` if
+    /// in locked mode the brake cannot hold the wheel.
+    fn stage(
+        &self,
+        h: f64,
+        alpha: f64,
+        mode: Mode,
+        drive: Drive,
+        w1_mid: f64,
+        w2_mid: f64,
+    ) -> Option<Interval> {
+        let s0 = self.st;
+        let lugre = self.p.friction.lugre;
+        let (r1, r2) = (self.p.rig.upper_radius_m, self.p.rig.lower_radius_m);
+        let w1_mid = match mode {
+            Mode::Free { .. } => w1_mid,
+            Mode::Ideal { c } => c * w2_mid,
+        };
+        let v_rel = r2 * w2_mid - r1 * w1_mid;
+        let bristle = self
+            .p
+            .friction
+            .model
+            .advance(&lugre, alpha, s0.z, v_rel, r1 * w1_mid, h);
+        let loads = match mode {
+            Mode::Free { cap_nm, locked } => {
+                self.loads(bristle.mu_mean, w1_mid, w2_mid, cap_nm, locked, drive)
+            }
+            Mode::Ideal { c } => self.ideal_loads(bristle.mu_mean, w1_mid, w2_mid, c, drive),
+        };
+        let w2_new = (s0.w2 + h * loads.w2_dot).max(0.0);
+        let w1_new = match mode {
+            Mode::Free { locked: true, .. } if !loads.holds => return None,
+            Mode::Free { locked: true, .. } => 0.0,
+            Mode::Free { locked: false, .. } => s0.w1 + h * loads.w1_dot,
+            Mode::Ideal { c } => c * w2_new,
+        };
+        Some(Interval {
+            loads,
+            mu_mean: bristle.mu_mean,
+            z_end: bristle.z_end_m,
+            v_rel,
+            w1_in: w1_mid,
+            w2_in: w2_mid,
+            w1_new,
+            w2_new,
+        })
+    }
+
+    /// Book the dissipation of an interval and move the state to its end, the brake
+    /// capacity to `m_end`.
+    pub(super) fn commit(&mut self, h: f64, iv: Interval, m_end: f64) {
         let Interval {
             loads,
             mu_mean,
@@ -172,7 +230,6 @@ impl Simulator {
             w2_in,
             w1_new,
             w2_new,
-            m_end,
         } = iv;
         let s0 = self.st;
         let r2 = self.p.rig.lower_radius_m;
