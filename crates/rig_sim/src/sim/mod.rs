@@ -79,8 +79,8 @@ use integrate::ActuatorFactors;
 use sensors::EncoderCounts;
 
 /// The integrated state: bristle, wheel speeds and angles, brake capacity, lock, road
-/// distance and the energy integrals.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// distance and the energy integrals. `Default`: all zero, unlocked.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 struct State {
     z: f64,
     w1: f64,
@@ -137,20 +137,7 @@ impl Simulator {
             stop,
             road: RoadState::new(road, params.friction.lugre.patch_length_m),
             rng: SplitMix64::new(params.noise.seed),
-            st: State {
-                z: 0.0,
-                w1: 0.0,
-                w2: 0.0,
-                th1: 0.0,
-                th2: 0.0,
-                brake_m: 0.0,
-                locked: false,
-                s_road: 0.0,
-                e_tire: 0.0,
-                e_brake: 0.0,
-                e_bearing: 0.0,
-                e_motor: 0.0,
-            },
+            st: State::default(),
             tick: 0,
             last_counts: EncoderCounts::default(),
             locked_since_s: None,

@@ -1,5 +1,6 @@
 //! The end of a tick: the encoder measurement, the truth and the stop conditions.
 
+use super::loads::Loads;
 use super::records::{Drive, Measurement, Sample, StopReason, Truth};
 use super::{Simulator, State};
 
@@ -23,11 +24,12 @@ impl Simulator {
             .mu(&self.p.friction.lugre, alpha, s.z, v_rel, r1 * s.w1)
     }
 
-    pub(super) fn sample(&mut self, time_s: f64, command_rejected: bool, drive: Drive) -> Sample {
+    /// The loads at the end of the tick, at the instantaneous friction `mu`: those of the
+    /// ideal brake if it held the constraint, else those of the actual brake (released in
+    /// ideal mode), turning if the lock cannot hold.
+    fn end_loads(&self, mu: f64, drive: Drive) -> Loads {
         let rig = self.p.rig;
         let s = self.st;
-        let alpha = self.road.alpha_at(s.s_road);
-        let mu = self.instant_mu(&s, alpha);
         let ideal = self
             .ideal_slip
             .filter(|_| self.ideal_engaged)
@@ -36,22 +38,27 @@ impl Simulator {
                 self.ideal_loads(mu, s.w1, s.w2, c, drive)
             })
             .filter(|l| l.holds);
-        let loads = if let Some(l) = ideal {
-            l
+        if let Some(l) = ideal {
+            return l;
+        }
+        // the ideal brake, when released, transmits nothing
+        let cap = if self.ideal_slip.is_some() {
+            0.0
         } else {
-            // the ideal brake, when released, transmits nothing
-            let cap = if self.ideal_slip.is_some() {
-                0.0
-            } else {
-                (s.brake_m + self.brake_noise_nm).max(0.0)
-            };
-            let l = self.loads(mu, s.w1, s.w2, cap, s.locked, drive);
-            if s.locked && !l.holds {
-                self.loads(mu, s.w1, s.w2, cap, false, drive)
-            } else {
-                l
-            }
+            (s.brake_m + self.brake_noise_nm).max(0.0)
         };
+        let l = self.loads(mu, s.w1, s.w2, cap, s.locked, drive);
+        if s.locked && !l.holds {
+            self.loads(mu, s.w1, s.w2, cap, false, drive)
+        } else {
+            l
+        }
+    }
+
+    /// The encoders: counts of the current angles and speeds by differencing them with the
+    /// last tick's.
+    fn measure(&mut self) -> Measurement {
+        let s = self.st;
         let cpr = f64::from(self.p.sensors.encoder_counts_per_rev);
         let counts = |angle: f64| (angle * cpr / core::f64::consts::TAU).floor() as i64;
         let (c1, c2) = (counts(s.th1), counts(s.th2));
@@ -67,6 +74,17 @@ impl Simulator {
             upper: c1,
             lower: c2,
         };
+        measured
+    }
+
+    /// The sample at the end of a tick: measurement, truth and stop check.
+    pub(super) fn sample(&mut self, time_s: f64, command_rejected: bool, drive: Drive) -> Sample {
+        let rig = self.p.rig;
+        let s = self.st;
+        let alpha = self.road.alpha_at(s.s_road);
+        let mu = self.instant_mu(&s, alpha);
+        let loads = self.end_loads(mu, drive);
+        let measured = self.measure();
         let road_speed = rig.lower_radius_m * s.w2;
         let v_rel = road_speed - rig.upper_radius_m * s.w1;
         let truth = Truth {
@@ -107,6 +125,7 @@ impl Simulator {
         }
     }
 
+    /// The stop conditions at the end of a tick; a reason only on the first tick one holds.
     fn check_stop(&mut self, truth: &Truth) -> Option<StopReason> {
         if truth.locked {
             self.locked_since_s
@@ -117,10 +136,13 @@ impl Simulator {
         if self.stopped {
             return None;
         }
+        let locked_too_long = match (self.stop.locked_for_s, self.locked_since_s) {
+            (Some(limit), Some(since)) => truth.time_s - since >= limit,
+            _ => false,
+        };
         let reason = if truth.road_speed_m_s < self.stop.stop_speed_m_s {
             Some(StopReason::BelowStopSpeed)
-        } else if matches!((self.stop.locked_for_s, self.locked_since_s), (Some(limit), Some(since)) if truth.time_s - since >= limit)
-        {
+        } else if locked_too_long {
             Some(StopReason::Locked)
         } else if truth.time_s >= self.stop.time_limit_s - 0.5 * self.p.period_s {
             Some(StopReason::TimeLimit)
