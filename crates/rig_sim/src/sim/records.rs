@@ -185,7 +185,8 @@ pub enum InitialState {
     },
 }
 
-/// The free-rolling equilibrium (see [`Simulator::free_rolling_equilibrium`]).
+/// The free-rolling equilibrium (see
+/// [`Simulator::free_rolling_equilibrium`](super::Simulator::free_rolling_equilibrium)).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FreeRolling {
     /// Slip that balances the upper wheel's bearing friction.
