@@ -17,20 +17,8 @@
 //! * [`run_ideal_slip`] is the reference stop of an ABS controller: the slip held at exactly
 //!   a given value from brake onset by an ideal brake without lag or saturation
 //!   ([`Command::ideal_slip`], [`Simulator::engage_ideal_slip`]; the tire still follows the
-//!   LuGre dynamics and the lever Eq. (8)).
-//!
-//! ## Ideal reference stops (slip 0.2, 50 -> 10 km/h, documented rig, T = 1 ms)
-//!
-//! | scenario        | distance (m) | time (s) | best non-locking constant duty |
-//! |-----------------|-------------:|---------:|--------------------------------|
-//! | `dry`           |        3.015 |    0.357 |                                |
-//! | `wet`           |       18.458 |    2.198 | duty 0.5: 21.157 m, 2.485 s    |
-//! | `frozen`        |       35.356 |    4.224 | duty 0.45: 40.876 m, 4.878 s   |
-//! | `wet-to-frozen` |       29.671 |    3.775 |                                |
-//! | `frozen-to-wet` |       21.604 |    2.436 |                                |
-//!
-//! Identical with 2 and 4 sub-steps per tick to the printed digits; energy balance within
-//! 1.1e-7. Reproduce: `cargo test -p rig_sim --test physics ideal -- --nocapture`.
+//!   LuGre dynamics and the lever Eq. (8)). The measured reference stops are in the README
+//!   ("The rig simulator").
 //!
 //! Sign convention: that of `lugre` (`v_rel = r2 w2 - r1 w1 >= 0` and `mu >= 0` in braking),
 //! with Eq. (5), (6), (8) as printed (ERRATA 4).
