@@ -168,3 +168,18 @@ fn missing_file_and_unknown_name() {
     let e = Scenario::resolve("gravel").unwrap_err().to_string();
     assert!(e.contains("gravel") && e.contains("wet-to-frozen"), "{e}");
 }
+
+#[test]
+fn config_error_is_a_std_error() {
+    // rig_sim's only error type: Display and std::error::Error (thiserror), Send + Sync, so
+    // that `?` converts it into `Box<dyn Error>` or `anyhow::Error`
+    fn boxed<E: std::error::Error + Send + Sync + 'static>(e: E) -> Box<dyn std::error::Error> {
+        Box::new(e)
+    }
+    let e = boxed(Scenario::resolve("gravel").unwrap_err());
+    assert!(
+        e.to_string().starts_with("unknown scenario 'gravel'"),
+        "{e}"
+    );
+    assert!(e.source().is_none());
+}
