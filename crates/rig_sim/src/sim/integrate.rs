@@ -1,6 +1,6 @@
-//! Integration of one sub-step in ordinary mode: the split at lock events, the exact brake
-//! actuator, the predictor-corrector interval and the commit of its result (see the `sim`
-//! module docs, "Brake stiction" and "Numerics").
+//! Integration of one sub-step: the split at lock events (ordinary mode), the exact brake
+//! actuator, the predictor-corrector interval of both modes and the commit of its result
+//! (see the `sim` module docs, "Brake stiction" and "Numerics").
 
 use super::Simulator;
 use super::loads::Loads;
@@ -52,9 +52,9 @@ pub(super) struct ActuatorFactors {
     /// The sub-step length these factors are for (s); NaN: none computed yet.
     h: f64,
     /// `e^{-c h}`: what is left of `M0 - b` at the end of the sub-step.
-    pub(super) decay: f64,
+    decay: f64,
     /// `(1 - e^{-c h}) / (c h)`: the mean of `e^{-c t}` over the sub-step.
-    pub(super) mean: f64,
+    mean: f64,
 }
 
 impl ActuatorFactors {
