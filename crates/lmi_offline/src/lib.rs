@@ -20,8 +20,8 @@ mod verify;
 
 pub use descriptor::{Descriptor, N_ALG, N_DESC, N_PHYS};
 pub use model::{
-    DesignConfig, DesignModel, DesignRig, ParameterBox, PolytopeSpec, SlipConstants, SolverOptions,
-    Weights,
+    DesignConfig, DesignModel, DesignRig, N_PARAMS, ParameterBox, PolytopeSpec, SlipConstants,
+    SolverOptions, VERTICES, Weights,
 };
 pub use solve::{Decision, Mode, Synthesis, synthesize};
 pub use table::{GainTable, TABLE_FORMAT_VERSION, config_hash};

@@ -9,7 +9,7 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use clap::Parser;
-use lmi_offline::{DesignConfig, GainTable, Mode, load_config, synthesize, verify};
+use lmi_offline::{DesignConfig, GainTable, Mode, VERTICES, load_config, synthesize, verify};
 use serde::Serialize;
 
 /// Offline gain synthesis for the ABS rig (LMI over 64 vertices, Clarabel).
@@ -100,7 +100,7 @@ fn run(args: &Args) -> anyhow::Result<()> {
         iterations: scheduled.iterations,
         solve_s: scheduled.solve_s,
         wall_s: start.elapsed().as_secs_f64(),
-        vertices: 64,
+        vertices: VERTICES,
         eps: config.weights.eps,
         min_vertex_margin: check.min_vertex_margin,
         grid_points: check.grid_points,
@@ -114,8 +114,8 @@ fn run(args: &Args) -> anyhow::Result<()> {
         println!("{}", serde_json::to_string(&summary)?);
     } else {
         println!(
-            "gain-scheduled LQ synthesis, 64 vertices, Clarabel {}",
-            summary.status
+            "gain-scheduled LQ synthesis, {} vertices, Clarabel {}",
+            summary.vertices, summary.status
         );
         println!("  gamma (scheduled)        {:.6e}", summary.gamma);
         match summary.gamma_quadratic {

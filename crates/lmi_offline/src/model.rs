@@ -239,6 +239,24 @@ impl DesignRig {
     }
 }
 
+/// Number of scheduling parameters theta1..theta6 (section 5.1).
+pub const N_PARAMS: usize = 6;
+
+/// Number of vertices of the parameter box: one per choice of end of each parameter.
+pub const VERTICES: usize = 1 << N_PARAMS;
+
+/// Positions of the scheduling parameters in a vertex `[theta1, ..., theta6]`.
+pub(crate) mod param {
+    /// theta1 = omega2, the road wheel speed (rad/s).
+    pub(crate) const OMEGA2: usize = 0;
+    /// theta2 = S(mu), the friction factor of Eq. (13) (1/m).
+    pub(crate) const FRICTION_FACTOR: usize = 1;
+    /// theta3 = omega2 g*(S) (ERRATA 7).
+    pub(crate) const OMEGA2_TIMES_GAIN: usize = 2;
+    /// theta4 = d omega2 / dt (rad/s^2).
+    pub(crate) const OMEGA2_RATE: usize = 3;
+}
+
 /// The box of the scheduling parameters, in physical units.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct ParameterBox {
@@ -258,7 +276,7 @@ pub struct ParameterBox {
 
 impl ParameterBox {
     /// The six intervals in order.
-    pub fn intervals(&self) -> [[f64; 2]; 6] {
+    pub fn intervals(&self) -> [[f64; 2]; N_PARAMS] {
         [
             self.theta1,
             self.theta2,
@@ -269,9 +287,10 @@ impl ParameterBox {
         ]
     }
 
-    /// Vertex `p` (0..64): bit `i` of `p` selects the upper end of theta_(i+1) (vertex 0 is
-    /// all lower ends, vertex 63 all upper ends, as Theta_1 .. Theta_64 of section 5.1).
-    pub fn vertex(&self, p: usize) -> [f64; 6] {
+    /// Vertex `p` (0..[`VERTICES`]): bit `i` of `p` selects the upper end of theta_(i+1)
+    /// (vertex 0 is all lower ends, vertex 63 all upper ends, as Theta_1 .. Theta_64 of
+    /// section 5.1).
+    pub fn vertex(&self, p: usize) -> [f64; N_PARAMS] {
         let iv = self.intervals();
         core::array::from_fn(|i| iv[i][(p >> i) & 1])
     }

@@ -29,7 +29,7 @@ use serde::Serialize;
 
 use crate::SynthesisError;
 use crate::descriptor::{Descriptor, INPUT_SCALE, N_DESC, N_PHYS, STATE_SCALE};
-use crate::model::{DesignConfig, DesignModel};
+use crate::model::{DesignConfig, DesignModel, N_PARAMS, VERTICES, param};
 use crate::svec::{svec_into, svec_len};
 
 /// Scheduled (parameter-dependent) or quadratic (constant) design.
@@ -108,16 +108,20 @@ pub(crate) fn vertex_lmis(
     model: &DesignModel,
     config: &DesignConfig,
     d: &Decision,
-    vertex: &[f64; 6],
+    vertex: &[f64; N_PARAMS],
     eps: f64,
 ) -> [DMatrix<f64>; 3] {
     let b = &model.bounds;
     let (rho1, rho3) = (
-        normalized(vertex[0], b.theta1),
-        normalized(vertex[2], b.theta3),
+        normalized(vertex[param::OMEGA2], b.theta1),
+        normalized(vertex[param::OMEGA2_TIMES_GAIN], b.theta3),
     );
     let (_, half1) = mid_half(b.theta1);
-    let desc = Descriptor::scaled(model, vertex[1], vertex[2]);
+    let desc = Descriptor::scaled(
+        model,
+        vertex[param::FRICTION_FACTOR],
+        vertex[param::OMEGA2_TIMES_GAIN],
+    );
     let x11 = d.x11(rho1);
     let mut x = DMatrix::zeros(N_DESC, N_DESC);
     x.view_mut((0, 0), (3, 3)).copy_from(&x11);
@@ -127,7 +131,7 @@ pub(crate) fn vertex_lmis(
     y.view_mut((0, 0), (1, 3)).copy_from(&d.y1(rho1, rho3));
     let ax_by = &desc.a * &x + &desc.b * &y;
     let mut m = &ax_by + ax_by.transpose();
-    let x11_dot = d.xd * (vertex[3] / half1);
+    let x11_dot = d.xd * (vertex[param::OMEGA2_RATE] / half1);
     let mut md = m.view_mut((0, 0), (3, 3));
     md -= x11_dot;
     // cost rows: Q^1/2 on [x1, x2, x_tau, x3] (scaled: t_i sqrt(q_i)), R^1/2 (scaled: s_u sqrt(r))
@@ -202,7 +206,7 @@ pub fn synthesize(config: &DesignConfig, mode: Mode) -> Result<Synthesis, Synthe
         }
         cones.push(ZeroConeT(fixed.len()));
     }
-    for p in 0..64 {
+    for p in 0..VERTICES {
         let vertex = model.bounds.vertex(p);
         let base = vertex_lmis(&model, config, &Decision::unpack(&zero), &vertex, eps);
         let mut unit = zero.clone();

@@ -7,7 +7,7 @@ use nalgebra::{DMatrix, Matrix3, RowVector3};
 use serde::Serialize;
 
 use crate::descriptor::Descriptor;
-use crate::model::{DesignConfig, DesignModel};
+use crate::model::{DesignConfig, DesignModel, N_PARAMS, VERTICES, param};
 use crate::solve::{Decision, Synthesis};
 use crate::verify::{Verification, physical_decision};
 
@@ -29,7 +29,7 @@ pub fn config_hash(config: &DesignConfig) -> String {
 #[derive(Debug, Clone, Serialize)]
 pub struct VertexEntry {
     /// theta1..theta6 at the vertex.
-    pub theta: [f64; 6],
+    pub theta: [f64; N_PARAMS],
     /// Unscaled descriptor matrix `A~` (5x5, row-major) at the vertex.
     pub a_descriptor: Vec<f64>,
     /// Unscaled `B~` (5x1).
@@ -56,7 +56,7 @@ pub struct GainTable {
     pub config: DesignConfig,
     /// Constants and box.
     pub model: DesignModel,
-    /// Number of vertices (64).
+    /// Number of vertices ([`VERTICES`]).
     pub vertices: usize,
     /// Per-vertex data.
     pub vertex_data: Vec<VertexEntry>,
@@ -103,11 +103,20 @@ impl GainTable {
         verification: Verification,
     ) -> Self {
         let model = config.model().expect("validated before synthesis");
-        let vertex_data = (0..64)
+        let vertex_data = (0..VERTICES)
             .map(|p| {
                 let theta = model.bounds.vertex(p);
-                let (a, b) = Descriptor::unscaled(&model, theta[1], theta[2]);
-                let (x11, y1) = physical_decision(synthesis, &model, theta[0], theta[2]);
+                let (a, b) = Descriptor::unscaled(
+                    &model,
+                    theta[param::FRICTION_FACTOR],
+                    theta[param::OMEGA2_TIMES_GAIN],
+                );
+                let (x11, y1) = physical_decision(
+                    synthesis,
+                    &model,
+                    theta[param::OMEGA2],
+                    theta[param::OMEGA2_TIMES_GAIN],
+                );
                 let k = crate::descriptor::gain(&x11, &y1)
                     .unwrap_or_else(|| RowVector3::repeat(f64::NAN));
                 VertexEntry {
@@ -126,7 +135,7 @@ impl GainTable {
             config_hash: config_hash(config),
             config: config.clone(),
             model,
-            vertices: 64,
+            vertices: VERTICES,
             vertex_data,
             decision_scaled: synthesis.decision,
             gamma: synthesis.gamma,
@@ -161,7 +170,7 @@ impl GainTable {
         let _ = writeln!(s, "//!");
         let _ = writeln!(
             s,
-            "//! Per vertex `p` of the 64-vertex box: the physical Lyapunov block `X11` (3x3, row-major, on"
+            "//! Per vertex `p` of the {VERTICES}-vertex box: the physical Lyapunov block `X11` (3x3, row-major, on"
         );
         let _ = writeln!(
             s,
@@ -236,7 +245,7 @@ impl GainTable {
         let iv = b.intervals();
         let _ = writeln!(
             s,
-            "/// `[lo, hi]` of theta1..theta6.\npub const BOUNDS: [[f64; 2]; 6] = ["
+            "/// `[lo, hi]` of theta1..theta6.\npub const BOUNDS: [[f64; 2]; {N_PARAMS}] = ["
         );
         for i in iv {
             let _ = writeln!(s, "    [{:e}, {:e}],", i[0], i[1]);
@@ -244,7 +253,7 @@ impl GainTable {
         let _ = writeln!(s, "];");
         let _ = writeln!(
             s,
-            "/// Physical `X11` per vertex (row-major 3x3).\npub const X11: [[f64; 9]; 64] = ["
+            "/// Physical `X11` per vertex (row-major 3x3).\npub const X11: [[f64; 9]; {VERTICES}] = ["
         );
         for v in &self.vertex_data {
             let items: Vec<String> = v.x11.iter().map(|x| format!("{x:e}")).collect();
@@ -253,7 +262,7 @@ impl GainTable {
         let _ = writeln!(s, "];");
         let _ = writeln!(
             s,
-            "/// Physical `Y1` per vertex (1x3).\npub const Y1: [[f64; 3]; 64] = ["
+            "/// Physical `Y1` per vertex (1x3).\npub const Y1: [[f64; 3]; {VERTICES}] = ["
         );
         for v in &self.vertex_data {
             let items: Vec<String> = v.y1.iter().map(|x| format!("{x:e}")).collect();

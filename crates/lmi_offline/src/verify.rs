@@ -6,13 +6,13 @@ use nalgebra::{Matrix3, RowVector3};
 use serde::Serialize;
 
 use crate::descriptor::{INPUT_SCALE, gain, physical_model, physical_scale};
-use crate::model::{DesignConfig, DesignModel};
+use crate::model::{DesignConfig, DesignModel, VERTICES};
 use crate::solve::{Synthesis, mid_half, normalized, vertex_lmis};
 
 /// Results of [`verify`].
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Verification {
-    /// Worst over the 64 vertices of the largest eigenvalue of each assembled LMI written as
+    /// Worst over the [`VERTICES`] vertices of the largest eigenvalue of each assembled LMI written as
     /// `L <= 0` (31; -(30); -(32)), recomputed from the solution. Must be `<= -eps`.
     pub min_vertex_margin: f64,
     /// Number of grid points of the real operating region.
@@ -67,7 +67,7 @@ pub const GRID_MUS: usize = 1000;
 pub fn verify(config: &DesignConfig, synthesis: &Synthesis) -> Verification {
     let model = config.model().expect("validated before synthesis");
     let mut margin = f64::NEG_INFINITY;
-    for p in 0..64 {
+    for p in 0..VERTICES {
         let v = model.bounds.vertex(p);
         let [f31, f30, f32m] = vertex_lmis(&model, config, &synthesis.decision, &v, 0.0);
         for f in [f31, f30, f32m] {

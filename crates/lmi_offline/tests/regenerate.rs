@@ -20,7 +20,7 @@ fn regeneration_reproduces_the_checked_in_table() {
         config_hash(&config),
         "config changed: regenerate the table"
     );
-    assert_eq!(saved["vertices"], 64);
+    assert_eq!(saved["vertices"], lmi_offline::VERTICES);
 
     let s = synthesize(&config, Mode::Scheduled).unwrap();
     let g_saved = saved["gamma"].as_f64().unwrap();

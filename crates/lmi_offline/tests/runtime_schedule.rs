@@ -32,6 +32,17 @@ fn abs_rt_schedule_matches_the_solution() {
     }
 }
 
+/// The synthesis and the run-time schedule count the same vertices (lmi_offline does not
+/// depend on abs_rt, so each crate has its own constant).
+#[test]
+fn vertex_counts_agree() {
+    assert_eq!(lmi_offline::VERTICES, abs_rt::schedule::VERTICES);
+    assert_eq!(
+        lmi_offline::N_PARAMS,
+        abs_rt::schedule::SchedulePoint::default().theta.len()
+    );
+}
+
 /// The run-time Eq. (13) and Eq. (15) of `abs_rt` (from the table's constants) agree with the
 /// design model's own forms.
 #[test]
