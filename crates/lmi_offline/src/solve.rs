@@ -42,8 +42,91 @@ pub enum Mode {
     Quadratic,
 }
 
+/// A run of consecutive scalar decision variables in the solver's variable vector.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Block {
+    /// Offset of the first entry.
+    pub(crate) start: usize,
+    /// Number of entries.
+    pub(crate) len: usize,
+}
+
+impl Block {
+    /// The block of `len` entries right after `self`.
+    const fn then(self, len: usize) -> Self {
+        Self {
+            start: self.end(),
+            len,
+        }
+    }
+
+    /// One past the last entry.
+    pub(crate) const fn end(self) -> usize {
+        self.start + self.len
+    }
+
+    /// The offsets of the block.
+    pub(crate) const fn range(self) -> core::ops::Range<usize> {
+        self.start..self.end()
+    }
+
+    /// Offset of entry `i` of the block.
+    pub(crate) const fn at(self, i: usize) -> usize {
+        assert!(i < self.len);
+        self.start + i
+    }
+}
+
+/// Entries of a symmetric 3x3 block: the upper triangle, column by column (the order of
+/// [`crate::svec`], without its sqrt 2).
+const SYM_PHYS_LEN: usize = svec_len(N_PHYS);
+
+/// Offset, inside a packed symmetric block, of diagonal entry `j`: the last entry of column
+/// `j` of the upper triangle.
+const fn sym_diagonal(j: usize) -> usize {
+    svec_len(j + 1) - 1
+}
+
+/// Where each decision matrix sits in the solver's variable vector, in this order: `Xc`,
+/// `Xd`, `X21` (row-major), `X22` (row-major, not symmetric), `Y0`, `Ya`, `Yb`, `Yab`, `W`.
+/// The order fixes the columns of the conic problem, so changing it changes the solver's
+/// arithmetic (and its last digits).
+pub(crate) mod layout {
+    use super::{Block, N_PHYS, SYM_PHYS_LEN};
+    use crate::descriptor::N_ALG;
+
+    /// `Xc` of `X11 = Xc + rho1 Xd` (symmetric, packed).
+    pub(crate) const XC: Block = Block {
+        start: 0,
+        len: SYM_PHYS_LEN,
+    };
+    /// `Xd` (symmetric, packed).
+    pub(crate) const XD: Block = XC.then(SYM_PHYS_LEN);
+    /// Slack `X21` (2x3, row-major).
+    pub(crate) const X21: Block = XD.then(N_ALG * N_PHYS);
+    /// Slack `X22` (2x2, row-major).
+    pub(crate) const X22: Block = X21.then(N_ALG * N_ALG);
+    /// `Y0` of `Y1 = Y0 + rho1 Ya + rho3 Yb + rho1 rho3 Yab` (1x3).
+    pub(crate) const Y0: Block = X22.then(N_PHYS);
+    /// `Ya`, the rho1 term.
+    pub(crate) const YA: Block = Y0.then(N_PHYS);
+    /// `Yb`, the rho3 term.
+    pub(crate) const YB: Block = YA.then(N_PHYS);
+    /// `Yab`, the rho1 rho3 term.
+    pub(crate) const YAB: Block = YB.then(N_PHYS);
+    /// The four terms of `Y1` in the order of [`super::Decision::y`].
+    pub(crate) const Y: [Block; 4] = [Y0, YA, YB, YAB];
+    /// `W` of `gamma = trace(W)` (symmetric, packed).
+    pub(crate) const W: Block = YAB.then(SYM_PHYS_LEN);
+    /// The blocks that carry the parameter dependence, in the order [`Mode::Quadratic`]
+    /// fixes them to zero.
+    ///
+    /// [`Mode::Quadratic`]: super::Mode::Quadratic
+    pub(crate) const SCHEDULED: [Block; 4] = [XD, YA, YB, YAB];
+}
+
 /// Number of scalar decision variables.
-pub const N_VARS: usize = 6 + 6 + 6 + 4 + 4 * 3 + 6;
+pub const N_VARS: usize = layout::W.end();
 
 /// Decision matrices (scaled coordinates).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -62,6 +145,7 @@ pub struct Decision {
     pub w: Matrix3<f64>,
 }
 
+/// A symmetric 3x3 from its packed upper triangle `[m11, m12, m22, m13, m23, m33]`.
 fn sym3(v: &[f64]) -> Matrix3<f64> {
     Matrix3::new(v[0], v[1], v[3], v[1], v[2], v[4], v[3], v[4], v[5])
 }
@@ -69,14 +153,14 @@ fn sym3(v: &[f64]) -> Matrix3<f64> {
 impl Decision {
     /// From the flat variable vector.
     pub fn unpack(v: &[f64]) -> Self {
-        let y = |k: usize| RowVector3::new(v[22 + 3 * k], v[23 + 3 * k], v[24 + 3 * k]);
+        let block = |b: Block| &v[b.range()];
         Self {
-            xc: sym3(&v[0..6]),
-            xd: sym3(&v[6..12]),
-            x21: Matrix2x3::new(v[12], v[13], v[14], v[15], v[16], v[17]),
-            x22: Matrix2::new(v[18], v[19], v[20], v[21]),
-            y: [y(0), y(1), y(2), y(3)],
-            w: sym3(&v[34..40]),
+            xc: sym3(block(layout::XC)),
+            xd: sym3(block(layout::XD)),
+            x21: Matrix2x3::from_row_slice(block(layout::X21)),
+            x22: Matrix2::from_row_slice(block(layout::X22)),
+            y: layout::Y.map(|b| RowVector3::from_row_slice(block(b))),
+            w: sym3(block(layout::W)),
         }
     }
 
@@ -189,6 +273,15 @@ pub struct Synthesis {
     pub eps_imposed: f64,
 }
 
+/// The linear cost `q' v = trace(W)` (33): ones on the diagonal entries of the packed `W`.
+fn trace_w_cost() -> Vec<f64> {
+    let mut q = vec![0.0; N_VARS];
+    for j in 0..N_PHYS {
+        q[layout::W.at(sym_diagonal(j))] = 1.0;
+    }
+    q
+}
+
 /// Solve the LMI for `mode`. The config must be valid (`DesignConfig::model`).
 pub fn synthesize(config: &DesignConfig, mode: Mode) -> Result<Synthesis, SynthesisError> {
     let model = config.model()?;
@@ -199,7 +292,7 @@ pub fn synthesize(config: &DesignConfig, mode: Mode) -> Result<Synthesis, Synthe
     let mut cones: Vec<SupportedConeT<f64>> = Vec::new();
     // Quadratic mode: Xd = Ya = Yb = Yab = 0 as equality rows (Clarabel's zero cone).
     if mode == Mode::Quadratic {
-        let fixed: Vec<usize> = (6..12).chain(25..34).collect();
+        let fixed: Vec<usize> = layout::SCHEDULED.iter().flat_map(|b| b.range()).collect();
         for (row, &k) in fixed.iter().enumerate() {
             cols[k].push((row, 1.0));
             b.push(0.0);
@@ -251,10 +344,7 @@ pub fn synthesize(config: &DesignConfig, mode: Mode) -> Result<Synthesis, Synthe
     }
     let a = CscMatrix::new(m, N_VARS, colptr, rowval, nzval);
     let p = CscMatrix::zeros((N_VARS, N_VARS));
-    let mut q = vec![0.0; N_VARS];
-    for k in [34, 36, 39] {
-        q[k] = 1.0; // trace(W): diagonal entries of the packed W
-    }
+    let q = trace_w_cost();
     let settings = DefaultSettingsBuilder::default()
         .verbose(false)
         .max_iter(config.solver.max_iter)
@@ -283,4 +373,39 @@ pub fn synthesize(config: &DesignConfig, mode: Mode) -> Result<Synthesis, Synthe
         solve_s: solver.solution.solve_time,
         eps_imposed: eps,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn layout_tiles_the_variable_vector() {
+        use layout::*;
+        let blocks = [XC, XD, X21, X22, Y0, YA, YB, YAB, W];
+        assert_eq!(blocks[0].start, 0);
+        for pair in blocks.windows(2) {
+            assert_eq!(pair[0].end(), pair[1].start);
+        }
+        assert_eq!(N_VARS, 40);
+    }
+
+    #[test]
+    fn unpack_reads_each_block_where_the_layout_says() {
+        // variable k holds the value k: each unpacked entry names its offset
+        let v: Vec<f64> = (0..N_VARS).map(|k| k as f64).collect();
+        let d = Decision::unpack(&v);
+        let at = |b: Block, i: usize| b.at(i) as f64;
+        assert_eq!(d.xc[(0, 2)], at(layout::XC, 3));
+        assert_eq!(d.xd[(2, 1)], at(layout::XD, 4));
+        assert_eq!(d.x21[(1, 0)], at(layout::X21, 3));
+        assert_eq!(d.x22[(0, 1)], at(layout::X22, 1));
+        for (y, b) in d.y.iter().zip(layout::Y) {
+            assert_eq!(y[2], at(b, 2));
+        }
+        // the cost vector picks exactly the diagonal of W
+        let cost: f64 = trace_w_cost().iter().zip(&v).map(|(q, x)| q * x).sum();
+        assert_eq!(cost, d.w.trace());
+        assert_eq!(d.w[(2, 2)], at(layout::W, 5));
+    }
 }
