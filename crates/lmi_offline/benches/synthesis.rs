@@ -14,7 +14,7 @@ fn synthesis(c: &mut Criterion) {
     });
     let s = synthesize(&config, Mode::Scheduled).unwrap();
     group.bench_function("verify_1e5_points", |b| {
-        b.iter(|| verify(black_box(&config), black_box(&s)))
+        b.iter(|| verify(black_box(&config), black_box(&s)).unwrap())
     });
     group.finish();
 }

@@ -61,6 +61,15 @@ pub enum SynthesisError {
     /// The solver could not be set up.
     #[error("solver setup failed: {0}")]
     Setup(String),
+    /// The verification grid reached a friction value where `S(mu)` of Eq. (13) is not
+    /// defined (the config only checks the two ends of `polytope.mu`).
+    #[error(
+        "verification grid: S(mu) = mu / (L (sin phi - mu cos phi)) is not defined at mu = {mu}"
+    )]
+    FrictionFactorUndefined {
+        /// The friction value.
+        mu: f64,
+    },
 }
 
 impl SynthesisError {

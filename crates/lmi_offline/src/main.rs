@@ -72,8 +72,8 @@ fn run(args: &Args) -> anyhow::Result<()> {
     let config: DesignConfig = load_config(args.config.as_ref().unwrap_or(&default_config))?;
     let scheduled = synthesize(&config, Mode::Scheduled)?;
     let quadratic = synthesize(&config, Mode::Quadratic).ok();
-    let check = verify(&config, &scheduled);
-    let table = GainTable::new(&config, &scheduled, quadratic.as_ref(), check.clone());
+    let check = verify(&config, &scheduled)?;
+    let table = GainTable::new(&config, &scheduled, quadratic.as_ref(), check.clone())?;
     let out = args
         .out
         .clone()

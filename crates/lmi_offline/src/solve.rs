@@ -262,7 +262,7 @@ pub struct Synthesis {
     pub decision: Decision,
     /// `gamma = trace(W)`.
     pub gamma: f64,
-    /// Clarabel's status.
+    /// Clarabel's status (its variant name, e.g. `Solved`).
     pub status: String,
     /// Interior-point iterations.
     pub iterations: u32,
@@ -349,9 +349,9 @@ pub fn synthesize(config: &DesignConfig, mode: Mode) -> Result<Synthesis, Synthe
         .verbose(false)
         .max_iter(config.solver.max_iter)
         .build()
-        .map_err(|e| SynthesisError::Setup(format!("{e:?}")))?;
+        .map_err(|e| SynthesisError::Setup(e.to_string()))?;
     let mut solver = DefaultSolver::new(&p, &q, &a, &b, &cones, settings)
-        .map_err(|e| SynthesisError::Setup(format!("{e:?}")))?;
+        .map_err(|e| SynthesisError::Setup(e.to_string()))?;
     solver.solve();
     let status = solver.solution.status;
     let iterations = solver.solution.iterations;
@@ -359,7 +359,7 @@ pub fn synthesize(config: &DesignConfig, mode: Mode) -> Result<Synthesis, Synthe
         || (config.solver.accept_almost_solved && matches!(status, SolverStatus::AlmostSolved));
     if !accepted {
         return Err(SynthesisError::NotSolved {
-            status: format!("{status:?}"),
+            status: status.to_string(),
             iterations,
         });
     }
@@ -368,7 +368,7 @@ pub fn synthesize(config: &DesignConfig, mode: Mode) -> Result<Synthesis, Synthe
         mode,
         gamma: decision.w.trace(),
         decision,
-        status: format!("{status:?}"),
+        status: status.to_string(),
         iterations,
         solve_s: solver.solution.solve_time,
         eps_imposed: eps,

@@ -6,6 +6,7 @@ use std::fmt::Write as _;
 use nalgebra::{DMatrix, Matrix3, RowVector3};
 use serde::Serialize;
 
+use crate::SynthesisError;
 use crate::descriptor::Descriptor;
 use crate::model::{DesignConfig, DesignModel, N_PARAMS, VERTICES, param};
 use crate::solve::{Decision, Synthesis};
@@ -95,14 +96,14 @@ fn flat_row(m: &RowVector3<f64>) -> [f64; 3] {
 }
 
 impl GainTable {
-    /// Assemble the table.
+    /// Assemble the table. Fails only on an invalid config.
     pub fn new(
         config: &DesignConfig,
         synthesis: &Synthesis,
         quadratic: Option<&Synthesis>,
         verification: Verification,
-    ) -> Self {
-        let model = config.model().expect("validated before synthesis");
+    ) -> Result<Self, SynthesisError> {
+        let model = config.model()?;
         let vertex_data = (0..VERTICES)
             .map(|p| {
                 let theta = model.bounds.vertex(p);
@@ -129,7 +130,7 @@ impl GainTable {
                 }
             })
             .collect();
-        Self {
+        Ok(Self {
             format_version: TABLE_FORMAT_VERSION,
             generator_version: env!("CARGO_PKG_VERSION"),
             config_hash: config_hash(config),
@@ -146,7 +147,7 @@ impl GainTable {
             eps: config.weights.eps,
             eps_imposed: synthesis.eps_imposed,
             verification,
-        }
+        })
     }
 
     /// The Rust source included by `abs_rt` (`crates/abs_rt/src/gain_table.rs`).

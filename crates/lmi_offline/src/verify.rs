@@ -5,6 +5,7 @@
 use nalgebra::{Matrix3, RowVector3};
 use serde::Serialize;
 
+use crate::SynthesisError;
 use crate::descriptor::{INPUT_SCALE, gain, physical_model, physical_scale};
 use crate::model::{DesignConfig, DesignModel, VERTICES};
 use crate::solve::{Synthesis, mid_half, normalized, vertex_lmis};
@@ -63,9 +64,13 @@ pub const GRID_SPEEDS: usize = 100;
 /// Friction values per speed.
 pub const GRID_MUS: usize = 1000;
 
-/// Run every check.
-pub fn verify(config: &DesignConfig, synthesis: &Synthesis) -> Verification {
-    let model = config.model().expect("validated before synthesis");
+/// Run every check. Fails only on an invalid config or a grid point outside the friction
+/// model.
+pub fn verify(
+    config: &DesignConfig,
+    synthesis: &Synthesis,
+) -> Result<Verification, SynthesisError> {
+    let model = config.model()?;
     let mut margin = f64::NEG_INFINITY;
     for p in 0..VERTICES {
         let v = model.bounds.vertex(p);
@@ -89,7 +94,9 @@ pub fn verify(config: &DesignConfig, synthesis: &Synthesis) -> Verification {
         let omega2 = w_lo + (w_hi - w_lo) * i as f64 / (GRID_SPEEDS - 1) as f64;
         for j in 0..GRID_MUS {
             let mu = mu_lo + (mu_hi - mu_lo) * j as f64 / (GRID_MUS - 1) as f64;
-            let s = rig.s_of_mu(mu).expect("mu range validated");
+            let s = rig
+                .s_of_mu(mu)
+                .ok_or(SynthesisError::FrictionFactorUndefined { mu })?;
             let theta3 = omega2 * (c.c3 * s + c.c4);
             let (x11, y1) = physical_decision(synthesis, &model, omega2, theta3);
             // one factorization for the gain (K = Y1 X11^-1, as `descriptor::gain`) and the
@@ -133,7 +140,7 @@ pub fn verify(config: &DesignConfig, synthesis: &Synthesis) -> Verification {
     }
     let (full_worst_pole, full_worst_at, full_points) =
         full_linearization(config, synthesis, &model);
-    Verification {
+    Ok(Verification {
         min_vertex_margin: margin,
         grid_points: points,
         grid_worst_decrease: worst_decrease,
@@ -143,7 +150,7 @@ pub fn verify(config: &DesignConfig, synthesis: &Synthesis) -> Verification {
         full_worst_pole,
         full_worst_at,
         full_grid_points: full_points,
-    }
+    })
 }
 
 /// ERRATA 11: the design model holds S(mu) fixed. With the slope of the friction curve,

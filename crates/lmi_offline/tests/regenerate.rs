@@ -38,7 +38,7 @@ fn regeneration_reproduces_the_checked_in_table() {
     // a parameter-dependent Lyapunov matrix can only do better than a constant one
     assert!(s.gamma <= q.gamma * (1.0 + 1e-6));
 
-    let v = verify(&config, &s);
+    let v = verify(&config, &s).unwrap();
     let sv = &saved["verification"];
     let eps = config.weights.eps;
     assert!(
