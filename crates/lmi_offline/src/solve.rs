@@ -28,8 +28,8 @@ use nalgebra::{DMatrix, Matrix2, Matrix2x3, Matrix3, RowVector3};
 use serde::Serialize;
 
 use crate::SynthesisError;
-use crate::descriptor::{Descriptor, INPUT_SCALE, N_DESC, N_PHYS, STATE_SCALE};
-use crate::model::{DesignConfig, DesignModel, N_PARAMS, VERTICES, param};
+use crate::descriptor::{Descriptor, INPUT_SCALE, N_ALG, N_DESC, N_PHYS, STATE_SCALE};
+use crate::model::{DesignConfig, DesignModel, N_PARAMS, VERTICES, Weights, param};
 use crate::svec::{svec_into, svec_len};
 
 /// Scheduled (parameter-dependent) or quadratic (constant) design.
@@ -186,71 +186,135 @@ pub(crate) fn normalized(value: f64, iv: [f64; 2]) -> f64 {
     (value - m) / h
 }
 
-/// The three LMIs at a vertex as matrices that must be `>= 0` (margins included):
-/// `[-(31) - eps I, (30) - eps I, (32) - eps I]`. `eps = 0` gives the raw LMIs.
-pub(crate) fn vertex_lmis(
-    model: &DesignModel,
-    config: &DesignConfig,
-    d: &Decision,
-    vertex: &[f64; N_PARAMS],
-    eps: f64,
-) -> [DMatrix<f64>; 3] {
-    let b = &model.bounds;
-    let (rho1, rho3) = (
-        normalized(vertex[param::OMEGA2], b.theta1),
-        normalized(vertex[param::OMEGA2_TIMES_GAIN], b.theta3),
-    );
-    let (_, half1) = mid_half(b.theta1);
-    let desc = Descriptor::scaled(
-        model,
-        vertex[param::FRICTION_FACTOR],
-        vertex[param::OMEGA2_TIMES_GAIN],
-    );
-    let x11 = d.x11(rho1);
-    let mut x = DMatrix::zeros(N_DESC, N_DESC);
-    x.view_mut((0, 0), (3, 3)).copy_from(&x11);
-    x.view_mut((3, 0), (2, 3)).copy_from(&d.x21);
-    x.view_mut((3, 3), (2, 2)).copy_from(&d.x22);
-    let mut y = DMatrix::zeros(1, N_DESC);
-    y.view_mut((0, 0), (1, 3)).copy_from(&d.y1(rho1, rho3));
-    let ax_by = &desc.a * &x + &desc.b * &y;
-    let mut m = &ax_by + ax_by.transpose();
-    let x11_dot = d.xd * (vertex[param::OMEGA2_RATE] / half1);
-    let mut md = m.view_mut((0, 0), (3, 3));
-    md -= x11_dot;
-    // cost rows: Q^1/2 on [x1, x2, x_tau, x3] (scaled: t_i sqrt(q_i)), R^1/2 (scaled: s_u sqrt(r))
-    let q = config.weights.q_diag;
-    let rows: Vec<usize> = (0..4).filter(|&i| q[i] > 0.0).collect();
-    let nq = rows.len();
-    let n = N_DESC + nq + 1;
+/// What the LMIs need of one vertex: the normalized scheduling parameters, the rate of
+/// `X11` per unit of `Xd`, and the scaled descriptor matrices.
+#[derive(Debug, Clone)]
+pub(crate) struct VertexFrame {
+    /// Normalized theta1 (omega2), on which `X11` and `Y1` depend.
+    rho1: f64,
+    /// Normalized theta3 (omega2 g*), on which `Y1` depends.
+    rho3: f64,
+    /// `dX11/dt = x11_rate * Xd`: theta4 (d omega2 / dt) over the half width of theta1.
+    x11_rate: f64,
+    /// Scaled `A^`, `B^` at (theta2, theta3).
+    descriptor: Descriptor,
+}
+
+impl VertexFrame {
+    /// At a vertex (or any parameter point) of the box.
+    pub(crate) fn new(model: &DesignModel, vertex: &[f64; N_PARAMS]) -> Self {
+        let b = &model.bounds;
+        let (_, half1) = mid_half(b.theta1);
+        Self {
+            rho1: normalized(vertex[param::OMEGA2], b.theta1),
+            rho3: normalized(vertex[param::OMEGA2_TIMES_GAIN], b.theta3),
+            x11_rate: vertex[param::OMEGA2_RATE] / half1,
+            descriptor: Descriptor::scaled(
+                model,
+                vertex[param::FRICTION_FACTOR],
+                vertex[param::OMEGA2_TIMES_GAIN],
+            ),
+        }
+    }
+
+    /// The three LMIs as matrices that must be `>= 0` (margins included):
+    /// `[-(31) - eps I, (30) - eps I, (32) - eps I]`. `eps = 0` gives the raw LMIs.
+    pub(crate) fn lmis(&self, weights: &Weights, d: &Decision, eps: f64) -> [DMatrix<f64>; 3] {
+        let x11 = d.x11(self.rho1);
+        let padded = PaddedDecision::new(d, &x11, &d.y1(self.rho1, self.rho3));
+        let x11_dot = d.xd * self.x11_rate;
+        let f31 = -self.guaranteed_cost(&padded, &x11_dot, weights);
+        let f30 = DMatrix::from_fn(N_PHYS, N_PHYS, |i, j| x11[(i, j)]);
+        [
+            minus_margin(f31, eps),
+            minus_margin(f30, eps),
+            minus_margin(trace_bound(&d.w, &x11), eps),
+        ]
+    }
+
+    /// The matrix of (31), `<= 0` when the LMI holds:
+    /// `[[He(A X~ + B Y~) - diag(dX11/dt, 0), X~' Q^1/2, Y~' R^1/2], [Q^1/2 X~, -I, 0],
+    /// [R^1/2 Y~, 0, -I]]`.
+    fn guaranteed_cost(
+        &self,
+        padded: &PaddedDecision,
+        x11_dot: &Matrix3<f64>,
+        weights: &Weights,
+    ) -> DMatrix<f64> {
+        let (x, y) = (&padded.x, &padded.y);
+        let ax_by = &self.descriptor.a * x + &self.descriptor.b * y;
+        let mut he = &ax_by + ax_by.transpose();
+        let mut physical = he.view_mut((0, 0), (N_PHYS, N_PHYS));
+        physical -= x11_dot;
+        bordered_with_cost_rows(&he, padded, weights)
+    }
+}
+
+/// `X~ = [[X11, 0], [X21, X22]]` and `Y~ = [Y1, 0]` at one parameter point.
+struct PaddedDecision {
+    /// `X~` (N_DESC x N_DESC).
+    x: DMatrix<f64>,
+    /// `Y~` (1 x N_DESC).
+    y: DMatrix<f64>,
+}
+
+impl PaddedDecision {
+    fn new(d: &Decision, x11: &Matrix3<f64>, y1: &RowVector3<f64>) -> Self {
+        let mut x = DMatrix::zeros(N_DESC, N_DESC);
+        x.view_mut((0, 0), (N_PHYS, N_PHYS)).copy_from(x11);
+        x.view_mut((N_PHYS, 0), (N_ALG, N_PHYS)).copy_from(&d.x21);
+        x.view_mut((N_PHYS, N_PHYS), (N_ALG, N_ALG))
+            .copy_from(&d.x22);
+        let mut y = DMatrix::zeros(1, N_DESC);
+        y.view_mut((0, 0), (1, N_PHYS)).copy_from(y1);
+        Self { x, y }
+    }
+}
+
+/// `he` (N_DESC x N_DESC) bordered by the cost rows of (31): `Q^1/2 X~` for each weighted
+/// state of `[x1, x2, x_tau, x3]` (scaled: `t_i sqrt(q_i)`; a state with `q_i = 0` has no
+/// row), then `R^1/2 Y~` (scaled: `s_u sqrt(r)`), each with `-1` on the diagonal.
+fn bordered_with_cost_rows(
+    he: &DMatrix<f64>,
+    padded: &PaddedDecision,
+    weights: &Weights,
+) -> DMatrix<f64> {
+    let q = weights.q_diag;
+    let rows: Vec<usize> = (0..q.len()).filter(|&i| q[i] > 0.0).collect();
+    let n = N_DESC + rows.len() + 1;
     let mut l = DMatrix::zeros(n, n);
-    l.view_mut((0, 0), (N_DESC, N_DESC)).copy_from(&m);
+    l.view_mut((0, 0), (N_DESC, N_DESC)).copy_from(he);
+    let mut border = |at: usize, row: &DMatrix<f64>| {
+        l.view_mut((at, 0), (1, N_DESC)).copy_from(row);
+        l.view_mut((0, at), (N_DESC, 1)).copy_from(&row.transpose());
+        l[(at, at)] = -1.0;
+    };
     for (k, &i) in rows.iter().enumerate() {
         let qs = STATE_SCALE[i] * q[i].sqrt();
-        let row = x.row(i) * qs;
-        l.view_mut((N_DESC + k, 0), (1, N_DESC)).copy_from(&row);
-        l.view_mut((0, N_DESC + k), (N_DESC, 1))
-            .copy_from(&row.transpose());
-        l[(N_DESC + k, N_DESC + k)] = -1.0;
+        border(N_DESC + k, &(padded.x.rows(i, 1) * qs));
     }
-    let rs = INPUT_SCALE * config.weights.r.sqrt();
-    let yr = &y * rs;
-    l.view_mut((n - 1, 0), (1, N_DESC)).copy_from(&yr);
-    l.view_mut((0, n - 1), (N_DESC, 1))
-        .copy_from(&yr.transpose());
-    l[(n - 1, n - 1)] = -1.0;
-    let f31 = -l - DMatrix::identity(n, n) * eps;
-    let f30 = DMatrix::from_fn(N_PHYS, N_PHYS, |i, j| x11[(i, j)])
-        - DMatrix::identity(N_PHYS, N_PHYS) * eps;
-    let mut f32m = DMatrix::zeros(2 * N_PHYS, 2 * N_PHYS);
-    f32m.view_mut((0, 0), (3, 3)).copy_from(&d.w);
-    f32m.view_mut((3, 3), (3, 3)).copy_from(&x11);
+    let rs = INPUT_SCALE * weights.r.sqrt();
+    border(n - 1, &(&padded.y * rs));
+    l
+}
+
+/// (32) `[[W, I], [I, X11]]`.
+fn trace_bound(w: &Matrix3<f64>, x11: &Matrix3<f64>) -> DMatrix<f64> {
+    let mut f = DMatrix::zeros(2 * N_PHYS, 2 * N_PHYS);
+    f.view_mut((0, 0), (N_PHYS, N_PHYS)).copy_from(w);
+    f.view_mut((N_PHYS, N_PHYS), (N_PHYS, N_PHYS))
+        .copy_from(x11);
     for i in 0..N_PHYS {
-        f32m[(i, 3 + i)] = 1.0;
-        f32m[(3 + i, i)] = 1.0;
+        f[(i, N_PHYS + i)] = 1.0;
+        f[(N_PHYS + i, i)] = 1.0;
     }
-    let f32m = f32m - DMatrix::identity(2 * N_PHYS, 2 * N_PHYS) * eps;
-    [f31, f30, f32m]
+    f
+}
+
+/// `f - eps I`.
+fn minus_margin(f: DMatrix<f64>, eps: f64) -> DMatrix<f64> {
+    let n = f.nrows();
+    f - DMatrix::identity(n, n) * eps
 }
 
 /// Result of one synthesis.
@@ -282,67 +346,115 @@ fn trace_w_cost() -> Vec<f64> {
     q
 }
 
-/// Solve the LMI for `mode`. The config must be valid (`DesignConfig::model`).
-pub fn synthesize(config: &DesignConfig, mode: Mode) -> Result<Synthesis, SynthesisError> {
-    let model = config.model()?;
-    let eps = config.weights.eps * (1.0 + 1e-2) + 1e-9;
-    let zero = vec![0.0; N_VARS];
-    let mut cols: Vec<Vec<(usize, f64)>> = vec![Vec::new(); N_VARS];
-    let mut b = Vec::new();
-    let mut cones: Vec<SupportedConeT<f64>> = Vec::new();
+/// The margin the LMIs are imposed with: 1 % and 1e-9 above `eps`, so that the margins
+/// recomputed from the solution stay at or below `-eps` despite the solver's tolerance.
+fn imposed_margin(eps: f64) -> f64 {
+    eps * (1.0 + 1e-2) + 1e-9
+}
+
+/// The constraints in Clarabel's form `A v + s = b`, `s` in `cones`, with `A` kept column
+/// by column (each column's rows increasing) until it is packed as CSC.
+#[derive(Debug)]
+struct ConicConstraints {
+    /// `(row, value)` nonzeros of each column of `A`.
+    columns: Vec<Vec<(usize, f64)>>,
+    /// The right-hand side `b`.
+    b: Vec<f64>,
+    /// One cone per block of rows, in row order.
+    cones: Vec<SupportedConeT<f64>>,
+}
+
+impl ConicConstraints {
+    fn new() -> Self {
+        Self {
+            columns: vec![Vec::new(); N_VARS],
+            b: Vec::new(),
+            cones: Vec::new(),
+        }
+    }
+
+    /// `v_k = 0` for each listed variable: one zero-cone row each (`s = 0 - v_k`).
+    fn fix_to_zero(&mut self, vars: impl IntoIterator<Item = usize>) {
+        let first = self.b.len();
+        for k in vars {
+            self.columns[k].push((self.b.len(), 1.0));
+            self.b.push(0.0);
+        }
+        self.cones.push(ZeroConeT(self.b.len() - first));
+    }
+
+    /// `F(v) = f0 + sum_k v_k (f_k - f0) >= 0`, where `f_k` is `F` at the `k`-th unit vector:
+    /// one PSD cone, `s = svec(F(v)) = b - A v`, so `b = svec(f0)` and column `k` of `A`
+    /// gets `-svec(f_k - f0)`.
+    fn push_affine_psd<'a>(
+        &mut self,
+        f0: &DMatrix<f64>,
+        f_unit: impl IntoIterator<Item = &'a DMatrix<f64>>,
+    ) {
+        let n = f0.nrows();
+        let row0 = self.b.len();
+        svec_into(f0, &mut self.b);
+        for (column, fk) in self.columns.iter_mut().zip(f_unit) {
+            let mut packed = Vec::with_capacity(svec_len(n));
+            svec_into(&(fk - f0), &mut packed);
+            for (i, v) in packed.into_iter().enumerate() {
+                if v != 0.0 {
+                    column.push((row0 + i, -v));
+                }
+            }
+        }
+        self.cones.push(PSDTriangleConeT(n));
+    }
+
+    /// `A` as Clarabel's CSC matrix.
+    fn a_matrix(&self) -> CscMatrix<f64> {
+        let mut colptr = vec![0usize];
+        let mut rowval = Vec::new();
+        let mut nzval = Vec::new();
+        for column in &self.columns {
+            for &(r, v) in column {
+                rowval.push(r);
+                nzval.push(v);
+            }
+            colptr.push(rowval.len());
+        }
+        CscMatrix::new(self.b.len(), N_VARS, colptr, rowval, nzval)
+    }
+}
+
+/// The LMIs of every vertex (and, in quadratic mode, the zero rows of the scheduled blocks).
+/// The LMIs are affine in the decision vector, so evaluating them at zero and at each unit
+/// vector gives their constant term and coefficients.
+fn assemble(model: &DesignModel, config: &DesignConfig, mode: Mode, eps: f64) -> ConicConstraints {
+    let mut constraints = ConicConstraints::new();
     // Quadratic mode: Xd = Ya = Yb = Yab = 0 as equality rows (Clarabel's zero cone).
     if mode == Mode::Quadratic {
-        let fixed: Vec<usize> = layout::SCHEDULED.iter().flat_map(|b| b.range()).collect();
-        for (row, &k) in fixed.iter().enumerate() {
-            cols[k].push((row, 1.0));
-            b.push(0.0);
-        }
-        cones.push(ZeroConeT(fixed.len()));
+        constraints.fix_to_zero(layout::SCHEDULED.iter().flat_map(|b| b.range()));
     }
+    let zero = vec![0.0; N_VARS];
+    let weights = &config.weights;
     for p in 0..VERTICES {
-        let vertex = model.bounds.vertex(p);
-        let base = vertex_lmis(&model, config, &Decision::unpack(&zero), &vertex, eps);
+        let frame = VertexFrame::new(model, &model.bounds.vertex(p));
+        let base = frame.lmis(weights, &Decision::unpack(&zero), eps);
         let mut unit = zero.clone();
         let mut per_var: Vec<[DMatrix<f64>; 3]> = Vec::with_capacity(N_VARS);
         for k in 0..N_VARS {
             unit[k] = 1.0;
-            per_var.push(vertex_lmis(
-                &model,
-                config,
-                &Decision::unpack(&unit),
-                &vertex,
-                eps,
-            ));
+            per_var.push(frame.lmis(weights, &Decision::unpack(&unit), eps));
             unit[k] = 0.0;
         }
         for (which, f0) in base.iter().enumerate() {
-            let n = f0.nrows();
-            let row0 = b.len();
-            svec_into(f0, &mut b);
-            for (k, fk) in per_var.iter().enumerate() {
-                let mut packed = Vec::with_capacity(svec_len(n));
-                svec_into(&(&fk[which] - f0), &mut packed);
-                for (i, v) in packed.into_iter().enumerate() {
-                    if v != 0.0 {
-                        cols[k].push((row0 + i, -v));
-                    }
-                }
-            }
-            cones.push(PSDTriangleConeT(n));
+            constraints.push_affine_psd(f0, per_var.iter().map(|fk| &fk[which]));
         }
     }
-    let m = b.len();
-    let mut colptr = vec![0usize];
-    let mut rowval = Vec::new();
-    let mut nzval = Vec::new();
-    for col in &cols {
-        for &(r, v) in col {
-            rowval.push(r);
-            nzval.push(v);
-        }
-        colptr.push(rowval.len());
-    }
-    let a = CscMatrix::new(m, N_VARS, colptr, rowval, nzval);
+    constraints
+}
+
+/// Solve the LMI for `mode`. The config must be valid (`DesignConfig::model`).
+pub fn synthesize(config: &DesignConfig, mode: Mode) -> Result<Synthesis, SynthesisError> {
+    let model = config.model()?;
+    let eps = imposed_margin(config.weights.eps);
+    let constraints = assemble(&model, config, mode, eps);
     let p = CscMatrix::zeros((N_VARS, N_VARS));
     let q = trace_w_cost();
     let settings = DefaultSettingsBuilder::default()
@@ -350,8 +462,15 @@ pub fn synthesize(config: &DesignConfig, mode: Mode) -> Result<Synthesis, Synthe
         .max_iter(config.solver.max_iter)
         .build()
         .map_err(|e| SynthesisError::Setup(e.to_string()))?;
-    let mut solver = DefaultSolver::new(&p, &q, &a, &b, &cones, settings)
-        .map_err(|e| SynthesisError::Setup(e.to_string()))?;
+    let mut solver = DefaultSolver::new(
+        &p,
+        &q,
+        &constraints.a_matrix(),
+        &constraints.b,
+        &constraints.cones,
+        settings,
+    )
+    .map_err(|e| SynthesisError::Setup(e.to_string()))?;
     solver.solve();
     let status = solver.solution.status;
     let iterations = solver.solution.iterations;
