@@ -20,8 +20,8 @@ mod verify;
 
 pub use descriptor::{Descriptor, N_ALG, N_DESC, N_PHYS};
 pub use model::{
-    DesignConfig, DesignModel, DesignRig, ParameterBox, PolytopeSpec, SlipConstants, SolverOptions,
-    Weights,
+    DesignConfig, DesignModel, DesignRig, N_PARAMS, ParameterBox, PolytopeSpec, SlipConstants,
+    SolverOptions, VERTICES, Weights,
 };
 pub use solve::{Decision, Mode, Synthesis, synthesize};
 pub use table::{GainTable, TABLE_FORMAT_VERSION, config_hash};
@@ -61,6 +61,15 @@ pub enum SynthesisError {
     /// The solver could not be set up.
     #[error("solver setup failed: {0}")]
     Setup(String),
+    /// The verification grid reached a friction value where `S(mu)` of Eq. (13) is not
+    /// defined (the config only checks the two ends of `polytope.mu`).
+    #[error(
+        "verification grid: S(mu) = mu / (L (sin phi - mu cos phi)) is not defined at mu = {mu}"
+    )]
+    FrictionFactorUndefined {
+        /// The friction value.
+        mu: f64,
+    },
 }
 
 impl SynthesisError {
