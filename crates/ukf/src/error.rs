@@ -86,17 +86,71 @@ pub enum UkfError {
     InvalidParameter(Param),
 }
 
+impl Stage {
+    /// What the stage is, as a noun phrase for messages ("the process model").
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::Initial => "the initial state and covariance",
+            Self::Reset => "the state or covariance handed to a reset",
+            Self::SigmaPoints => "the sigma points of the posterior",
+            Self::ProcessModel => "the process model",
+            Self::Prior => "the prior (predicted mean and covariance)",
+            Self::PriorSigmaPoints => "the sigma points redrawn from the prior",
+            Self::MeasurementModel => "the measurement model",
+            Self::Measurement => "the measurement",
+            Self::Innovation => "the innovation",
+            Self::Posterior => "the posterior (updated mean and covariance)",
+        }
+    }
+}
+
+impl fmt::Display for Stage {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl Param {
+    /// What is wrong with the parameter, as a sentence fragment for messages.
+    pub const fn problem(self) -> &'static str {
+        match self {
+            Self::SpreadAlpha => "spread_alpha is not finite or not > 0",
+            Self::PriorBeta => "prior_beta is not finite",
+            Self::SecondaryKappa => "secondary_kappa is not finite",
+            Self::Scaling => {
+                "the sigma-point scaling n + lambda is not > 0 or gives non-finite weights"
+            }
+            Self::ProcessNoise => {
+                "the process noise Q is not finite, not symmetric or not positive semidefinite"
+            }
+            Self::MeasurementNoise => {
+                "the measurement noise R is not finite, not symmetric or not positive semidefinite"
+            }
+            Self::Bounds => "the state bounds have a NaN or a lower bound above the upper one",
+            Self::NisGate => "the NIS gate threshold is NaN or not > 0",
+            Self::Jitter => "the jitter is NaN, negative or infinite",
+            Self::TimeStep => "the time step dt is not finite",
+        }
+    }
+}
+
+impl fmt::Display for Param {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.problem())
+    }
+}
+
 impl fmt::Display for UkfError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Self::NotPositiveDefinite { stage } => {
-                write!(f, "covariance not positive definite at stage {stage:?}")
+                write!(f, "covariance not positive definite in {stage}")
             }
-            Self::NonFinite { stage } => write!(f, "non-finite value at stage {stage:?}"),
+            Self::NonFinite { stage } => write!(f, "non-finite value in {stage}"),
             Self::InnovationNotPositiveDefinite => {
                 f.write_str("innovation covariance not positive definite")
             }
-            Self::InvalidParameter(p) => write!(f, "invalid parameter {p:?}"),
+            Self::InvalidParameter(p) => write!(f, "invalid parameter: {p}"),
         }
     }
 }

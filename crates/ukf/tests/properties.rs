@@ -391,3 +391,23 @@ fn constructor_validation() {
     copy(Ukf::<4, 2>::new(x0, p0, q, r, PARAMS).unwrap());
     let _ = Linear { damping: 0.0 };
 }
+
+#[test]
+fn errors_display_as_sentences_not_debug_names() {
+    let e = UkfError::NonFinite {
+        stage: Stage::ProcessModel,
+    };
+    assert_eq!(e.to_string(), "non-finite value in the process model");
+    let e = UkfError::NotPositiveDefinite {
+        stage: Stage::PriorSigmaPoints,
+    };
+    assert_eq!(
+        e.to_string(),
+        "covariance not positive definite in the sigma points redrawn from the prior"
+    );
+    let e = UkfError::InvalidParameter(ukf::Param::NisGate);
+    assert_eq!(
+        e.to_string(),
+        "invalid parameter: the NIS gate threshold is NaN or not > 0"
+    );
+}
