@@ -323,9 +323,21 @@ impl Outputs {
 pub enum ControllerError {
     /// The estimator's parameters are invalid.
     Estimator(EstimatorError),
-    /// A controller parameter is invalid (its name).
+    /// A controller parameter is invalid (its name in [`ControllerParams`] and the rule it
+    /// breaks).
     Invalid(&'static str),
 }
+
+impl core::fmt::Display for ControllerError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            Self::Estimator(e) => write!(f, "controller's {e}"),
+            Self::Invalid(what) => write!(f, "controller parameter {what} is invalid"),
+        }
+    }
+}
+
+impl core::error::Error for ControllerError {}
 
 /// The controller. Plain `Copy` data; no allocation; no panics.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -357,10 +369,19 @@ impl Controller {
             ));
         }
         let positive = [
-            ("slip_ramp_s", params.slip_ramp_s),
-            ("cutoff_speed_m_s", params.cutoff_speed_m_s),
-            ("mu_rate_limit_per_s", params.mu_rate_limit_per_s),
-            ("pi.reference_omega_rad_s", params.pi.reference_omega_rad_s),
+            ("slip_ramp_s (must be finite and > 0)", params.slip_ramp_s),
+            (
+                "cutoff_speed_m_s (must be finite and > 0)",
+                params.cutoff_speed_m_s,
+            ),
+            (
+                "mu_rate_limit_per_s (must be finite and > 0)",
+                params.mu_rate_limit_per_s,
+            ),
+            (
+                "pi.reference_omega_rad_s (must be finite and > 0)",
+                params.pi.reference_omega_rad_s,
+            ),
         ];
         for (name, v) in positive {
             if !(v.is_finite() && v > 0.0) {
@@ -368,7 +389,7 @@ impl Controller {
             }
         }
         if params.lqr_vertex >= crate::schedule::VERTICES {
-            return Err(ControllerError::Invalid("lqr_vertex"));
+            return Err(ControllerError::Invalid("lqr_vertex (must be below 64)"));
         }
         let fixed_gain = gain_from_decision(
             &nalgebra::Matrix3::from_row_slice(&gain_table::X11[params.lqr_vertex]),

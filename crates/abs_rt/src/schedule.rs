@@ -51,6 +51,19 @@ pub enum ScheduleError {
     NotPositiveDefinite,
 }
 
+impl core::fmt::Display for ScheduleError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str(match self {
+            Self::NonFinite => "a scheduling parameter is NaN or infinite",
+            Self::NotPositiveDefinite => {
+                "the interpolated X11 is not positive definite, or the gain is not finite"
+            }
+        })
+    }
+}
+
+impl core::error::Error for ScheduleError {}
+
 /// Eq. (13): `S(mu) = mu / (L (sin phi - mu cos phi))` with the design's lever; `None` where
 /// the denominator is not positive or mu is not finite.
 pub fn s_of_mu(mu: f64) -> Option<f64> {
