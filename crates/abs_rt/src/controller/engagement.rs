@@ -1,0 +1,98 @@
+//! Engagement: whether this tick brakes under control (brake request, cut-off release), the
+//! road prior at brake onset, and the slip reference ramped from onset.
+
+use super::{Controller, Phase};
+use crate::road_estimator::EstimatorOutput;
+
+/// What the brake request and the phase leave to do this tick.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum Engagement {
+    /// No brake request: brake released, controller state reset.
+    Idle,
+    /// Below the cut-off speed since braking began: brake released until the request is
+    /// withdrawn.
+    Released,
+    /// Brake under control.
+    Braking,
+}
+
+/// The slip reference of a braking tick.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct SlipReference {
+    /// Fraction of the start shaping reached, in [0, 1]: the reference and the feedforward
+    /// are this fraction of their targets.
+    pub(super) ramp: f64,
+    /// `lambda_ref`.
+    pub(super) slip: f64,
+    /// `lambda_hat - lambda_ref`: positive when there is too much slip.
+    pub(super) error: f64,
+}
+
+impl Controller {
+    /// At brake onset (the first request since idle) the road estimate restarts from its
+    /// prior (`RoadEstimator::reset_road_prior`): what alpha did while rolling free is no
+    /// information about the road. On success `est` becomes the reset estimate. Returns
+    /// `true` if the reset failed (covariance not positive definite): the estimate is left
+    /// as it was, and the tick reports a degraded estimator.
+    pub(super) fn reset_road_prior_at_onset(
+        &mut self,
+        brake_request: bool,
+        est: &mut EstimatorOutput,
+    ) -> bool {
+        if !(brake_request && self.road_prior_pending) {
+            return false;
+        }
+        self.road_prior_pending = false;
+        match self.estimator.reset_road_prior() {
+            Ok(()) => {
+                *est = *self.estimator.last_output();
+                false
+            }
+            Err(_) => true,
+        }
+    }
+
+    /// Engagement. Without a brake request the integrator and the ramp are reset and the
+    /// next request will restart the road prior. Below the cut-off road speed slip is
+    /// ill-defined, so once braking has reached it the brake stays released until the
+    /// request is withdrawn.
+    pub(super) fn engage(&mut self, brake_request: bool, road_speed_m_s: f64) -> Engagement {
+        if !brake_request {
+            self.road_prior_pending = true;
+            self.phase = Phase::Idle;
+            self.braking_ticks = 0;
+            self.integral_s = 0.0;
+            return Engagement::Idle;
+        }
+        if self.phase == Phase::Released
+            || (self.phase == Phase::Braking && road_speed_m_s < self.p.cutoff_speed_m_s)
+        {
+            self.phase = Phase::Released;
+            return Engagement::Released;
+        }
+        Engagement::Braking
+    }
+
+    /// Starts a braking tick: `lambda_ref` ramps linearly from 0 to lambda* over
+    /// `slip_ramp_s` after brake onset (the shaped start), and the feedforward with it.
+    pub(super) fn begin_braking_tick(&mut self, slip_hat: f64) -> SlipReference {
+        self.phase = Phase::Braking;
+        self.braking_ticks += 1;
+        let t_brake = self.braking_ticks as f64 * self.p.estimator.period_s;
+        let ramp = (t_brake / self.p.slip_ramp_s).min(1.0);
+        let slip = self.p.target_slip * ramp;
+        SlipReference {
+            ramp,
+            slip,
+            error: slip_hat - slip,
+        }
+    }
+}
+
+/// The estimate can be controlled on: the slip, the road-wheel speed and the brake torque
+/// the laws read are finite.
+pub(super) fn estimate_usable(est: &EstimatorOutput) -> bool {
+    est.slip.is_finite()
+        && est.state.lower_omega_rad_s.is_finite()
+        && est.state.brake_torque_nm.is_finite()
+}

@@ -1,0 +1,266 @@
+//! The fixed-step ABS slip controller: `Controller::step(&mut self, &Inputs) -> Outputs`,
+//! sans-I/O, no allocation, no panics; one call per control period T.
+//!
+//! ## One tick of the gain-scheduled controller (`ControllerKind::GainScheduled`)
+//!
+//! `Controller::step` runs these stages in order; each is one function below (or in the
+//! submodule named).
+//!
+//! 1. **Input check** (`input_check`). `Inputs::tick` must advance by exactly one. A tick
+//!    that does not advance (repeated or older) is stale data: the previous duty is held for
+//!    at most `stale_hold_ticks`, then the brake is released (duty 0). A forward jump (lost
+//!    samples) re-synchronizes on the new tick, and the estimator propagates its model over
+//!    every elapsed period with the last commanded duty (`RoadEstimator::step_after`). Both
+//!    are flagged `stale_input`.
+//! 2. **Estimator.** The road estimator runs on the encoder counts, with the duty that was
+//!    applied during the tick that just ended.
+//! 3. **Engagement** (`engagement`). Without a brake request the duty is 0 and the
+//!    integrator is reset. At the request the road estimate restarts from its prior
+//!    (`RoadEstimator::reset_road_prior`). Below the cut-off road speed (default 10 km/h),
+//!    where slip is ill-defined, the brake is released until the request is withdrawn.
+//! 4. **Friction estimate** (`scheduling`). `mu_hat` is the estimator's scheduling friction
+//!    mu(lambda*, v, alpha_hat), or the true friction for `Oracle`, rate-limited to
+//!    `mu_rate_limit_per_s`. When the estimator is degraded or returns non-finite values, the
+//!    last good `mu_hat` is held.
+//! 5. **Schedule** (`scheduling`). The scheduling parameters come from the model:
+//!    - theta1 = omega2_hat;
+//!    - theta2 = S(mu_hat) (Eq. 13);
+//!    - theta3 = omega2 g*(S);
+//!    - theta4 = d omega2/dt = -(Fn r2 mu + d2 w2 + M20) / J2, from the estimated state;
+//!    - theta5 and theta6 are the rates of the rate-limited S and of theta3.
+//!
+//!    They are clamped into the box (flagged), and the gain is `K = Y1 X11^-1` from the
+//!    interpolated decision matrices ([`crate::schedule`]).
+//! 6. **Reference** (`engagement`). `lambda_ref` ramps linearly from 0 to lambda* over
+//!    `slip_ramp_s` after brake onset (the shaped start). The feedforward `tau*(mu_hat)` of
+//!    Eq. (15) ramps with it.
+//! 7. **Control law** (`laws`). `tau_cmd = tau* + K [x1, lambda_hat - lambda_ref, M_hat -
+//!    tau*]`. `x1` is the integral of the slip error (Eq. 18) and `M_hat` the estimator's
+//!    brake-torque state. Anti-windup: `x1` is not integrated while the command is saturated
+//!    in the direction the error pushes. `Oracle` and `LqrFixed` share this law with another
+//!    friction or a fixed gain; `Pi`, `BangBang` and `None` have their own.
+//! 8. **Actuator inverse** (`laws`). The duty is `b^-1(tau_cmd) = (tau + 6.21) / 15.24`,
+//!    clamped to [0, 1]. Commands inside the dead zone round to 0 or to the threshold duty.
+//!
+//! Outputs are always finite, and the duty is always in [0, 1]: a non-finite result becomes
+//! 0 (brake released) and is flagged `non_finite`.
+
+mod engagement;
+mod input_check;
+mod laws;
+mod outputs;
+mod params;
+mod scheduling;
+
+pub use input_check::Inputs;
+pub use outputs::{Flags, Outputs, Phase};
+pub use params::{ControllerError, ControllerKind, ControllerParams, PiParams};
+
+use engagement::{Engagement, estimate_usable};
+use input_check::TickCheck;
+
+use crate::gain_table;
+use crate::road_estimator::{EstimatorInput, EstimatorOutput, RoadEstimator};
+use crate::schedule::{gain_from_decision, s_of_mu};
+
+/// The controller. Plain `Copy` data; no allocation; no panics.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Controller {
+    p: ControllerParams,
+    estimator: RoadEstimator,
+    last_tick: Option<u64>,
+    stale_ticks: u32,
+    phase: Phase,
+    braking_ticks: u64,
+    /// The next brake request starts the road estimate from its prior (set while idle).
+    road_prior_pending: bool,
+    integral_s: f64,
+    mu_hat: f64,
+    last_s: f64,
+    last_theta3: f64,
+    gain: [f64; 3],
+    fixed_gain: [f64; 3],
+    last: Outputs,
+}
+
+impl Controller {
+    /// Build a controller.
+    pub fn new(params: ControllerParams) -> Result<Self, ControllerError> {
+        let estimator = RoadEstimator::new(params.estimator).map_err(ControllerError::Estimator)?;
+        params.validate()?;
+        let fixed_gain = gain_from_decision(
+            &nalgebra::Matrix3::from_row_slice(&gain_table::X11[params.lqr_vertex]),
+            &nalgebra::RowVector3::from_row_slice(&gain_table::Y1[params.lqr_vertex]),
+        )
+        .ok_or(ControllerError::Invalid(
+            "lqr_vertex (X11 not positive definite)",
+        ))?;
+        let mu0 = 0.5 * (gain_table::MU_BOUNDS[0] + gain_table::MU_BOUNDS[1]);
+        Ok(Self {
+            p: params,
+            estimator,
+            last_tick: None,
+            stale_ticks: 0,
+            phase: Phase::Idle,
+            braking_ticks: 0,
+            road_prior_pending: true,
+            integral_s: 0.0,
+            mu_hat: mu0,
+            last_s: s_of_mu(mu0).unwrap_or(0.0),
+            last_theta3: 0.0,
+            gain: fixed_gain,
+            fixed_gain,
+            last: Outputs::IDLE,
+        })
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &ControllerParams {
+        &self.p
+    }
+
+    /// The estimator (for logging).
+    pub fn estimator(&self) -> &RoadEstimator {
+        &self.estimator
+    }
+
+    /// One control tick.
+    pub fn step(&mut self, inputs: &Inputs) -> Outputs {
+        let out = self.step_inner(inputs).made_safe();
+        self.last = out;
+        out
+    }
+
+    /// The stages of a tick (module docs), up to the final guard of `step`.
+    fn step_inner(&mut self, inputs: &Inputs) -> Outputs {
+        let elapsed = match self.check_tick(inputs.tick) {
+            TickCheck::Stale => return self.hold_stale(),
+            TickCheck::Advanced { elapsed } => elapsed,
+        };
+        let mut est = self.run_estimator(inputs, elapsed);
+        let prior_reset_failed = self.reset_road_prior_at_onset(inputs.brake_request, &mut est);
+        let mut out = self.estimate_outputs(
+            &est,
+            Flags {
+                // a forward jump (lost samples) re-synchronized on the new tick
+                stale_input: elapsed > 1,
+                estimator_degraded: prior_reset_failed,
+                ..Flags::default()
+            },
+        );
+        match self.engage(inputs.brake_request, out.road_speed_hat_m_s) {
+            Engagement::Idle => {
+                return Outputs {
+                    phase: Phase::Idle,
+                    ..out
+                };
+            }
+            Engagement::Released => {
+                out.flags.below_cutoff = true;
+                return Outputs {
+                    phase: Phase::Released,
+                    ..out
+                };
+            }
+            Engagement::Braking => {}
+        }
+        if !estimate_usable(&est) {
+            out.flags.non_finite = true;
+            return out;
+        }
+        let reference = self.begin_braking_tick(est.slip);
+        self.update_mu_hat(&est, inputs, &mut out.flags);
+        let out = Outputs {
+            slip_ref: reference.slip,
+            mu_hat: self.mu_hat,
+            phase: Phase::Braking,
+            ..out
+        };
+        self.control_law(&est, &reference, out)
+    }
+
+    /// Estimator stage: the road estimator steps on the new counts with the duty applied
+    /// over the tick that just ended. After lost samples it propagates its model over every
+    /// elapsed period with that last duty before it uses the counts (after a stall past
+    /// `stale_hold_ticks` that is the release, 0, for the whole gap: an approximation), so
+    /// the count step of the gap is not read as a change of speed.
+    fn run_estimator(&mut self, inputs: &Inputs, elapsed: u32) -> EstimatorOutput {
+        self.estimator.step_after(
+            &EstimatorInput {
+                duty: self.last.duty,
+                upper_counts: inputs.upper_counts,
+                lower_counts: inputs.lower_counts,
+            },
+            elapsed,
+        )
+    }
+
+    /// The outputs every tick past the input check reports, from the estimate: estimated
+    /// slip, road parameter and road speed, the current `mu_hat` and phase, brake released.
+    fn estimate_outputs(&self, est: &EstimatorOutput, flags: Flags) -> Outputs {
+        Outputs {
+            flags,
+            slip_hat: est.slip,
+            alpha_hat: est.road_alpha,
+            road_speed_hat_m_s: est.state.lower_omega_rad_s * self.p.estimator.rig.lower_radius_m,
+            mu_hat: self.mu_hat,
+            phase: self.phase,
+            ..Outputs::IDLE
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn inputs(tick: u64) -> Inputs {
+        // road wheel at 100 rad/s, upper wheel 10% slower, 4096 counts per revolution
+        let t = tick as f64 * 1e-3;
+        let per_rad = 4096.0 / core::f64::consts::TAU;
+        Inputs {
+            tick,
+            upper_counts: (90.5 * t * per_rad) as i64,
+            lower_counts: (100.0 * t * per_rad) as i64,
+            brake_request: true,
+            true_mu: f64::NAN,
+        }
+    }
+
+    #[test]
+    fn repeated_ticks_hold_then_release_and_forward_jumps_resynchronize() {
+        let mut c = Controller::new(ControllerParams::DEFAULT).unwrap();
+        let mut last = None;
+        for k in 1..=200 {
+            last = Some(c.step(&inputs(k)));
+        }
+        let held = last.unwrap().duty;
+        assert!(held > 0.0);
+        for n in 1..=ControllerParams::DEFAULT.stale_hold_ticks + 2 {
+            let out = c.step(&inputs(200));
+            assert!(out.flags.stale_input);
+            let expect = if n <= ControllerParams::DEFAULT.stale_hold_ticks {
+                held
+            } else {
+                0.0
+            };
+            assert_eq!(out.duty, expect, "stale tick {n}");
+        }
+        // lost samples: 201..205 never arrive
+        let out = c.step(&inputs(206));
+        assert!(out.flags.stale_input && out.phase == Phase::Braking);
+        let out = c.step(&inputs(207));
+        assert!(!out.flags.stale_input, "{out:?}");
+    }
+
+    #[test]
+    fn no_request_means_no_brake_and_cutoff_releases() {
+        let mut c = Controller::new(ControllerParams::DEFAULT).unwrap();
+        let mut i = inputs(1);
+        i.brake_request = false;
+        let out = c.step(&i);
+        assert_eq!((out.duty, out.phase), (0.0, Phase::Idle));
+        assert!(ControllerKind::from_name("gs") == Some(ControllerKind::GainScheduled));
+        assert!(ControllerKind::from_name("abs").is_none());
+    }
+}
