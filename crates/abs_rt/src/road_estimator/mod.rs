@@ -58,10 +58,13 @@
 //! with a symmetrized/jittered covariance; if it still fails the state is kept and the
 //! covariance is reset to its initial value ([`EstimatorHealth::covariance_reset`]).
 
+mod encoder_gate;
+mod filter;
 mod model;
 mod params;
 mod settle;
 
+pub use encoder_gate::MAX_REJECTED_IN_ROW;
 pub use model::{
     H_BOTH_ENCODERS, H_UPPER_ENCODER, IDX_ALPHA, IDX_TH1, IDX_TH2, IDX_TORQUE, IDX_W1, IDX_W2,
     IDX_Z, ProcessModel, STATE_DIM, StateMatrix, StateVector, WheelLoads,
@@ -71,8 +74,10 @@ pub use params::{
 };
 pub use settle::AlphaSettle;
 
+use encoder_gate::{CountSteps, Counts, EncoderGate, GateDecision};
+use filter::{Filter, Propagation, WheelAngles};
 use nalgebra::{SMatrix, SVector};
-use ukf::{RecoveryPolicy, Ukf, UkfError};
+use ukf::UkfError;
 
 /// Why an estimator could not be built.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -219,36 +224,18 @@ pub struct EstimatorOutput {
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
-enum Filter {
-    Both(Ukf<STATE_DIM, 2>),
-    Upper(Ukf<STATE_DIM, 1>),
-}
-
-#[derive(Debug, Clone, Copy, PartialEq)]
 enum Phase {
     /// Nothing seen yet.
     Empty,
     /// First counts latched.
-    Latched { upper: i64, lower: i64 },
+    Latched(Counts),
     /// Filter running.
     Running,
 }
 
 /// Largest number of tick periods [`RoadEstimator::step_after`] propagates after lost samples.
-/// It bounds the work of one call to this many predicts plus one update (about 3.5 normal
-/// steps: on the Cortex-M7 replay a normal step is 48k instructions).
+/// It bounds the work of one call to this many predicts plus one update.
 pub const MAX_GAP_TICKS: u32 = 4;
-
-/// Implausible encoder samples in a row after which their counts are accepted as the new
-/// reference and the angles re-anchored to them.
-pub const MAX_REJECTED_IN_ROW: u32 = 5;
-
-/// Largest backward count step accepted (counts): the wheels do not turn backwards, so more
-/// is a glitch.
-const BACKWARD_TOLERANCE_COUNTS: f64 = 2.0;
-
-/// Jitter of the automatic covariance repair (absolute, added to the diagonal).
-const REPAIR_JITTER: f64 = 1e-14;
 
 /// The road estimator. Plain `Copy` data, no allocation, no panics on the step path.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -257,19 +244,12 @@ pub struct RoadEstimator {
     filter: Filter,
     p0: StateMatrix,
     phase: Phase,
-    /// The last accepted encoder counts.
-    last_counts: (i64, i64),
-    /// Tick periods since `last_counts` were taken (0 right after).
-    periods_since_counts: u32,
-    /// Implausible samples in a row.
-    rejected_in_row: u32,
-    /// New origins taken with no plausible sample in between.
-    give_ups_in_row: u32,
+    /// Plausibility of the counts against the last accepted ones.
+    gate: EncoderGate,
     /// The model's angles lag the counts (fewer periods propagated than elapsed): re-anchor
     /// at the next plausible sample instead of updating.
     angles_stale: bool,
     count_rad: f64,
-    max_count_jump: f64,
     last_output: EstimatorOutput,
 }
 
@@ -311,41 +291,17 @@ impl RoadEstimator {
             0.0,
             0.0,
         ]);
-        let rv = n.angle_measurement_rad * n.angle_measurement_rad;
-        let filter = match params.measurement {
-            MeasurementMode::BothEncoders => Filter::Both(setup(
-                Ukf::new(
-                    x0,
-                    p0,
-                    q,
-                    SMatrix::<f64, 2, 2>::identity() * rv,
-                    params.merwe,
-                ),
-                &params,
-            )?),
-            MeasurementMode::UpperEncoderOnly => Filter::Upper(setup(
-                Ukf::new(
-                    x0,
-                    p0,
-                    q,
-                    SMatrix::<f64, 1, 1>::identity() * rv,
-                    params.merwe,
-                ),
-                &params,
-            )?),
-        };
+        let filter = Filter::new(&params, x0, p0, q)?;
+        let max_count_jump = params.max_wheel_speed_rad_s * params.period_s / count_rad + 2.0;
+        let lower_measured = params.measurement == MeasurementMode::BothEncoders;
         let mut est = Self {
             model,
             filter,
             p0,
             phase: Phase::Empty,
-            last_counts: (0, 0),
-            periods_since_counts: 0,
-            rejected_in_row: 0,
-            give_ups_in_row: 0,
+            gate: EncoderGate::new(max_count_jump, lower_measured),
             angles_stale: false,
             count_rad,
-            max_count_jump: params.max_wheel_speed_rad_s * params.period_s / count_rad + 2.0,
             last_output: EstimatorOutput {
                 road_alpha: params.initial_alpha,
                 road_alpha_std: params.initial_alpha_std,
@@ -384,18 +340,12 @@ impl RoadEstimator {
 
     /// Current state vector.
     pub fn state(&self) -> StateVector {
-        match &self.filter {
-            Filter::Both(f) => *f.x(),
-            Filter::Upper(f) => *f.x(),
-        }
+        *self.filter.get().state()
     }
 
     /// Current covariance.
     pub fn covariance(&self) -> StateMatrix {
-        match &self.filter {
-            Filter::Both(f) => *f.p(),
-            Filter::Upper(f) => *f.p(),
-        }
+        *self.filter.get().covariance()
     }
 
     /// Puts the road parameter back to its prior: `alpha_hat = initial_alpha` with standard
@@ -430,30 +380,11 @@ impl RoadEstimator {
                 stage: ukf::Stage::Reset,
             });
         }
-        match &mut self.filter {
-            Filter::Both(f) => f.reset_covariance(p).and_then(|()| f.set_state(x)),
-            Filter::Upper(f) => f.reset_covariance(p).and_then(|()| f.set_state(x)),
-        }?;
+        let f = self.filter.get_mut();
+        f.reset_covariance(p).and_then(|()| f.set_state(x))?;
         let health = self.last_output.health;
         self.last_output = self.output(self.last_output.nis, health);
         Ok(())
-    }
-
-    /// A count step `d` over `periods` tick periods is physical: not backwards (beyond the
-    /// tolerance) and no faster than `max_wheel_speed_rad_s`.
-    fn count_step_in_range(&self, d: f64, periods: u32) -> bool {
-        (-BACKWARD_TOLERANCE_COUNTS..=self.max_count_jump * f64::from(periods)).contains(&d)
-    }
-
-    /// Both count steps are physical; the upper-encoder-only mode does not measure the lower
-    /// wheel, so its counts do not count there.
-    fn counts_plausible(&self, d1: f64, d2: f64, periods: u32) -> bool {
-        self.count_step_in_range(d1, periods)
-            && (matches!(self.filter, Filter::Upper(_)) || self.count_step_in_range(d2, periods))
-    }
-
-    fn angle(&self, counts: i64) -> f64 {
-        (counts as f64 + 0.5) * self.count_rad
     }
 
     /// One tick: predict over T with the duty, update with the encoder counts.
@@ -472,160 +403,144 @@ impl RoadEstimator {
     /// tick: the caller passes the periods it covered with the next call.
     pub fn step_after(&mut self, input: &EstimatorInput, elapsed_ticks: u32) -> EstimatorOutput {
         let elapsed = elapsed_ticks.max(1);
-        let mut health = EstimatorHealth::default();
         if !input.duty.is_finite() {
-            health.input_rejected = true;
-            health.initializing = self.phase != Phase::Running;
-            let mut out = self.last_output;
-            out.nis = None;
-            out.health = health;
-            return out;
+            return self.reject_input();
         }
-        let (c1, c2) = (input.upper_counts, input.lower_counts);
+        let counts = Counts {
+            upper: input.upper_counts,
+            lower: input.lower_counts,
+        };
         match self.phase {
-            Phase::Empty => {
-                self.phase = Phase::Latched {
-                    upper: c1,
-                    lower: c2,
-                };
-                self.last_counts = (c1, c2);
-                health.initializing = true;
-                return self.emit(None, health);
-            }
-            Phase::Latched { upper, lower } => {
-                let d1 = c1.wrapping_sub(upper) as f64;
-                let d2 = c2.wrapping_sub(lower) as f64;
-                let in_range = |d: f64| self.count_step_in_range(d, elapsed);
-                if !self.counts_plausible(d1, d2, elapsed) {
-                    // implausible: latch again
-                    self.phase = Phase::Latched {
-                        upper: c1,
-                        lower: c2,
-                    };
-                    health.initializing = true;
-                    health.measurement_rejected = true;
-                    return self.emit(None, health);
-                }
-                // mean speeds over the elapsed periods
-                let scale = self.count_rad / (self.params().period_s * f64::from(elapsed));
-                let mut x = self.state();
-                x[IDX_W1] = if d1 > 0.0 { d1 * scale } else { 0.0 };
-                x[IDX_W2] = if !in_range(d2) {
-                    // upper-only mode with implausible lower counts: start at zero slip
-                    let r = &self.params().rig;
-                    x[IDX_W1] * r.upper_radius_m / r.lower_radius_m
-                } else if d2 > 0.0 {
-                    d2 * scale
-                } else {
-                    0.0
-                };
-                x[IDX_TH1] = self.angle(c1);
-                x[IDX_TH2] = self.angle(c2);
-                x[IDX_TORQUE] = self.params().initial_brake_torque_nm;
-                let ok = match &mut self.filter {
-                    Filter::Both(f) => f.set_state(x).is_ok(),
-                    Filter::Upper(f) => f.set_state(x).is_ok(),
-                };
-                if !ok {
-                    health.initializing = true;
-                    health.update_failed = true;
-                    return self.emit(None, health);
-                }
-                self.phase = Phase::Running;
-                self.last_counts = (c1, c2);
-                return self.emit(None, health);
-            }
-            Phase::Running => {}
+            Phase::Empty => self.latch(counts),
+            Phase::Latched(latched) => self.start(latched, counts, elapsed),
+            Phase::Running => self.track(input.duty, counts, elapsed),
         }
+    }
 
-        // Plausibility against the last accepted counts, over the periods since them: the
-        // wheels never turn backwards (ERRATA 12: a locked wheel stands still), and no faster
-        // than `max_wheel_speed_rad_s`. A rejected sample does not become the reference, so a
-        // single glitch costs one update; after `MAX_REJECTED_IN_ROW` rejections in a row the
-        // counts are taken as the new reference (an encoder reset, say) and the angles are
-        // re-anchored to them.
-        // (the window grows with the periods since the last accepted counts: after a long
-        // gap a large forward glitch can pass as the new reference; the next good samples are
-        // then rejected until the give-up re-anchors, a bounded cost)
-        let periods = self.periods_since_counts.saturating_add(elapsed);
-        let d1 = c1.wrapping_sub(self.last_counts.0) as f64;
-        let d2 = c2.wrapping_sub(self.last_counts.1) as f64;
-        let plausible = self.counts_plausible(d1, d2, periods);
-        let give_up = !plausible && self.rejected_in_row + 1 >= MAX_REJECTED_IN_ROW;
-        if plausible || give_up {
-            self.last_counts = (c1, c2);
-            self.periods_since_counts = 0;
-            self.rejected_in_row = 0;
+    /// A non-finite duty: nothing is done, the last output is repeated with no NIS and only
+    /// `input_rejected` (and `initializing` before the filter runs) set.
+    fn reject_input(&self) -> EstimatorOutput {
+        let mut out = self.last_output;
+        out.nis = None;
+        out.health = EstimatorHealth {
+            input_rejected: true,
+            initializing: self.phase != Phase::Running,
+            ..EstimatorHealth::default()
+        };
+        out
+    }
+
+    /// First initialization phase: the first counts are latched, to difference with the next.
+    fn latch(&mut self, counts: Counts) -> EstimatorOutput {
+        self.phase = Phase::Latched(counts);
+        self.gate.set_reference(counts);
+        let health = EstimatorHealth {
+            initializing: true,
+            ..EstimatorHealth::default()
+        };
+        self.emit(None, health)
+    }
+
+    /// Second initialization phase: the filter starts from the mean speeds since the latched
+    /// counts and the measured angles. Implausible steps latch the new counts instead.
+    fn start(&mut self, latched: Counts, counts: Counts, elapsed: u32) -> EstimatorOutput {
+        let steps = counts.steps_since(latched);
+        let mut health = EstimatorHealth {
+            initializing: true,
+            ..EstimatorHealth::default()
+        };
+        if !self.gate.plausible(steps, elapsed) {
+            self.phase = Phase::Latched(counts);
+            health.measurement_rejected = true;
+            return self.emit(None, health);
+        }
+        let x = self.initial_state(counts, steps, elapsed);
+        if self.filter.get_mut().set_state(x).is_err() {
+            health.update_failed = true;
+            return self.emit(None, health);
+        }
+        self.phase = Phase::Running;
+        self.gate.set_reference(counts);
+        self.emit(None, EstimatorHealth::default())
+    }
+
+    /// The state the filter starts from: the mean wheel speeds of the count steps over the
+    /// elapsed periods (0 for a step that is not forward), the measured angles, the initial
+    /// brake torque; the bristle state and alpha keep their initial values.
+    fn initial_state(&self, counts: Counts, steps: CountSteps, elapsed: u32) -> StateVector {
+        let scale = self.count_rad / (self.params().period_s * f64::from(elapsed));
+        let mut x = self.state();
+        x[IDX_W1] = if steps.upper > 0.0 {
+            steps.upper * scale
         } else {
-            self.periods_since_counts = periods;
-            self.rejected_in_row += 1;
-        }
-        if give_up {
-            self.give_ups_in_row = self.give_ups_in_row.saturating_add(1);
-        } else if plausible {
-            self.give_ups_in_row = 0;
-        }
-        // a second new origin with no good sample since the first: the encoder is broken;
-        // reported on every tick until a plausible sample clears it
-        health.encoder_fault = self.give_ups_in_row >= 2;
-        let propagated = elapsed.min(MAX_GAP_TICKS);
+            0.0
+        };
+        x[IDX_W2] = if !self.gate.step_in_range(steps.lower, elapsed) {
+            // upper-only mode with implausible lower counts: start at zero slip
+            let r = &self.params().rig;
+            x[IDX_W1] * r.upper_radius_m / r.lower_radius_m
+        } else if steps.lower > 0.0 {
+            steps.lower * scale
+        } else {
+            0.0
+        };
+        x[IDX_TH1] = self.angle(counts.upper);
+        x[IDX_TH2] = self.angle(counts.lower);
+        x[IDX_TORQUE] = self.params().initial_brake_torque_nm;
+        x
+    }
+
+    /// The running phase: the encoder gate decides, the model is propagated over the elapsed
+    /// periods (at most [`MAX_GAP_TICKS`]), then the angles are updated with, re-anchored to,
+    /// or not told the measurement.
+    fn track(&mut self, duty: f64, counts: Counts, elapsed: u32) -> EstimatorOutput {
+        let mut health = EstimatorHealth::default();
         // the model's angles lag the counts when fewer periods were propagated than elapsed
         // (now or at an earlier call whose sample was rejected)
         let lagging = self.angles_stale || elapsed > MAX_GAP_TICKS;
-        let re_anchor = (lagging && plausible) || give_up;
-        let z = (self.angle(c1), self.angle(c2));
-        let dt = self.params().period_s;
-        let model = &self.model;
-        let p0 = &self.p0;
-        let nis = match &mut self.filter {
-            Filter::Both(f) => run_step(
-                f,
-                model,
-                &H_BOTH_ENCODERS,
-                input.duty,
-                dt,
-                propagated,
-                (plausible && !re_anchor).then(|| SVector::<f64, 2>::new(z.0, z.1)),
-                p0,
-                &mut health,
-            ),
-            Filter::Upper(f) => run_step(
-                f,
-                model,
-                &H_UPPER_ENCODER,
-                input.duty,
-                dt,
-                propagated,
-                (plausible && !re_anchor).then(|| SVector::<f64, 1>::new(z.0)),
-                p0,
-                &mut health,
-            ),
+        let decision = self.gate.judge(counts, elapsed, lagging);
+        health.encoder_fault = self.gate.encoder_fault();
+        let angles = WheelAngles {
+            upper_rad: self.angle(counts.upper),
+            lower_rad: self.angle(counts.lower),
         };
-        if !plausible {
+        let propagation = Propagation {
+            model: &self.model,
+            duty,
+            period_s: self.params().period_s,
+            predicts: elapsed.min(MAX_GAP_TICKS),
+            fallback_covariance: &self.p0,
+        };
+        let measured = (decision == GateDecision::Update).then_some(angles);
+        let nis = self
+            .filter
+            .get_mut()
+            .predict_then_update(&propagation, measured, &mut health);
+        if decision != GateDecision::Update {
             health.measurement_rejected = true;
         }
         // a failed predict did not advance the state: its angles lag too
-        self.angles_stale = (lagging && !re_anchor) || health.predict_failed;
-        if re_anchor {
-            // after a long gap the model's angles are up to MAX_GAP_TICKS periods of rotation
-            // behind, after repeated glitches the counts have a new origin: take the measured
-            // angles (speeds, torque and alpha keep the model's propagation)
-            health.measurement_rejected = true;
-            let mut x = self.state();
-            x[IDX_TH1] = z.0;
-            let ok = match &mut self.filter {
-                Filter::Both(f) => {
-                    x[IDX_TH2] = z.1;
-                    f.set_state(x).is_ok()
-                }
-                // the lower encoder is not measured in this mode
-                Filter::Upper(f) => f.set_state(x).is_ok(),
-            };
-            health.update_failed |= !ok;
-            // not re-anchored after all: the angles still lag
-            self.angles_stale |= !ok;
+        self.angles_stale =
+            (lagging && decision != GateDecision::Reanchor) || health.predict_failed;
+        if decision == GateDecision::Reanchor {
+            self.reanchor(angles, &mut health);
         }
         self.emit(nis, health)
+    }
+
+    /// Re-anchoring: after a long gap the model's angles are up to [`MAX_GAP_TICKS`] periods
+    /// of rotation behind, after repeated glitches the counts have a new origin: the angle
+    /// states take the measured angles (speeds, torque and alpha keep the model's
+    /// propagation). If that fails the angles still lag.
+    fn reanchor(&mut self, angles: WheelAngles, health: &mut EstimatorHealth) {
+        let ok = self.filter.get_mut().anchor_angles(angles).is_ok();
+        health.update_failed |= !ok;
+        self.angles_stale |= !ok;
+    }
+
+    /// The angle of the centre of a count's quantization cell (rad).
+    fn angle(&self, counts: i64) -> f64 {
+        (counts as f64 + 0.5) * self.count_rad
     }
 
     /// The output of this step, kept as `last_output`.
@@ -671,75 +586,6 @@ impl RoadEstimator {
             covariance: p,
             nis,
             health,
-        }
-    }
-}
-
-fn setup<const M: usize>(
-    f: Result<Ukf<STATE_DIM, M>, UkfError>,
-    params: &EstimatorParams,
-) -> Result<Ukf<STATE_DIM, M>, EstimatorError> {
-    let mut f = f.map_err(EstimatorError::Filter)?;
-    let inf = f64::INFINITY;
-    let lower = SVector::from([-inf, 0.0, 0.0, params.alpha_min, 0.0, -inf, -inf]);
-    let upper = SVector::from([inf, inf, inf, params.alpha_max, inf, inf, inf]);
-    f.set_state_bounds(lower, upper)
-        .map_err(EstimatorError::Filter)?;
-    f.set_nis_gate(params.nis_gate)
-        .map_err(EstimatorError::Filter)?;
-    f.set_recovery_policy(RecoveryPolicy::SymmetrizeAndJitter {
-        jitter: REPAIR_JITTER,
-    })
-    .map_err(EstimatorError::Filter)?;
-    Ok(f)
-}
-
-/// Predict and (if `z` is given) update, with the fallback policy of the module docs. The
-/// measurement `z = H x` is linear (`h` selects the angles), so the update is the
-/// closed-form [`Ukf::update_linear`] (equal to the sigma-point update up to rounding).
-#[allow(clippy::too_many_arguments)]
-fn run_step<const M: usize>(
-    f: &mut Ukf<STATE_DIM, M>,
-    model: &ProcessModel,
-    h: &SMatrix<f64, M, STATE_DIM>,
-    duty: f64,
-    dt: f64,
-    predicts: u32,
-    z: Option<SVector<f64, M>>,
-    p0: &StateMatrix,
-    health: &mut EstimatorHealth,
-) -> Option<f64>
-where
-    ProcessModel: ukf::UkfModel<STATE_DIM, M, Input = f64>,
-{
-    for _ in 0..predicts {
-        match f.predict(model, &duty, dt) {
-            Ok(rep) => health.covariance_repaired |= rep.recovery != ukf::Recovery::None,
-            Err(_) => {
-                health.predict_failed = true;
-                if f.reset_covariance(*p0).is_ok() {
-                    health.covariance_reset = true;
-                }
-                return None;
-            }
-        }
-    }
-    let z = z?;
-    match f.update_linear(h, &z) {
-        Ok(rep) => {
-            health.covariance_repaired |= rep.recovery != ukf::Recovery::None;
-            // `accepted` is false only with a NIS gate set
-            if !rep.accepted {
-                health.measurement_rejected = true;
-            }
-            Some(rep.nis)
-        }
-        Err(_) => {
-            health.update_failed = true;
-            if f.reset_covariance(*p0).is_ok() {
-                health.covariance_reset = true;
-            }
-            None
         }
     }
 }
