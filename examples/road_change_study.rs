@@ -55,9 +55,10 @@
 //! As built, `oracle` is within 0.002 of the `release` bound, `truth-zoh` within 0.0003 of
 //! `ideal-slip`, and the encoder slip of `ideal-slip` (true error 0) already reaches 0.021.
 
-use abs_rt::controller::{Controller, ControllerKind, ControllerParams};
-use absrig::commands::run::{controller_inputs, recovery_time, run_closed_loop};
+use abs_rt::controller::{ControllerKind, ControllerParams};
 use lugre::DynamicModel;
+use rig_loop::metrics::recovery_time;
+use rig_loop::{ClosedLoop, Fault, FaultKind, OpenLoop, Recorder, RunOptions};
 use rig_sim::{Command, RoadProfile, RoadTransition, Sample, Scenario};
 
 const TARGET: f64 = 0.2;
@@ -182,37 +183,29 @@ fn outcome(samples: &[Sample], change_s: f64, period: f64, radii: (f64, f64)) ->
 
 /// Closed loop with one of the project's controllers; `release_at_change`: duty 0 from the
 /// tick that ends when the boundary reaches the patch (the earliest duty that can act on the
-/// new road).
+/// new road), through a link that releases the brake from then on.
 fn closed_loop(s: &Scenario, kind: ControllerKind, release_at_change: bool) -> Vec<Sample> {
     let mut params = ControllerParams::with_kind(kind);
     params.estimator.lugre = s.plant.friction.lugre;
-    if !release_at_change {
-        let run = run_closed_loop(s, params, true, false).expect("closed loop");
-        return run.ticks.iter().map(|t| t.sample).collect();
+    let engine =
+        ClosedLoop::new(RunOptions::new(s.clone()).controller(params)).expect("closed loop");
+    let mut recorder = Recorder::default();
+    if release_at_change {
+        let change_s = s.road.changes[0]
+            .at_time_s
+            .expect("a time-triggered change");
+        // the first tick that ends at or after the change; its duty is the first to act on
+        // the new road, and from the next tick on the brake gets 0
+        let ends_after = (1u64..)
+            .find(|n| *n as f64 * s.plant.period_s >= change_s - 1e-9)
+            .expect("a tick");
+        let release = Fault::new(FaultKind::BrakeReleased, ends_after + 1, u64::MAX);
+        engine.with_link(release).run(&mut recorder);
+    } else {
+        let mut engine = engine;
+        engine.run(&mut recorder);
     }
-    let mut controller = Controller::new(params).expect("controller");
-    let mut sim = s.simulator();
-    let lugre = s.plant.friction.lugre;
-    let change_s = s.road.changes[0]
-        .at_time_s
-        .expect("a time-triggered change");
-    let mut duty = 0.0;
-    let mut samples = Vec::new();
-    loop {
-        let sample = sim.step(&Command::brake(duty));
-        let t = sample.truth;
-        let true_mu = lugre::steady_state_mu(&lugre, t.road_alpha, TARGET, t.road_speed_m_s);
-        let out = controller.step(&controller_inputs(&sample, true, true_mu));
-        duty = if t.time_s >= change_s - 1e-9 {
-            0.0
-        } else {
-            out.duty
-        };
-        samples.push(sample);
-        if sample.stop.is_some() {
-            return samples;
-        }
-    }
+    recorder.records.iter().map(|r| r.sample).collect()
 }
 
 /// The instantaneous brake recomputed once per tick from the true state (module docs).
@@ -222,12 +215,11 @@ fn truth_zoh(s: &Scenario) -> Vec<Sample> {
     let (r1, r2) = (rig.upper_radius_m, rig.lower_radius_m);
     let (j1, j2) = (rig.upper_inertia_kg_m2, rig.lower_inertia_kg_m2);
     let (sin_phi, cos_phi) = rig.lever_sin_cos();
-    let mut sim = s.simulator();
-    sim.engage_ideal_slip(TARGET);
-    let mut samples: Vec<Sample> = Vec::new();
-    let mut duty = 0.0;
-    loop {
-        let sample = sim.step(&Command::brake(duty));
+    let gain_nm = s.plant.actuator.gain_nm;
+    let torque_law = move |_tick: u64, last: Option<&Sample>| {
+        let Some(sample) = last else {
+            return Command::brake(0.0);
+        };
         let t = sample.truth;
         let (w1, w2, mu) = (t.upper_omega_rad_s, t.lower_omega_rad_s, t.mu);
         // dw1/dt - (w1 / w2) dw2/dt = -(r2 w2 / r1) dslip/dt, with dslip/dt the wanted return;
@@ -245,12 +237,13 @@ fn truth_zoh(s: &Scenario) -> Vec<Sample> {
         let ratio = w1 / w2;
         let tau = ((wanted - a1 + ratio * a2) / (b1 - ratio * b2)).max(0.0);
         // the linear instantaneous actuator of `Variant::scenario(.., true)`
-        duty = (tau / s.plant.actuator.gain_nm).clamp(0.0, 1.0);
-        samples.push(sample);
-        if sample.stop.is_some() {
-            return samples;
-        }
-    }
+        Command::brake((tau / gain_nm).clamp(0.0, 1.0))
+    };
+    let mut run = OpenLoop::new(s, torque_law);
+    run.simulator_mut().engage_ideal_slip(TARGET);
+    let mut recorder = Recorder::default();
+    run.run(&mut recorder);
+    recorder.records.iter().map(|r| r.sample).collect()
 }
 
 fn fmt_opt(x: Option<f64>) -> String {
@@ -348,7 +341,7 @@ fn run_variant(v: &Variant, transition: RoadTransition) {
     report(
         v,
         "ideal-slip",
-        &rig_sim::run_ideal_slip(&s, TARGET).samples,
+        &rig_loop::run_ideal_slip(&s, TARGET).samples,
         &s,
     );
     let fast = v.scenario(transition, true);

@@ -13,7 +13,7 @@
 //! brake lag limit the gain.
 
 use abs_rt::controller::{ControllerKind, ControllerParams};
-use absrig::commands::run::run_closed_loop;
+use rig_loop::{ClosedLoop, RunOptions};
 use rig_sim::Scenario;
 
 const SCENARIOS: [&str; 4] = ["wet", "frozen", "wet-to-frozen", "frozen-to-wet"];
@@ -22,9 +22,9 @@ fn rmse(scenarios: &[Scenario], p: ControllerParams) -> Vec<f64> {
     scenarios
         .iter()
         .map(|s| {
-            run_closed_loop(s, p, false, false)
+            ClosedLoop::new(RunOptions::new(s.clone()).controller(p))
                 .unwrap()
-                .report
+                .run(&mut ())
                 .slip_rmse
         })
         .collect()

@@ -33,6 +33,10 @@ pub enum Command {
 /// Arguments of `absrig compare`.
 #[derive(Debug, Args)]
 pub struct CompareArgs {
+    /// Scenario to score (built-in name or TOML file); repeat for several. Default: the five
+    /// built-in scenarios.
+    #[arg(long = "scenario")]
+    pub scenarios: Vec<String>,
     /// Print one JSON object instead of the Markdown scorecard.
     #[arg(long)]
     pub json: bool,

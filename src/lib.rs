@@ -8,7 +8,6 @@
 
 pub mod cli;
 pub mod commands;
-pub mod overrides;
 pub mod report;
 
 /// Version of this package, printed in every JSON report as `version`.

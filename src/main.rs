@@ -39,7 +39,16 @@ fn dispatch(cli: Cli) -> anyhow::Result<()> {
         }
         Some(Command::Run(args)) => run_command(&args),
         Some(Command::Compare(args)) => {
-            let report = compare::run()?;
+            let report = if args.scenarios.is_empty() {
+                compare::run_builtin()?
+            } else {
+                let scenarios = args
+                    .scenarios
+                    .iter()
+                    .map(|s| rig_sim::Scenario::resolve(s))
+                    .collect::<Result<Vec<_>, _>>()?;
+                compare::run(&scenarios)?
+            };
             if args.json {
                 print_json(&report)
             } else {
@@ -77,17 +86,19 @@ fn dispatch(cli: Cli) -> anyhow::Result<()> {
 
 /// `absrig run` (also the main job, with the demo's arguments).
 fn run_command(args: &RunArgs) -> anyhow::Result<()> {
-    let scenario = rig_sim::Scenario::resolve(&args.scenario)?;
-    let kind = run::controller_kind(args.controller.as_deref(), &scenario)?;
-    let params = run::controller_params(kind, &scenario)?;
-    let result = run::run_closed_loop(&scenario, params, args.csv.is_some(), args.realtime)?;
-    if let Some(path) = &args.csv {
-        run::write_csv(path, &result.ticks)?;
+    let report = run::run(&run::RunRequest {
+        scenario: &args.scenario,
+        controller: args.controller.as_deref(),
+        realtime: args.realtime,
+        csv: args.csv.as_deref(),
+    })?;
+    for warning in &report.summary.warnings {
+        eprintln!("warning: {warning}");
     }
     if args.json {
-        print_json(&result.report)
+        print_json(&report)
     } else {
-        run::print_text(&result.report, args.csv.as_deref());
+        run::print_text(&report, args.csv.as_deref());
         Ok(())
     }
 }

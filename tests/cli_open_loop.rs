@@ -39,7 +39,7 @@ fn json_summary_and_csv() {
     assert_eq!(v["final_slip"], 1.0, "0.6 locks the wheel on frozen");
     let text = std::fs::read_to_string(&csv).unwrap();
     let mut lines = text.lines();
-    assert!(lines.next().unwrap().starts_with("time_s,duty,"));
+    assert!(lines.next().unwrap().starts_with("time_s,duty_applied,"));
     assert_eq!(lines.count() as u64, v["steps"].as_u64().unwrap());
 }
 

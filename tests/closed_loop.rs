@@ -3,23 +3,24 @@
 
 use abs_rt::controller::{ControllerKind, ControllerParams};
 use absrig::commands::compare;
-use absrig::commands::run::run_closed_loop;
-use rig_sim::{BUILTIN_SCENARIOS, Scenario, run_ideal_slip};
+use rig_loop::{BrakeSchedule, ClosedLoop, Recorder, RunOptions, RunSummary, run_ideal_slip};
+use rig_sim::{BUILTIN_SCENARIOS, Scenario};
 
-fn gs(name: &str) -> absrig::commands::run::ClosedLoopRun {
-    run_closed_loop(
-        &Scenario::builtin(name).unwrap(),
-        ControllerParams::DEFAULT,
-        true,
-        false,
-    )
-    .unwrap()
+/// A closed-loop run of `options` with every record kept.
+fn run(options: RunOptions) -> (RunSummary, Recorder) {
+    let mut recorder = Recorder::default();
+    let summary = ClosedLoop::new(options).unwrap().run(&mut recorder);
+    (summary, recorder)
+}
+
+fn gs(name: &str) -> RunSummary {
+    run(RunOptions::new(Scenario::builtin(name).unwrap())).0
 }
 
 #[test]
 fn slip_tracking_on_wet_and_frozen() {
     for name in ["wet", "frozen"] {
-        let r = gs(name).report;
+        let r = gs(name);
         assert!(r.slip_rmse <= 0.003, "{name}: rmse {}", r.slip_rmse);
         assert!(
             r.slip_within_002 >= 0.99,
@@ -41,7 +42,7 @@ fn slip_tracking_on_wet_and_frozen() {
 #[test]
 fn road_changes_recover_quickly() {
     for name in ["wet-to-frozen", "frozen-to-wet"] {
-        let r = gs(name).report;
+        let r = gs(name);
         let rec = r.recovery_s.expect("recovers");
         assert!(rec <= 0.11, "{name}: recovery {rec}");
         let settle = r.alpha_settle_s.expect("settles");
@@ -52,7 +53,7 @@ fn road_changes_recover_quickly() {
 #[test]
 fn no_wheel_lock_anywhere() {
     for name in BUILTIN_SCENARIOS {
-        let r = gs(name).report;
+        let r = gs(name);
         assert_eq!(r.wheel_lock_s, 0.0, "{name}");
         assert!(r.max_slip < 0.5, "{name}: {}", r.max_slip);
     }
@@ -61,99 +62,67 @@ fn no_wheel_lock_anywhere() {
 #[test]
 fn dry_is_full_brake_without_wind_up() {
     let scenario = Scenario::builtin("dry").unwrap();
-    let run = gs("dry");
-    let none = run_closed_loop(
-        &scenario,
-        ControllerParams::with_kind(ControllerKind::None),
-        false,
-        false,
-    )
-    .unwrap();
-    let rel = run.report.stop_distance_m / none.report.stop_distance_m - 1.0;
+    let (gs, records) = run(RunOptions::new(scenario.clone()));
+    let none = run(RunOptions::new(scenario)
+        .kind(ControllerKind::None)
+        .unwrap())
+    .0;
+    let rel = gs.stop_distance_m / none.stop_distance_m - 1.0;
     assert!(
         rel <= 0.03,
         "dry: {:.3} vs none {:.3}",
-        run.report.stop_distance_m,
-        none.report.stop_distance_m
+        gs.stop_distance_m,
+        none.stop_distance_m
     );
     // the slip error stays negative (the target is out of reach) while the command is
     // saturated: the integral must not grow with it
-    let worst = run
-        .ticks
+    let worst = records
+        .records
         .iter()
-        .map(|t| t.out.integral_s.abs())
+        .map(|t| t.outputs.integral_s.abs())
         .fold(0.0, f64::max);
     assert!(worst < 2e-3, "integral wound up to {worst}");
-    assert!(run.report.saturated_frac > 0.9);
+    assert!(gs.saturated_frac > 0.9);
 }
 
 #[test]
 fn scorecard_ranks_gs_first() {
-    let card = compare::run().unwrap();
+    let card = compare::run_builtin().unwrap();
     for c in &card.checks {
-        // On dry the target slip is out of reach (the brake saturates): every ABS controller
-        // sits at full duty and slip_rmse only rewards a later stop. That one check is
-        // reported, not required (see the README's scorecard notes).
-        if c.name.starts_with("dry: gs has the smallest slip_rmse") {
-            continue;
-        }
         assert!(c.pass, "{}: {}", c.name, c.detail);
     }
+    // on dry the target slip is out of reach (the brake saturates): every ABS controller sits
+    // at full duty and slip_rmse only rewards a later stop, so it does not rank there
+    let dry: Vec<_> = card
+        .checks
+        .iter()
+        .filter(|c| c.name.starts_with("dry:"))
+        .collect();
+    assert!(
+        dry.iter()
+            .any(|c| c.status == compare::Status::NotRanked && c.name.contains("unreachable")),
+        "{dry:?}"
+    );
+    assert!(dry.iter().all(|c| !c.name.contains("smallest slip_rmse")));
 }
 
 /// What a brake request after `preroll_ticks` of free rolling (road wheel held at the initial
 /// speed by its motor, no brake request) gives: alpha_hat on the last tick before onset and
-/// at the first braking tick, slip RMSE and share within 0.02 from 0.3 s after onset, and the
-/// stop distance from onset.
-fn brake_after_free_rolling(name: &str, preroll_ticks: u64) -> (f64, f64, f64, f64, f64) {
-    use abs_rt::controller::Controller;
-    use rig_sim::{Command, Drive};
-    let s = Scenario::builtin(name).unwrap();
-    let mut sim = s.simulator();
-    let mut c = Controller::new(ControllerParams::DEFAULT).unwrap();
-    let hold = s.initial_speed_m_s() / s.plant.rig.lower_radius_m;
-    let (mut duty, mut k) = (0.0, 0u64);
-    let mut window = absrig::commands::run::SlipWindow::default();
-    let (mut alpha_at_onset, mut onset_distance) = (f64::NAN, 0.0);
-    let mut alpha_before_onset = f64::NAN;
-    loop {
-        let braking = k >= preroll_ticks;
-        let sample = sim.step(&Command {
-            brake_duty: duty,
-            drive: if braking {
-                Drive::Released
-            } else {
-                Drive::HoldSpeed { target_rad_s: hold }
-            },
-            ideal_slip: None,
-        });
-        let t = sample.truth;
-        let out = c.step(&absrig::commands::run::controller_inputs(
-            &sample,
-            braking,
-            f64::NAN,
-        ));
-        if k == preroll_ticks {
-            (alpha_at_onset, onset_distance) = (out.alpha_hat, t.road_distance_m);
-        } else if k + 1 == preroll_ticks {
-            alpha_before_onset = out.alpha_hat;
-        }
-        duty = out.duty;
-        let since_onset = (k + 1).saturating_sub(preroll_ticks) as f64 * s.plant.period_s;
-        if braking && since_onset >= absrig::commands::run::SETTLE_WINDOW_S {
-            window.record(t.slip - 0.2);
-        }
-        k += 1;
-        if sample.stop.is_some() {
-            return (
-                alpha_before_onset,
-                alpha_at_onset,
-                window.rmse(),
-                window.within_band(),
-                t.road_distance_m - onset_distance,
-            );
-        }
-    }
+/// at the first braking tick, and the run's summary (times and distances from onset).
+fn brake_after_free_rolling(name: &str, preroll_ticks: u64) -> (f64, f64, RunSummary) {
+    let options = RunOptions::new(Scenario::builtin(name).unwrap())
+        .brake(BrakeSchedule::after_free_rolling(preroll_ticks));
+    let (mut before, mut at_onset) = (f64::NAN, f64::NAN);
+    let summary = ClosedLoop::new(options)
+        .unwrap()
+        .run(&mut rig_loop::on_tick(|r| {
+            if r.tick == preroll_ticks {
+                before = r.outputs.alpha_hat;
+            } else if r.tick == preroll_ticks + 1 {
+                at_onset = r.outputs.alpha_hat;
+            }
+        }));
+    (before, at_onset, summary)
 }
 
 /// Engagement: 0.3 s and 1 s of driven free rolling before the request. During it alpha
@@ -163,9 +132,10 @@ fn brake_after_free_rolling(name: &str, preroll_ticks: u64) -> (f64, f64, f64, f
 #[test]
 fn brake_request_after_free_rolling() {
     for name in ["wet", "frozen"] {
-        let (_, _, _, _, stop0) = brake_after_free_rolling(name, 0);
+        let stop0 = brake_after_free_rolling(name, 0).2.stop_distance_m;
         for preroll in [300, 1000] {
-            let (before, alpha, rmse, within, stop) = brake_after_free_rolling(name, preroll);
+            let (before, alpha, r) = brake_after_free_rolling(name, preroll);
+            let (rmse, within, stop) = (r.slip_rmse, r.slip_within_002, r.stop_distance_m);
             if preroll == 1000 {
                 // the drift the reset undoes did happen
                 assert!(before - alpha > 0.1, "{name}: alpha {before} before onset");
@@ -186,4 +156,34 @@ fn brake_request_after_free_rolling() {
             );
         }
     }
+}
+
+/// Reachability is decided from the plant, not from the name: a dry-like road under another
+/// name gets dry's verdict, a wet-like one is still ranked by slip RMSE.
+#[test]
+fn ranking_follows_the_plant_not_the_name() {
+    let parse = |text: &str| Scenario::from_toml_str(text, "test", true).unwrap();
+    let asphalt = parse("name = \"asphalt-test-track\"\n[road]\ninitial_alpha = 0.11\n");
+    let rain = parse("name = \"rain\"\n[road]\ninitial_alpha = 0.5\n");
+    let card = compare::run(&[asphalt, rain]).unwrap();
+    let ranking = |scenario: &str| {
+        card.checks
+            .iter()
+            .find(|c| {
+                c.name.starts_with(&format!("{scenario}: ")) && c.name.contains("slip_rmse")
+                    || c.name.starts_with(&format!("{scenario}: target slip"))
+            })
+            .unwrap()
+            .clone()
+    };
+    let a = ranking("asphalt-test-track");
+    assert_eq!(a.status, compare::Status::NotRanked, "{a:?}");
+    assert!(
+        a.name.contains("target slip unreachable") && a.pass,
+        "{a:?}"
+    );
+    let r = ranking("rain");
+    assert_eq!(r.status, compare::Status::Pass, "{r:?}");
+    assert!(r.name.contains("smallest slip_rmse"), "{r:?}");
+    assert!(card.checks.iter().all(|c| c.pass), "{:?}", card.checks);
 }

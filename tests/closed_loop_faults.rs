@@ -17,9 +17,11 @@
 //!   controller releases the brake;
 //! * `nan-mu`: `true_mu` is NaN for 50 ticks (ignored by `gs`; an `oracle` input).
 
-use abs_rt::controller::{Controller, ControllerParams, Inputs};
-use absrig::commands::run::controller_inputs;
-use rig_sim::{Command, Scenario};
+use rig_loop::{
+    BrakeSchedule, ClosedLoop, Direct, Fault as LinkFault, FaultKind, Link, Observer, RunOptions,
+    TickRecord,
+};
+use rig_sim::Scenario;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Fault {
@@ -49,6 +51,32 @@ impl Fault {
     }
 }
 
+impl Fault {
+    /// The link that injects this fault from rig tick `start`.
+    fn link(self, start: u64) -> Box<dyn Link> {
+        let kind = match self {
+            Self::None => return Box::new(Direct),
+            Self::Spike => FaultKind::CountOffset {
+                upper: 1000,
+                lower: 0,
+            },
+            Self::LowerSpike => FaultKind::CountOffset {
+                upper: 0,
+                lower: -1000,
+            },
+            // one sample whose counts went back (a wrap or a reversed glitch)
+            Self::Backwards => FaultKind::CountOffset {
+                upper: -200,
+                lower: -200,
+            },
+            Self::Dropped | Self::DroppedLong => FaultKind::Lost,
+            Self::Repeated | Self::Stalled => FaultKind::Repeated,
+            Self::NanMu => FaultKind::TrueMu(f64::NAN),
+        };
+        Box::new(LinkFault::new(kind, start, self.ticks()))
+    }
+}
+
 #[derive(Debug)]
 struct Outcome {
     stop_distance_m: f64,
@@ -59,82 +87,77 @@ struct Outcome {
     back_in_band_s: f64,
 }
 
-fn run(scenario: &str, fault_tick: u64, fault: Fault) -> Outcome {
-    let s = Scenario::builtin(scenario).unwrap();
-    let mut sim = s.simulator();
-    let mut c = Controller::new(ControllerParams::DEFAULT).unwrap();
-    let mut duty = 0.0;
-    let (mut max_error, mut flagged) = (0.0f64, 0u64);
-    let mut last_inputs: Option<Inputs> = None;
-    let (mut last_out_of_band, mut in_band_run) = (None::<u64>, 0u64);
-    let mut back = None;
-    loop {
-        let sample = sim.step(&Command::brake(duty));
-        let t = sample.truth;
-        let k = sample.measured.tick;
-        let mut inputs = controller_inputs(&sample, true, 0.17);
-        // the fault acts on the ticks [fault_tick, fault_tick + fault.ticks())
-        let active = k >= fault_tick && k - fault_tick < fault.ticks();
-        let deliveries: u64 = match fault {
-            _ if !active => 1,
-            Fault::Spike => {
-                inputs.upper_counts += 1000;
-                1
-            }
-            Fault::LowerSpike => {
-                inputs.lower_counts -= 1000;
-                1
-            }
-            Fault::Backwards => {
-                // one sample whose counts went back (a wrap or a reversed glitch)
-                inputs.upper_counts -= 200;
-                inputs.lower_counts -= 200;
-                1
-            }
-            Fault::Dropped | Fault::DroppedLong => 0,
-            Fault::NanMu => {
-                inputs.true_mu = f64::NAN;
-                1
-            }
-            Fault::None | Fault::Repeated | Fault::Stalled => 1,
-        };
-        let stale = active && matches!(fault, Fault::Repeated | Fault::Stalled);
-        if stale && let Some(prev) = last_inputs {
-            inputs = prev; // the old sample again
+/// Watches the slip after the fault and the controller's flags.
+struct AfterFault {
+    fault_tick: u64,
+    max_error: f64,
+    flagged: u64,
+    last_out_of_band: Option<u64>,
+    in_band_run: u64,
+    back: Option<f64>,
+    stop_distance_m: f64,
+}
+
+impl AfterFault {
+    fn new(fault_tick: u64) -> Self {
+        Self {
+            fault_tick,
+            max_error: 0.0,
+            flagged: 0,
+            last_out_of_band: None,
+            in_band_run: 0,
+            back: None,
+            stop_distance_m: f64::NAN,
         }
-        for _ in 0..deliveries {
-            let out = c.step(&inputs);
-            assert!(out.duty.is_finite() && (0.0..=1.0).contains(&out.duty));
-            duty = out.duty;
-            flagged += u64::from(out.flags.fault());
+    }
+
+    fn outcome(&self) -> Outcome {
+        Outcome {
+            stop_distance_m: self.stop_distance_m,
+            max_error_after_fault: self.max_error,
+            flagged_ticks: self.flagged,
+            back_in_band_s: self.back.unwrap_or(f64::INFINITY),
         }
-        if !stale {
-            last_inputs = Some(inputs);
+    }
+}
+
+impl Observer for AfterFault {
+    fn on_tick(&mut self, r: &TickRecord) {
+        let (t, k, fault_tick) = (r.sample.truth, r.tick, self.fault_tick);
+        if r.stepped() {
+            let duty = r.outputs.duty;
+            assert!(duty.is_finite() && (0.0..=1.0).contains(&duty));
+            self.flagged += u64::from(r.outputs.flags.fault());
         }
         if (fault_tick..fault_tick + 300).contains(&k) {
-            max_error = max_error.max((t.slip - 0.2).abs());
+            self.max_error = self.max_error.max((t.slip - 0.2).abs());
         }
-        if k >= fault_tick && back.is_none() {
+        if k >= fault_tick && self.back.is_none() {
             if (t.slip - 0.2).abs() > 0.02 {
-                last_out_of_band = Some(k);
-                in_band_run = 0;
+                self.last_out_of_band = Some(k);
+                self.in_band_run = 0;
             } else {
-                in_band_run += 1;
-                if in_band_run >= 50 {
-                    back =
-                        Some(last_out_of_band.map_or(0.0, |o| (o + 1 - fault_tick) as f64 * 1e-3));
+                self.in_band_run += 1;
+                if self.in_band_run >= 50 {
+                    self.back = Some(
+                        self.last_out_of_band
+                            .map_or(0.0, |o| (o + 1 - fault_tick) as f64 * 1e-3),
+                    );
                 }
             }
         }
-        if sample.stop.is_some() {
-            return Outcome {
-                stop_distance_m: t.road_distance_m,
-                max_error_after_fault: max_error,
-                flagged_ticks: flagged,
-                back_in_band_s: back.unwrap_or(f64::INFINITY),
-            };
-        }
+        self.stop_distance_m = t.road_distance_m;
     }
+}
+
+fn run(scenario: &str, fault_tick: u64, fault: Fault) -> Outcome {
+    let options = RunOptions::new(Scenario::builtin(scenario).unwrap());
+    let mut watch = AfterFault::new(fault_tick);
+    ClosedLoop::new(options)
+        .unwrap()
+        .with_link(fault.link(fault_tick))
+        .run(&mut watch);
+    watch.outcome()
 }
 
 /// The faults, each on its own run.
@@ -215,28 +238,22 @@ fn injected_faults_at_the_road_change_are_flagged_and_survived() {
 /// |slip - 0.2| from 0.3 s after it to the stop (measured: 0.230 / 0.0018 on wet, 0.212 /
 /// 0.0027 on frozen).
 fn release_and_reapply(scenario: &str) -> (f64, f64) {
-    let s = Scenario::builtin(scenario).unwrap();
-    let mut sim = s.simulator();
-    let mut c = Controller::new(ControllerParams::DEFAULT).unwrap();
     let (release, reapply) = (1000u64, 1100u64);
-    let (mut duty, mut max_slip, mut max_error) = (0.0, 0.0f64, 0.0f64);
-    loop {
-        let sample = sim.step(&Command::brake(duty));
-        let k = sample.measured.tick;
-        let request = !(release..reapply).contains(&k);
-        let out = c.step(&controller_inputs(&sample, request, f64::NAN));
-        duty = out.duty;
-        let t = sample.truth;
-        if k >= reapply {
-            max_slip = max_slip.max(t.slip);
-        }
-        if k >= reapply + 300 {
-            max_error = max_error.max((t.slip - 0.2).abs());
-        }
-        if sample.stop.is_some() {
-            return (max_slip, max_error);
-        }
-    }
+    let options = RunOptions::new(Scenario::builtin(scenario).unwrap())
+        .brake(BrakeSchedule::from_start().with_release(release..reapply));
+    let (mut max_slip, mut max_error) = (0.0f64, 0.0f64);
+    ClosedLoop::new(options)
+        .unwrap()
+        .run(&mut rig_loop::on_tick(|r| {
+            let (k, slip) = (r.tick, r.sample.truth.slip);
+            if k >= reapply {
+                max_slip = max_slip.max(slip);
+            }
+            if k >= reapply + 300 {
+                max_error = max_error.max((slip - 0.2).abs());
+            }
+        }));
+    (max_slip, max_error)
 }
 
 #[test]

@@ -21,8 +21,9 @@
 //! 4. every run here with a smaller `slip_rmse` than `lqr-fixed` stops more than 1 % behind
 //!    `oracle`, which must-show 3 also requires of `gs`.
 
-use abs_rt::controller::{ControllerKind, ControllerParams};
-use absrig::commands::run::{SETTLE_WINDOW_S, SlipWindow, run_closed_loop};
+use abs_rt::controller::ControllerKind;
+use rig_loop::metrics::{SETTLE_WINDOW_S, SlipWindow};
+use rig_loop::{ClosedLoop, OpenLoop, Recorder, RunOptions};
 use rig_sim::{Command, Scenario};
 
 /// What the scorecard needs from one dry run.
@@ -37,33 +38,32 @@ struct DryRun {
 /// Full brake after `delay_ticks` ticks at zero duty, scored like `absrig run` (no road
 /// changes on dry, so the window is simply [0.3 s, stop]).
 fn delayed_full_brake(scenario: &Scenario, delay_ticks: u64) -> DryRun {
-    let mut sim = scenario.simulator();
-    let (mut window, mut tick, mut speed_at_window) = (SlipWindow::default(), 0u64, f64::NAN);
-    loop {
-        let duty = if tick < delay_ticks { 0.0 } else { 1.0 };
-        tick += 1;
-        let s = sim.step(&Command::brake(duty));
-        let t = s.truth;
+    let brake_after_delay = |tick: u64, _: Option<&rig_sim::Sample>| {
+        Command::brake(if tick <= delay_ticks { 0.0 } else { 1.0 })
+    };
+    let (mut window, mut speed_at_window) = (SlipWindow::default(), f64::NAN);
+    let (last, _) = OpenLoop::new(scenario, brake_after_delay).run(&mut rig_loop::on_tick(|r| {
+        let t = r.sample.truth;
         if t.time_s >= SETTLE_WINDOW_S {
             if speed_at_window.is_nan() {
                 speed_at_window = t.road_speed_m_s;
             }
             window.record(t.slip - 0.2);
         }
-        if s.stop.is_some() {
-            return DryRun {
-                stop_distance_m: t.road_distance_m,
-                slip_rmse: window.rmse(),
-                speed_at_window_m_s: speed_at_window,
-            };
-        }
+    }));
+    DryRun {
+        stop_distance_m: last.sample.truth.road_distance_m,
+        slip_rmse: window.rmse(),
+        speed_at_window_m_s: speed_at_window,
     }
 }
 
 fn closed_loop(scenario: &Scenario, kind: ControllerKind) -> DryRun {
-    let run = run_closed_loop(scenario, ControllerParams::with_kind(kind), true, false).unwrap();
-    let speed = run
-        .ticks
+    let options = RunOptions::new(scenario.clone()).kind(kind).unwrap();
+    let mut recorder = Recorder::default();
+    let summary = ClosedLoop::new(options).unwrap().run(&mut recorder);
+    let speed = recorder
+        .records
         .iter()
         .find(|t| t.sample.truth.time_s >= SETTLE_WINDOW_S)
         .unwrap()
@@ -71,8 +71,8 @@ fn closed_loop(scenario: &Scenario, kind: ControllerKind) -> DryRun {
         .truth
         .road_speed_m_s;
     DryRun {
-        stop_distance_m: run.report.stop_distance_m,
-        slip_rmse: run.report.slip_rmse,
+        stop_distance_m: summary.stop_distance_m,
+        slip_rmse: summary.slip_rmse,
         speed_at_window_m_s: speed,
     }
 }

@@ -17,8 +17,10 @@
 //! the commit what moved and by how much: without it this test prints the largest deviation
 //! per column.
 
-use abs_rt::controller::{ControllerKind, ControllerParams};
-use absrig::commands::run::{CSV_HEADER, RunReport, Tick, run_closed_loop, write_csv_to};
+use abs_rt::controller::ControllerKind;
+use rig_loop::csv::write_table;
+use rig_loop::fields::Columns;
+use rig_loop::{ClosedLoop, Recorder, RunOptions, RunSummary, TickRecord};
 use rig_sim::Scenario;
 use std::path::{Path, PathBuf};
 
@@ -50,9 +52,9 @@ fn fnv1a64(bytes: &[u8]) -> u64 {
 }
 
 /// What `absrig run --csv` writes for these ticks.
-fn csv_bytes(ticks: &[Tick]) -> Vec<u8> {
+fn csv_bytes(ticks: &[TickRecord]) -> Vec<u8> {
     let mut bytes = Vec::new();
-    write_csv_to(&mut bytes, ticks).unwrap();
+    write_table(&mut bytes, &Columns::closed_loop(), ticks).unwrap();
     bytes
 }
 
@@ -68,7 +70,7 @@ fn opt(x: Option<f64>) -> String {
     x.map_or_else(|| "nan".into(), |v| v.to_string())
 }
 
-fn summary_row(case: &str, r: &RunReport) -> String {
+fn summary_row(case: &str, r: &RunSummary) -> String {
     format!(
         "{case},{},{},{},{},{},{},{},{},{},{},{},{},{}",
         r.stop_distance_m,
@@ -87,8 +89,8 @@ fn summary_row(case: &str, r: &RunReport) -> String {
     )
 }
 
-fn decimated(ticks: &[Tick]) -> Vec<Tick> {
-    let mut kept: Vec<Tick> = ticks.iter().step_by(EVERY).copied().collect();
+fn decimated(ticks: &[TickRecord]) -> Vec<TickRecord> {
+    let mut kept: Vec<TickRecord> = ticks.iter().step_by(EVERY).copied().collect();
     if ticks.len() % EVERY != 1 {
         kept.extend(ticks.last().copied());
     }
@@ -165,24 +167,22 @@ fn closed_loop_matches_the_golden_runs() {
     let mut failures = Vec::new();
     for (scenario, kind) in CASES {
         let case = case_name(scenario, kind);
-        let run = run_closed_loop(
-            &Scenario::builtin(scenario).unwrap(),
-            ControllerParams::with_kind(kind),
-            true,
-            false,
-        )
-        .unwrap();
-        summary.push(summary_row(&case, &run.report));
-        digests.push(format!("{case},{:016x}", fnv1a64(&csv_bytes(&run.ticks))));
+        let options = RunOptions::new(Scenario::builtin(scenario).unwrap())
+            .kind(kind)
+            .unwrap();
+        let mut run = Recorder::default();
+        let report = ClosedLoop::new(options).unwrap().run(&mut run);
+        summary.push(summary_row(&case, &report));
+        digests.push(format!("{case},{:016x}", fnv1a64(&csv_bytes(&run.records))));
         let file = dir.join(format!("{case}.csv"));
-        let actual = csv_bytes(&decimated(&run.ticks));
+        let actual = csv_bytes(&decimated(&run.records));
         if bless {
             std::fs::write(&file, &actual).unwrap();
         } else {
             let golden = std::fs::read_to_string(&file)
                 .unwrap_or_else(|e| panic!("{}: {e}; run scripts/bless_replay.sh", file.display()));
             let actual = String::from_utf8(actual).unwrap();
-            if let Err(e) = compare(&case, CSV_HEADER, &golden, &actual, 0) {
+            if let Err(e) = compare(&case, &Columns::closed_loop().header(), &golden, &actual, 0) {
                 failures.push(e);
             }
         }

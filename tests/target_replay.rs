@@ -13,8 +13,7 @@
 //! `Outputs::bits_digest` of all output fields (gain, theta, integral, phase, flags, ...).
 //! `brake_request` is true throughout.
 
-use abs_rt::controller::ControllerParams;
-use absrig::commands::run::run_closed_loop;
+use rig_loop::{ClosedLoop, Recorder, RunOptions};
 use rig_sim::Scenario;
 use std::path::{Path, PathBuf};
 
@@ -27,30 +26,29 @@ fn data_file() -> PathBuf {
 }
 
 fn encode() -> Vec<u8> {
-    let run = run_closed_loop(
-        &Scenario::builtin(SCENARIO).unwrap(),
-        ControllerParams::DEFAULT,
-        true,
-        false,
-    )
-    .unwrap();
-    let n = u32::try_from(run.ticks.len()).unwrap();
-    let mut bytes = Vec::with_capacity(16 + run.ticks.len() * RECORD_BYTES);
+    let mut run = Recorder::default();
+    ClosedLoop::new(RunOptions::new(Scenario::builtin(SCENARIO).unwrap()))
+        .unwrap()
+        .run(&mut run);
+    let n = u32::try_from(run.records.len()).unwrap();
+    let mut bytes = Vec::with_capacity(16 + run.records.len() * RECORD_BYTES);
     bytes.extend_from_slice(MAGIC);
     bytes.extend_from_slice(&n.to_le_bytes());
     bytes.extend_from_slice(&u32::try_from(RECORD_BYTES).unwrap().to_le_bytes());
-    for t in &run.ticks {
-        let m = t.sample.measured;
+    for r in &run.records {
+        // the inputs as the controller received them
+        let m = r.delivered.expect("every sample reaches the controller");
         let tick = u32::try_from(m.tick).expect("tick fits u32");
         let upper = i32::try_from(m.upper_counts).expect("upper_counts fits i32");
         let lower = i32::try_from(m.lower_counts).expect("lower_counts fits i32");
         bytes.extend_from_slice(&tick.to_le_bytes());
         bytes.extend_from_slice(&upper.to_le_bytes());
         bytes.extend_from_slice(&lower.to_le_bytes());
-        for v in [t.true_mu, t.out.duty, t.out.mu_hat, t.out.alpha_hat] {
+        let out = &r.outputs;
+        for v in [m.true_mu, out.duty, out.mu_hat, out.alpha_hat] {
             bytes.extend_from_slice(&v.to_le_bytes());
         }
-        bytes.extend_from_slice(&t.out.bits_digest().to_le_bytes());
+        bytes.extend_from_slice(&out.bits_digest().to_le_bytes());
     }
     bytes
 }

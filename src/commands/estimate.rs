@@ -12,22 +12,28 @@
 //! * `alpha_settle_s` is the time from brake onset after which `|alpha_hat - alpha| / alpha`
 //!   stays within 5% until the stop.
 //!
+//! CSV columns (`--csv`, one row per tick; `rig_loop::fields`): `time_s`, `alpha_true`,
+//! `est_alpha`, `est_alpha_std`, `mu_sched_true`, `est_mu_sched`, `mu` (the simulator's
+//! instantaneous friction), `est_mu_inst`, `slip`.
+//!
 //! JSON keys (schema 1): `version`, `schema_version`, `command` = "estimate", `scenario`,
 //! `duty`, `measure`, `model`, `initial_alpha`, `stop_time_s`, `steps`, `alpha_true_final`,
 //! `alpha_hat_final`, `alpha_settle_s` (null if not settled at the stop),
 //! `mu_hat_abs_err_rms`, `mu_inst_abs_err_rms`, `slip_abs_err_max`, `degraded_ticks`.
 
-use std::io::Write;
-use std::path::Path;
-
+use abs_rt::EstimatorParams;
 use abs_rt::road_estimator::MeasurementMode;
-use abs_rt::{AlphaSettle, EstimatorInput, EstimatorParams, RoadEstimator};
 use anyhow::Context;
 use lugre::DynamicModel;
+use rig_loop::csv::CsvSink;
+use rig_loop::fields::Columns;
+use rig_loop::metrics::EstimatorMetrics;
+use rig_loop::{Constant, OpenLoop};
 use rig_sim::{Command, Scenario};
 use serde::Serialize;
 
 use crate::cli::{EstimateArgs, MeasureArg, ModelArg};
+use crate::commands::run::create_csv;
 use crate::report::Header;
 
 /// Schema version of the `estimate` report.
@@ -84,96 +90,49 @@ fn estimator_params(args: &EstimateArgs) -> EstimatorParams {
     }
 }
 
-/// Run the estimation for validated arguments.
+/// Run the estimation for validated arguments; the trajectory is streamed to `--csv`.
 pub fn run(args: &EstimateArgs) -> anyhow::Result<EstimateReport> {
     let scenario = Scenario::resolve(&args.scenario)?;
     let mut params = estimator_params(args);
-    crate::overrides::apply_estimator_overrides(&mut params, scenario.estimator.as_ref())?;
-    let mut estimator =
-        RoadEstimator::new(params).map_err(|e| anyhow::anyhow!("estimator parameters: {e:?}"))?;
-    let mut sim = scenario.simulator();
-    let lugre = scenario.plant.friction.lugre;
-    let mut settle = AlphaSettle::new(AlphaSettle::DEFAULT_TOLERANCE);
-    let mut csv = match &args.csv {
-        Some(path) => Some(open_csv(path).with_context(|| format!("--csv {}", path.display()))?),
-        None => None,
-    };
-    let command = Command::brake(args.duty);
-    let (mut sq_mu_hat, mut sq_mu_inst, mut slip_err, mut degraded, mut n) =
-        (0.0, 0.0, 0.0f64, 0u64, 0u64);
-    loop {
-        let sample = sim.step(&command);
-        let (t, m) = (&sample.truth, &sample.measured);
-        let out = estimator.step(&EstimatorInput {
-            duty: args.duty,
-            upper_counts: m.upper_counts,
-            lower_counts: m.lower_counts,
-        });
-        settle.record(t.time_s, out.road_alpha, t.road_alpha);
-        let mu_sched_true = lugre::steady_state_mu(
-            &lugre,
-            t.road_alpha,
-            params.scheduling_slip,
-            t.road_speed_m_s,
-        );
-        sq_mu_hat += (out.scheduling_mu - mu_sched_true).powi(2);
-        sq_mu_inst += (out.instantaneous_mu - t.mu).powi(2);
-        slip_err = slip_err.max((out.slip - t.slip).abs());
-        degraded += u64::from(out.health.degraded());
-        n += 1;
-        if let Some(w) = csv.as_mut() {
-            writeln!(
-                w,
-                "{},{},{},{},{},{},{},{},{}",
-                t.time_s,
-                t.road_alpha,
-                out.road_alpha,
-                out.road_alpha_std,
-                mu_sched_true,
-                out.scheduling_mu,
-                t.mu,
-                out.instantaneous_mu,
-                t.slip
-            )?;
+    rig_loop::config::apply_estimator_overrides(&mut params, scenario.estimator.as_ref())?;
+    let mut open_loop =
+        OpenLoop::new(&scenario, Constant(Command::brake(args.duty))).with_estimator(params)?;
+    let mut metrics = EstimatorMetrics::default();
+    match &args.csv {
+        Some(path) => {
+            let mut sink = CsvSink::new(create_csv(path)?, Columns::estimate());
+            open_loop.run(&mut (&mut metrics, &mut sink));
+            sink.finish()
+                .with_context(|| format!("--csv {}", path.display()))?;
         }
-        if sample.stop.is_some() {
-            if let Some(mut w) = csv {
-                w.flush()?;
-            }
-            return Ok(EstimateReport {
-                header: Header::new("estimate", SCHEMA_VERSION),
-                scenario: scenario.name.clone(),
-                duty: args.duty,
-                measure: match params.measurement {
-                    MeasurementMode::BothEncoders => "both",
-                    MeasurementMode::UpperEncoderOnly => "upper",
-                },
-                model: match params.friction_model {
-                    DynamicModel::AverageLumped => "lumped",
-                    DynamicModel::PointContact => "point-contact",
-                },
-                initial_alpha: params.initial_alpha,
-                stop_time_s: t.time_s,
-                steps: n,
-                alpha_true_final: t.road_alpha,
-                alpha_hat_final: out.road_alpha,
-                alpha_settle_s: settle.settle_time_s(),
-                mu_hat_abs_err_rms: (sq_mu_hat / n as f64).sqrt(),
-                mu_inst_abs_err_rms: (sq_mu_inst / n as f64).sqrt(),
-                slip_abs_err_max: slip_err,
-                degraded_ticks: degraded,
-            });
+        None => {
+            open_loop.run(&mut metrics);
         }
     }
-}
-
-fn open_csv(path: &Path) -> anyhow::Result<std::io::BufWriter<std::fs::File>> {
-    let mut w = std::io::BufWriter::new(std::fs::File::create(path)?);
-    writeln!(
-        w,
-        "time_s,alpha_true,alpha_hat,alpha_hat_std,mu_sched_true,mu_hat,mu_true,mu_inst_hat,slip_true"
-    )?;
-    Ok(w)
+    let f = metrics.figures();
+    Ok(EstimateReport {
+        header: Header::new("estimate", SCHEMA_VERSION),
+        scenario: scenario.name.clone(),
+        duty: args.duty,
+        measure: match params.measurement {
+            MeasurementMode::BothEncoders => "both",
+            MeasurementMode::UpperEncoderOnly => "upper",
+        },
+        model: match params.friction_model {
+            DynamicModel::AverageLumped => "lumped",
+            DynamicModel::PointContact => "point-contact",
+        },
+        initial_alpha: params.initial_alpha,
+        stop_time_s: f.stop_time_s,
+        steps: f.steps,
+        alpha_true_final: f.alpha_true_final,
+        alpha_hat_final: f.alpha_hat_final,
+        alpha_settle_s: f.alpha_settle_s,
+        mu_hat_abs_err_rms: f.mu_hat_abs_err_rms,
+        mu_inst_abs_err_rms: f.mu_inst_abs_err_rms,
+        slip_abs_err_max: f.slip_abs_err_max,
+        degraded_ticks: f.degraded_ticks,
+    })
 }
 
 /// Human-readable summary.

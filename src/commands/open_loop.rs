@@ -6,14 +6,22 @@
 //! (time locked), `lock_onset_s` (null if it never locked), `steps` (ticks), `period_s`,
 //! `initial_kinetic_energy_j`, `energy_balance_rel` (kinetic energy lost minus integrated
 //! dissipation, relative to the loss).
+//!
+//! CSV columns (`--csv`, one row per tick; `rig_loop::fields`): `time_s`, `duty_applied`,
+//! the wheel speeds, `road_speed_m_s`, `slip`, `mu`, `normal_force_n`, `brake_capacity_nm`,
+//! `brake_torque_nm`, `alpha_true`, `road_distance_m`, `locked`, the encoder counts and the
+//! differenced speeds.
 
-use std::io::Write;
 use std::path::Path;
 
 use anyhow::Context;
-use rig_sim::{OpenLoopSummary, Sample, Scenario, run_open_loop};
+use rig_loop::csv::CsvSink;
+use rig_loop::fields::Columns;
+use rig_loop::{OpenLoopSummary, run_open_loop, run_open_loop_observed};
+use rig_sim::Scenario;
 use serde::Serialize;
 
+use crate::commands::run::create_csv;
 use crate::report::Header;
 
 /// Schema version of the `open-loop` report.
@@ -34,54 +42,25 @@ pub struct OpenLoopReport {
     pub summary: OpenLoopSummary,
 }
 
-/// Run a scenario (built-in name or TOML file) at a constant duty; write the CSV if asked.
+/// Run a scenario (built-in name or TOML file) at a constant duty; stream the CSV if asked.
 pub fn run(scenario_name: &str, duty: f64, csv: Option<&Path>) -> anyhow::Result<OpenLoopReport> {
     let scenario = Scenario::resolve(scenario_name)?;
-    let run = run_open_loop(&scenario, duty, csv.is_some());
-    if let Some(path) = csv {
-        write_csv(path, duty, &run.samples).with_context(|| format!("--csv {}", path.display()))?;
-    }
+    let summary = match csv {
+        Some(path) => {
+            let mut sink = CsvSink::new(create_csv(path)?, Columns::open_loop());
+            let summary = run_open_loop_observed(&scenario, duty, &mut sink);
+            sink.finish()
+                .with_context(|| format!("--csv {}", path.display()))?;
+            summary
+        }
+        None => run_open_loop(&scenario, duty, false).summary,
+    };
     Ok(OpenLoopReport {
         header: Header::new("open-loop", SCHEMA_VERSION),
         scenario: scenario.name.clone(),
         period_s: scenario.plant.period_s,
-        summary: run.summary,
+        summary,
     })
-}
-
-/// Columns of the trajectory CSV.
-pub const CSV_HEADER: &str = "time_s,duty,upper_omega_rad_s,lower_omega_rad_s,road_speed_m_s,slip,mu,normal_force_n,brake_capacity_nm,brake_torque_nm,road_alpha,road_distance_m,locked,upper_counts,lower_counts,upper_speed_meas_rad_s,lower_speed_meas_rad_s";
-
-fn write_csv(path: &Path, duty: f64, samples: &[Sample]) -> anyhow::Result<()> {
-    let file = std::fs::File::create(path)?;
-    let mut out = std::io::BufWriter::new(file);
-    writeln!(out, "{CSV_HEADER}")?;
-    for s in samples {
-        let (t, m) = (&s.truth, &s.measured);
-        writeln!(
-            out,
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
-            t.time_s,
-            duty,
-            t.upper_omega_rad_s,
-            t.lower_omega_rad_s,
-            t.road_speed_m_s,
-            t.slip,
-            t.mu,
-            t.normal_force_n,
-            t.brake_capacity_nm,
-            t.brake_torque_nm,
-            t.road_alpha,
-            t.road_distance_m,
-            u8::from(t.locked),
-            m.upper_counts,
-            m.lower_counts,
-            m.upper_speed_rad_s,
-            m.lower_speed_rad_s
-        )?;
-    }
-    out.flush()?;
-    Ok(())
 }
 
 /// Human-readable summary.

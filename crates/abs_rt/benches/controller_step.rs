@@ -1,34 +1,51 @@
 //! One `Controller::step` (estimator predict + update, schedule, control law) in a braking
-//! state: the controller is warmed up for 300 ticks of a closed-loop wet stop against the
-//! simulated rig, then each iteration steps a copy of it with the next tick's inputs
-//! (`iter_batched_ref`: the copy is made in the untimed setup and the step works on it in
-//! place, so neither the copy nor a move of the 5.5 KB controller is timed).
+//! state: the controller is warmed up for 299 ticks of a closed-loop wet stop against the
+//! simulated rig (`rig_loop`), then each iteration steps a copy of it with the inputs of tick
+//! 300, which a link kept from it (`iter_batched_ref`: the copy is made in the untimed setup
+//! and the step works on it in place, so neither the copy nor a move of the 5.5 KB
+//! controller is timed).
 
 use abs_rt::controller::{Controller, ControllerKind, ControllerParams, Inputs};
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
-use rig_sim::{Command, Scenario};
+use rig_loop::{ClosedLoop, Link, RunOptions};
+use rig_sim::{Scenario, StopConditions};
 use std::hint::black_box;
+
+/// Ticks of the warm-up (the last one's sample is withheld and becomes the bench's input).
+const WARM_UP_TICKS: u64 = 300;
+
+/// Keeps the sample of one tick from the controller.
+#[derive(Debug, Default)]
+struct Withhold {
+    tick: u64,
+    kept: Option<Inputs>,
+}
+
+impl Link for Withhold {
+    fn to_controller(&mut self, tick: u64, inputs: Option<Inputs>) -> Option<Inputs> {
+        if tick == self.tick {
+            self.kept = inputs;
+            return None;
+        }
+        inputs
+    }
+}
 
 fn warmed(kind: ControllerKind) -> (Controller, Inputs) {
     let scenario = Scenario::builtin("wet").unwrap();
-    let mut sim = scenario.simulator();
-    let mut c = Controller::new(ControllerParams::with_kind(kind)).unwrap();
-    let mut duty = 0.0;
-    let mut inputs = None;
-    for _ in 0..300 {
-        let s = sim.step(&Command::brake(duty));
-        let i = Inputs {
-            tick: s.measured.tick,
-            upper_counts: s.measured.upper_counts,
-            lower_counts: s.measured.lower_counts,
-            brake_request: true,
-            true_mu: 0.17,
-        };
-        if let Some(prev) = inputs.replace(i) {
-            duty = c.step(&prev).duty;
-        }
-    }
-    (c, inputs.unwrap())
+    let stop = StopConditions {
+        time_limit_s: WARM_UP_TICKS as f64 * scenario.plant.period_s,
+        ..scenario.stop_conditions()
+    };
+    let options = RunOptions::new(scenario)
+        .controller(ControllerParams::with_kind(kind))
+        .stop_conditions(stop);
+    let mut engine = ClosedLoop::new(options).unwrap().with_link(Withhold {
+        tick: WARM_UP_TICKS,
+        kept: None,
+    });
+    engine.run(&mut ());
+    (*engine.controller(), engine.link().kept.unwrap())
 }
 
 fn controller_step(c: &mut Criterion) {

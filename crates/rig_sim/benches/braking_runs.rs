@@ -2,7 +2,8 @@
 //! road. Simulated seconds per wall second = stop time / measured time per run.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use rig_sim::{Scenario, run_open_loop};
+use rig_loop::run_open_loop;
+use rig_sim::Scenario;
 use std::hint::black_box;
 
 fn braking_runs(c: &mut Criterion) {

@@ -13,12 +13,13 @@
 //!   controllers carry. [`Scenario`] files (TOML) hold the initial speed, road profile, stop
 //!   conditions and plant overrides; [`Scenario::builtin`] gives `dry`, `wet`, `frozen`,
 //!   `wet-to-frozen` and `frozen-to-wet`.
-//! * [`run_open_loop`] brakes at a constant duty and summarizes the stop.
-//! * [`run_ideal_slip`] is the reference stop of an ABS controller: the slip held at exactly
-//!   a given value from brake onset by an ideal brake without lag or saturation
-//!   ([`Command::ideal_slip`], [`Simulator::engage_ideal_slip`]; the tire still follows the
-//!   LuGre dynamics and the lever Eq. (8)). The measured reference stops are in the README
-//!   ("The rig simulator").
+//! * [`Command::ideal_slip`] and [`Simulator::engage_ideal_slip`] hold the slip at exactly a
+//!   given value with an ideal brake without lag or saturation (the tire still follows the
+//!   LuGre dynamics and the lever Eq. (8)): the reference stop of an ABS controller.
+//!
+//! The simulator advances one tick per call and never loops on its own: runs (constant duty,
+//! ideal slip, closed loop) are driven by the engine of the `rig_loop` crate, which depends on
+//! this one.
 //!
 //! Sign convention: that of `lugre` (`v_rel = r2 w2 - r1 w1 >= 0` and `mu >= 0` in braking),
 //! with Eq. (5), (6), (8) as printed (ERRATA 4).
@@ -26,13 +27,12 @@
 //! Determinism: transcendental functions come from the pure-Rust `libm` crate, like the
 //! `no_std` crates, not from the platform's C library (whose `exp`, `sin`, `log` may pick
 //! CPU-specific code paths that differ in the last bit). The same seed therefore gives the
-//! same run on every machine, which `tests/replay.rs` relies on.
+//! same run on every machine, which the replay tests rely on.
 #![deny(missing_docs)]
 
 mod params;
 mod rng;
 mod road;
-mod run;
 mod scenario;
 mod sim;
 
@@ -42,7 +42,6 @@ pub use params::{
 };
 pub use rng::SplitMix64;
 pub use road::{RoadChange, RoadProfile, RoadTransition};
-pub use run::{OpenLoopRun, OpenLoopSummary, find_lock_threshold, run_ideal_slip, run_open_loop};
 pub use scenario::{BUILTIN_SCENARIOS, Scenario, StopSpec};
 pub use sim::{
     Command, Drive, FreeRolling, InitialState, Measurement, Sample, Simulator, StopConditions,

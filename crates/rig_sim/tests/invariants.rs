@@ -11,7 +11,8 @@
 //! exceed what the run started with.
 
 use proptest::prelude::*;
-use rig_sim::{Command, RoadProfile, Scenario};
+use rig_loop::{OpenLoop, Recorder};
+use rig_sim::{Command, RoadProfile, Sample, Scenario};
 
 fn duty() -> impl Strategy<Value = f64> {
     prop_oneof![
@@ -42,22 +43,24 @@ proptest! {
         let mut scenario = Scenario::new("prop", RoadProfile::step_at_time(alpha, 0.3, alpha_after));
         scenario.initial_speed_kmh = kmh;
         scenario.validate().unwrap();
-        let mut sim = scenario.simulator();
-        let ke0 = sim.kinetic_energy_j();
-        for (u, ticks) in duties {
-            for _ in 0..ticks {
-                let s = sim.step(&Command::brake(u));
-                let t = s.truth;
-                prop_assert!(t.upper_omega_rad_s >= 0.0 && t.lower_omega_rad_s >= 0.0);
-                prop_assert!((-0.05..=1.0).contains(&t.slip), "slip {}", t.slip);
-                for v in [t.mu, t.normal_force_n, t.bristle_z_m, t.brake_torque_nm, t.kinetic_energy_j] {
-                    prop_assert!(v.is_finite());
-                }
-                prop_assert!(t.brake_torque_nm <= t.brake_capacity_nm + 1e-9);
-                prop_assert!(t.kinetic_energy_j <= ke0 + 1e-9, "energy {} above the start {}", t.kinetic_energy_j, ke0);
-                if s.stop.is_some() {
-                    return Ok(());
-                }
+        // the command sequence: each duty held for its number of ticks
+        let schedule: Vec<f64> = duties.iter().flat_map(|(u, n)| std::iter::repeat_n(*u, *n)).collect();
+        let script = |tick: u64, _: Option<&Sample>| Command::brake(schedule[(tick - 1) as usize]);
+        let mut run = OpenLoop::new(&scenario, script);
+        let ke0 = run.simulator().kinetic_energy_j();
+        let mut samples = Recorder::default();
+        run.run_ticks(schedule.len() as u64, &mut samples);
+        for r in &samples.records {
+            let t = r.sample.truth;
+            prop_assert!(t.upper_omega_rad_s >= 0.0 && t.lower_omega_rad_s >= 0.0);
+            prop_assert!((-0.05..=1.0).contains(&t.slip), "slip {}", t.slip);
+            for v in [t.mu, t.normal_force_n, t.bristle_z_m, t.brake_torque_nm, t.kinetic_energy_j] {
+                prop_assert!(v.is_finite());
+            }
+            prop_assert!(t.brake_torque_nm <= t.brake_capacity_nm + 1e-9);
+            prop_assert!(t.kinetic_energy_j <= ke0 + 1e-9, "energy {} above the start {}", t.kinetic_energy_j, ke0);
+            if r.sample.stop.is_some() {
+                return Ok(());
             }
         }
     }

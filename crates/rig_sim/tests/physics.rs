@@ -1,8 +1,11 @@
 //! Physics checks of the rig simulator (issue "must show" 1-5).
 
+use rig_loop::{
+    Constant, OpenLoop, OpenLoopRun, find_lock_threshold, on_tick, run_ideal_slip, run_open_loop,
+};
 use rig_sim::{
     Command, Drive, InitialState, PlantParams, RoadProfile, Sample, Scenario, Simulator,
-    StopConditions, find_lock_threshold, run_ideal_slip, run_open_loop,
+    StopConditions,
 };
 
 const ROADS: [&str; 4] = ["dry", "wet", "frozen", "wet-to-frozen"];
@@ -13,7 +16,7 @@ fn record(scenario: &Scenario, duty: f64) -> Vec<Sample> {
 
 /// Kinetic energy lost since brake onset equals the integrated dissipation (tire, brake,
 /// bearings, minus motor work) within 1e-4 relative, at every 50th tick and at the last.
-fn assert_energy_balance(run: &rig_sim::OpenLoopRun, label: &str) {
+fn assert_energy_balance(run: &OpenLoopRun, label: &str) {
     let ke0 = run.summary.initial_kinetic_energy_j;
     for s in run.samples.iter().step_by(50).chain(run.samples.last()) {
         let t = &s.truth;
@@ -60,8 +63,6 @@ fn kinetic_energy_lost_equals_integrated_dissipation() {
         }
         // switching to ideal control by command only (impulse inside the first sub-step,
         // bristle transient kept), then back to duty control
-        let mut sim = scenario.simulator();
-        let ke0 = sim.kinetic_energy_j();
         let ideal = Command {
             ideal_slip: Some(0.2),
             ..Command::default()
@@ -70,18 +71,29 @@ fn kinetic_energy_lost_equals_integrated_dissipation() {
             brake_duty: 0.4,
             ..Command::default()
         };
-        for k in 0..1500 {
-            let t = sim.step(if k < 1000 { &ideal } else { &duty }).truth;
-            let lost = ke0 - t.kinetic_energy_j;
-            let dissipated = t.tire_dissipated_j + t.brake_dissipated_j + t.bearing_dissipated_j;
-            assert!(
-                (lost - dissipated).abs() <= 1e-4 * lost.abs().max(1e-3 * ke0),
-                "{name} command switch, tick {k}: lost {lost} dissipated {dissipated}"
-            );
-            if (1..1000).contains(&k) {
-                assert!((t.slip - 0.2).abs() < 1e-9, "{name} tick {k}: {}", t.slip);
-            }
-        }
+        let mut run = OpenLoop::new(
+            &scenario,
+            |tick: u64, _: Option<&Sample>| {
+                if tick <= 1000 { ideal } else { duty }
+            },
+        );
+        let ke0 = run.simulator().kinetic_energy_j();
+        run.run_ticks(
+            1500,
+            &mut on_tick(|r| {
+                let (k, t) = (r.tick - 1, r.sample.truth);
+                let lost = ke0 - t.kinetic_energy_j;
+                let dissipated =
+                    t.tire_dissipated_j + t.brake_dissipated_j + t.bearing_dissipated_j;
+                assert!(
+                    (lost - dissipated).abs() <= 1e-4 * lost.abs().max(1e-3 * ke0),
+                    "{name} command switch, tick {k}: lost {lost} dissipated {dissipated}"
+                );
+                if (1..1000).contains(&k) {
+                    assert!((t.slip - 0.2).abs() < 1e-9, "{name} tick {k}: {}", t.slip);
+                }
+            }),
+        );
     }
 }
 
@@ -215,8 +227,6 @@ fn ideal_slip_edge_cases() {
     // would need a driving torque, so the brake stays released and the wheel settles at its
     // free-rolling slip
     let v = scenario.initial_speed_m_s();
-    let mut sim = scenario.simulator();
-    let free_slip = sim.free_rolling_equilibrium(v).slip;
     let hold = Command {
         brake_duty: 0.0,
         drive: Drive::HoldSpeed {
@@ -224,12 +234,9 @@ fn ideal_slip_edge_cases() {
         },
         ideal_slip: Some(0.0),
     };
-    let mut last = None;
-    for _ in 0..2000 {
-        let s = sim.step(&hold);
-        last = Some(s);
-    }
-    let t = last.unwrap().truth;
+    let mut run = OpenLoop::new(&scenario, Constant(hold));
+    let free_slip = run.simulator().free_rolling_equilibrium(v).slip;
+    let t = run.run_ticks(2000, &mut ()).unwrap().sample.truth;
     assert_eq!(t.brake_torque_nm, 0.0);
     assert!(
         (t.slip - free_slip).abs() < 0.1 * free_slip,
@@ -244,31 +251,41 @@ fn ideal_slip_edge_cases() {
         ideal_slip: Some(f64::NAN),
     });
     assert!(s.truth.command_rejected && s.truth.brake_torque_nm == 0.0);
-    // back from ideal control to duty control, and from a lock to ideal control
-    let mut sim = scenario.simulator();
+    // back from ideal control to duty control, and from a lock to ideal control: 100 ticks
+    // locked (ideal slip 1), 1000 ticks at ideal slip 0.2, one tick of duty 0
     let ideal = |slip| Command {
         brake_duty: 0.0,
         drive: Drive::Released,
         ideal_slip: Some(slip),
     };
-    for _ in 0..100 {
-        sim.step(&ideal(1.0));
-    }
+    let script = |tick: u64, _: Option<&Sample>| match tick {
+        ..=100 => ideal(1.0),
+        101..=1100 => ideal(0.2),
+        _ => Command::default(),
+    };
     // released from the lock, the brake stays open while tire friction spins the wheel up,
     // then catches the slip at 0.2 and holds it
     let mut caught = None;
-    for k in 0..1000 {
-        let t = sim.step(&ideal(0.2)).truth;
-        assert!(t.slip >= 0.2 - 1e-9, "{k}: {}", t.slip);
-        if caught.is_none() && (t.slip - 0.2).abs() < 1e-9 {
-            caught = Some(k);
-        }
-        if caught.is_some() {
-            assert!(!t.locked && (t.slip - 0.2).abs() < 1e-9, "{k}: {}", t.slip);
-        }
-    }
+    let last = OpenLoop::new(&scenario, script)
+        .run_ticks(
+            1101,
+            &mut on_tick(|r| {
+                let (t, k) = (r.sample.truth, r.tick);
+                if !(101..=1100).contains(&k) {
+                    return;
+                }
+                assert!(t.slip >= 0.2 - 1e-9, "{k}: {}", t.slip);
+                if caught.is_none() && (t.slip - 0.2).abs() < 1e-9 {
+                    caught = Some(k);
+                }
+                if caught.is_some() {
+                    assert!(!t.locked && (t.slip - 0.2).abs() < 1e-9, "{k}: {}", t.slip);
+                }
+            }),
+        )
+        .unwrap();
     assert!(caught.is_some());
-    let s = sim.step(&Command::default());
+    let s = last.sample;
     assert!(s.truth.upper_omega_rad_s > 0.0 && !s.truth.command_rejected);
 }
 
@@ -283,7 +300,7 @@ fn free_rolling_settles_at_the_bearing_friction_slip() {
         let road = RoadProfile::constant(alpha);
         let v = kmh / 3.6;
         let w2 = v / params.rig.lower_radius_m;
-        let mut sim = Simulator::new(
+        let sim = Simulator::new(
             params,
             &road,
             InitialState::Explicit {
@@ -306,11 +323,12 @@ fn free_rolling_settles_at_the_bearing_friction_slip() {
             drive: Drive::HoldSpeed { target_rad_s: w2 },
             ideal_slip: None,
         };
-        let mut last = None;
-        for _ in 0..3000 {
-            last = Some(sim.step(&hold));
-        }
-        let slip = last.unwrap().truth.slip;
+        let slip = OpenLoop::from_simulator(sim, alpha, Constant(hold))
+            .run_ticks(3000, &mut ())
+            .unwrap()
+            .sample
+            .truth
+            .slip;
         assert!(
             (slip - predicted).abs() < 0.1 * predicted,
             "alpha {alpha} {kmh} km/h: settled {slip}, predicted {predicted}"
@@ -491,11 +509,15 @@ fn same_seed_is_bit_identical_and_another_seed_differs() {
 #[test]
 fn non_finite_duty_is_rejected_and_flagged() {
     let scenario = Scenario::builtin("wet").unwrap();
-    let mut sim = scenario.simulator();
-    for duty in [f64::NAN, f64::INFINITY, -3.0, 7.0] {
-        let s = sim.step(&Command::brake(duty));
-        assert_eq!(s.truth.command_rejected, !duty.is_finite());
-        assert!(s.truth.upper_omega_rad_s.is_finite() && s.truth.mu.is_finite());
-        assert!(s.truth.brake_capacity_nm <= scenario.plant.actuator.max_torque_nm());
-    }
+    let duties = [f64::NAN, f64::INFINITY, -3.0, 7.0];
+    let script = |tick: u64, _: Option<&Sample>| Command::brake(duties[(tick - 1) as usize]);
+    OpenLoop::new(&scenario, script).run_ticks(
+        4,
+        &mut on_tick(|r| {
+            let (s, duty) = (r.sample, duties[(r.tick - 1) as usize]);
+            assert_eq!(s.truth.command_rejected, !duty.is_finite());
+            assert!(s.truth.upper_omega_rad_s.is_finite() && s.truth.mu.is_finite());
+            assert!(s.truth.brake_capacity_nm <= scenario.plant.actuator.max_torque_nm());
+        }),
+    );
 }

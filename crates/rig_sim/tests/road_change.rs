@@ -4,7 +4,8 @@
 //! sigma1 = 4.95 s/m with a hard step gives 0.020, close to ERRATA 16's "at least 0.022
 //! even for an ideal actuator". `examples/road_change_study.rs` has the whole table, with controllers.
 
-use rig_sim::{RoadProfile, RoadTransition, Scenario, run_ideal_slip};
+use rig_loop::run_ideal_slip;
+use rig_sim::{RoadProfile, RoadTransition, Scenario};
 
 const PUBLISHED_SIGMA1_S_PER_M: f64 = 4.9487;
 const CHANGE_S: f64 = 0.5;

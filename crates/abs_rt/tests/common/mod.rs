@@ -1,10 +1,12 @@
 //! Shared helpers: estimator parameters from the plant's (tests only: `abs_rt` does not
-//! depend on `rig_sim`), and a closed run of plant + estimator.
+//! depend on `rig_sim`), and an open-loop run of the plant with the estimator attached, through
+//! `rig_loop`.
 #![allow(dead_code)]
 
 use abs_rt::road_estimator::{BrakeActuator, RigMechanics};
-use abs_rt::{AlphaSettle, EstimatorInput, EstimatorParams, RoadEstimator};
-use rig_sim::{Command, InitialState, PlantParams, Scenario, Simulator};
+use abs_rt::{AlphaSettle, EstimatorParams};
+use rig_loop::{Constant, Observer, OpenLoop, TickRecord};
+use rig_sim::{Command, PlantParams, Scenario};
 
 /// The estimator's parameters equal to a plant's (no mismatch).
 pub fn params_from_plant(plant: &PlantParams) -> EstimatorParams {
@@ -74,69 +76,77 @@ pub fn run_traced(
     scenario: &Scenario,
     duty: f64,
     est_params: EstimatorParams,
-    mut trace: impl FnMut(f64, &rig_sim::Sample, &abs_rt::EstimatorOutput),
+    trace: impl FnMut(f64, &rig_sim::Sample, &abs_rt::EstimatorOutput),
 ) -> RunFigures {
-    let mut sim = Simulator::new(
-        scenario.plant,
-        &scenario.road,
-        InitialState::FreeRolling {
-            road_speed_m_s: scenario.initial_speed_m_s(),
-        },
-        scenario.stop_conditions(),
-    );
-    let mut est = RoadEstimator::new(est_params).unwrap();
-    let cmd = Command::brake(duty);
-    let mut settle = AlphaSettle::default();
-    let mut samples: Vec<(f64, f64, f64)> = Vec::new();
-    let mut slip_sum = 0.0;
-    let mut max_slip_err: f64 = 0.0;
-    let mut nis_sum = 0.0;
-    let mut nis_n = 0u64;
-    let mut degraded = 0u64;
-    let mut alpha_at = [f64::NAN; 3];
-    loop {
-        let s = sim.step(&cmd);
-        let out = est.step(&EstimatorInput {
-            duty,
-            upper_counts: s.measured.upper_counts,
-            lower_counts: s.measured.lower_counts,
-        });
+    let mut watch = Figures {
+        trace,
+        settle: AlphaSettle::default(),
+        samples: Vec::new(),
+        slip_sum: 0.0,
+        max_slip_err: 0.0,
+        nis_sum: 0.0,
+        nis_n: 0,
+        degraded: 0,
+        alpha_at: [f64::NAN; 3],
+    };
+    let (last, _) = OpenLoop::new(scenario, Constant(Command::brake(duty)))
+        .with_estimator(est_params)
+        .unwrap()
+        .run(&mut watch);
+    let out = last.estimator.unwrap();
+    let samples = &watch.samples;
+    let half = samples.len() / 2;
+    let late: f64 =
+        samples[half..].iter().map(|x| x.1).sum::<f64>() / (samples.len() - half) as f64;
+    RunFigures {
+        settle_s: watch.settle.settle_time_s(),
+        final_alpha: out.road_alpha,
+        true_alpha: last.sample.truth.road_alpha,
+        mean_alpha_late: late,
+        stop_s: last.sample.truth.time_s,
+        mean_slip: watch.slip_sum / samples.len() as f64,
+        max_slip_err: watch.max_slip_err,
+        mean_nis: watch.nis_sum / watch.nis_n.max(1) as f64,
+        degraded_ticks: watch.degraded,
+        alpha_at: watch.alpha_at,
+    }
+}
+
+/// The observer behind [`run_traced`].
+struct Figures<F> {
+    trace: F,
+    settle: AlphaSettle,
+    samples: Vec<(f64, f64, f64)>,
+    slip_sum: f64,
+    max_slip_err: f64,
+    nis_sum: f64,
+    nis_n: u64,
+    degraded: u64,
+    alpha_at: [f64; 3],
+}
+
+impl<F: FnMut(f64, &rig_sim::Sample, &abs_rt::EstimatorOutput)> Observer for Figures<F> {
+    fn on_tick(&mut self, r: &TickRecord) {
+        let (s, out) = (&r.sample, r.estimator.unwrap());
         let t = s.truth.time_s;
-        trace(t, &s, &out);
-        settle.record(t, out.road_alpha, s.truth.road_alpha);
-        samples.push((t, out.road_alpha, s.truth.road_alpha));
-        slip_sum += s.truth.slip;
+        (self.trace)(t, s, &out);
+        self.settle.record(t, out.road_alpha, s.truth.road_alpha);
+        self.samples.push((t, out.road_alpha, s.truth.road_alpha));
+        self.slip_sum += s.truth.slip;
         if !out.health.initializing {
-            max_slip_err = max_slip_err.max((out.slip - s.truth.slip).abs());
+            self.max_slip_err = self.max_slip_err.max((out.slip - s.truth.slip).abs());
         }
         if let Some(n) = out.nis {
-            nis_sum += n;
-            nis_n += 1;
+            self.nis_sum += n;
+            self.nis_n += 1;
         }
         if out.health.degraded() {
-            degraded += 1;
+            self.degraded += 1;
         }
         for (i, at) in [0.1, 0.2, 0.3].iter().enumerate() {
             if (t - at).abs() < 0.5e-3 {
-                alpha_at[i] = out.road_alpha;
+                self.alpha_at[i] = out.road_alpha;
             }
-        }
-        if s.stop.is_some() {
-            let half = samples.len() / 2;
-            let late: f64 =
-                samples[half..].iter().map(|x| x.1).sum::<f64>() / (samples.len() - half) as f64;
-            return RunFigures {
-                settle_s: settle.settle_time_s(),
-                final_alpha: out.road_alpha,
-                true_alpha: s.truth.road_alpha,
-                mean_alpha_late: late,
-                stop_s: t,
-                mean_slip: slip_sum / samples.len() as f64,
-                max_slip_err,
-                mean_nis: nis_sum / nis_n.max(1) as f64,
-                degraded_ticks: degraded,
-                alpha_at,
-            };
         }
     }
 }

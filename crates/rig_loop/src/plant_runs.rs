@@ -1,10 +1,13 @@
-//! Open-loop braking runs: constant duty (or ideal slip control) from brake onset to a stop
-//! condition.
+//! The plant's reference runs: braking at a constant duty, the ideal slip-control stop, the
+//! lock threshold. They go through [`OpenLoop`] like every other loop.
 
 use serde::Serialize;
 
-use crate::scenario::Scenario;
-use crate::sim::{Command, Drive, Sample, StopReason};
+use rig_sim::{Command, Drive, Sample, Scenario, StopReason};
+
+use crate::observer::{Observer, Recorder};
+use crate::open_loop::{Constant, OpenLoop};
+use crate::record::TickRecord;
 
 /// Summary of an open-loop run (times from brake onset).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -46,91 +49,99 @@ pub struct OpenLoopRun {
     pub samples: Vec<Sample>,
 }
 
+/// The lock figures of an open-loop run.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+struct LockWatch {
+    max_slip: f64,
+    locked_ticks: u64,
+    lock_onset_s: Option<f64>,
+}
+
+impl Observer for LockWatch {
+    fn on_tick(&mut self, r: &TickRecord) {
+        let t = &r.sample.truth;
+        self.max_slip = self.max_slip.max(t.slip);
+        if t.locked {
+            self.locked_ticks += 1;
+            self.lock_onset_s.get_or_insert(t.time_s);
+        }
+    }
+}
+
 /// Brake with constant `duty` from the free-rolling equilibrium at the scenario's initial
-/// speed (motor released at onset) until a stop condition holds. The scenario must be valid.
+/// speed (motor released at onset) until a stop condition holds; `record` keeps every
+/// sample. The scenario must be valid.
 pub fn run_open_loop(scenario: &Scenario, duty: f64, record: bool) -> OpenLoopRun {
-    let command = Command::brake(duty);
-    run_constant(scenario, &command, record)
+    run_constant(scenario, &Command::brake(duty), record, &mut ())
+}
+
+/// [`run_open_loop`] reporting every tick to `observer` as well (a CSV writer, say).
+pub fn run_open_loop_observed(
+    scenario: &Scenario,
+    duty: f64,
+    observer: &mut impl Observer,
+) -> OpenLoopSummary {
+    run_constant(scenario, &Command::brake(duty), false, observer).summary
 }
 
 /// The ideal reference stop: hold the slip at exactly `slip` (clamped to `[0, 1]`) with an
 /// ideal, lag-free brake (`Command::ideal_slip`, see the simulator docs) from brake onset
 /// until a stop condition holds, the motor released. The run starts from the free-rolling
 /// equilibrium at the scenario's initial speed, put on the constraint at onset by
-/// [`Simulator::engage_ideal_slip`](crate::Simulator::engage_ideal_slip) (upper wheel
-/// snapped to the slip, its kinetic energy lost booked as brake dissipation, bristle at its
-/// steady state: no onset transient). Every sample is recorded. The summary is that of
-/// [`run_open_loop`], with `duty` NaN and `ideal_slip = Some(slip)` (as given); its
-/// `initial_kinetic_energy_j` is the free-rolling one, before the snap. The scenario must be
-/// valid.
+/// `Simulator::engage_ideal_slip` (upper wheel snapped to the slip, its kinetic energy lost
+/// booked as brake dissipation, bristle at its steady state: no onset transient). Every
+/// sample is recorded. The summary is that of [`run_open_loop`], with `duty` NaN and
+/// `ideal_slip = Some(slip)` (as given); its `initial_kinetic_energy_j` is the free-rolling
+/// one, before the snap. The scenario must be valid.
 pub fn run_ideal_slip(scenario: &Scenario, slip: f64) -> OpenLoopRun {
     let command = Command {
         brake_duty: 0.0,
         drive: Drive::Released,
         ideal_slip: Some(slip),
     };
-    run_constant(scenario, &command, true)
+    run_constant(scenario, &command, true, &mut ())
 }
 
 /// Run with `command` held from brake onset to the stop.
-fn run_constant(scenario: &Scenario, command: &Command, record: bool) -> OpenLoopRun {
-    let mut sim = scenario.simulator();
-    let ke0 = sim.kinetic_energy_j();
+fn run_constant(
+    scenario: &Scenario,
+    command: &Command,
+    record: bool,
+    observer: &mut impl Observer,
+) -> OpenLoopRun {
+    let mut run = OpenLoop::new(scenario, Constant(*command));
+    let ke0 = run.simulator().kinetic_energy_j();
     if let Some(slip) = command.ideal_slip {
-        sim.engage_ideal_slip(slip);
+        run.simulator_mut().engage_ideal_slip(slip);
     }
     let (duty, ideal_slip) = match command.ideal_slip {
         Some(slip) => (f64::NAN, Some(slip)),
         None => (command.brake_duty, None),
     };
-    let period = scenario.plant.period_s;
-    let mut samples = Vec::new();
-    let mut max_slip: f64 = 0.0;
-    let mut locked_ticks = 0u64;
-    let mut lock_onset = None;
-    loop {
-        let sample = sim.step(command);
-        let t = &sample.truth;
-        max_slip = max_slip.max(t.slip);
-        if t.locked {
-            locked_ticks += 1;
-            lock_onset.get_or_insert(t.time_s);
-        }
-        if record {
-            samples.push(sample);
-        }
-        if let Some(reason) = sample.stop {
-            return OpenLoopRun {
-                summary: summarize(
-                    duty,
-                    ideal_slip,
-                    reason,
-                    &sample,
-                    max_slip,
-                    locked_ticks as f64 * period,
-                    lock_onset,
-                    sim.tick(),
-                    ke0,
-                ),
-                samples,
-            };
-        }
+    let mut lock = LockWatch::default();
+    let mut recorder = Recorder::default();
+    let (last, reason) = if record {
+        run.run(&mut (&mut lock, &mut recorder, observer))
+    } else {
+        run.run(&mut (&mut lock, observer))
+    };
+    let locked_s = lock.locked_ticks as f64 * scenario.plant.period_s;
+    OpenLoopRun {
+        summary: summarize(duty, ideal_slip, reason, &last, &lock, locked_s, ke0),
+        samples: recorder.records.iter().map(|r| r.sample).collect(),
     }
 }
 
-#[allow(clippy::too_many_arguments)]
 fn summarize(
     duty: f64,
     ideal_slip: Option<f64>,
     reason: StopReason,
-    last: &Sample,
-    max_slip: f64,
+    last: &TickRecord,
+    lock: &LockWatch,
     locked_s: f64,
-    lock_onset_s: Option<f64>,
-    steps: u64,
     ke0: f64,
 ) -> OpenLoopSummary {
-    let t = &last.truth;
+    let t = &last.sample.truth;
     let lost = ke0 - t.kinetic_energy_j;
     let dissipated =
         t.tire_dissipated_j + t.brake_dissipated_j + t.bearing_dissipated_j - t.motor_work_j;
@@ -141,10 +152,10 @@ fn summarize(
         stop_time_s: t.time_s,
         stop_distance_m: t.road_distance_m,
         final_slip: t.slip,
-        max_slip,
+        max_slip: lock.max_slip,
         locked_s,
-        lock_onset_s,
-        steps,
+        lock_onset_s: lock.lock_onset_s,
+        steps: last.tick,
         initial_kinetic_energy_j: ke0,
         energy_balance_rel: (lost - dissipated) / lost,
     }

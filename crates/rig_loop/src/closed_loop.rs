@@ -1,0 +1,193 @@
+//! [`ClosedLoop`]: the simulated rig and `abs_rt`'s controller, coupled tick by tick.
+//!
+//! One tick: the driver decides the brake request and the drive motor; the controller's last
+//! duty goes through the link to the brake; the simulator advances one period; the sample
+//! (encoder counts only, plus the true friction that `oracle` reads) goes through the link
+//! to the controller, which steps once if anything arrived; the record of the tick goes to
+//! the metrics, the timing and the caller's observer. The clock policy may wait before the
+//! controller's step; nothing else depends on it.
+
+use std::time::Instant;
+
+use abs_rt::controller::{Controller, Flags, Inputs, Outputs, Phase};
+use rig_sim::{Command, InitialState, Sample, Simulator};
+
+use crate::clock::{Pacing, WallClock};
+use crate::error::ConfigError;
+use crate::events::EventTracker;
+use crate::link::{Direct, Link};
+use crate::metrics::{RunMetrics, StepTiming};
+use crate::observer::{Observer, RunFinish, RunStart};
+use crate::options::RunOptions;
+use crate::record::TickRecord;
+use crate::summary::RunSummary;
+
+/// The closed-loop engine. [`ClosedLoop::run`] runs the scenario from brake onset (a fresh
+/// simulator and controller each call) to its stop condition.
+#[derive(Debug, Clone)]
+pub struct ClosedLoop<L = Direct> {
+    options: RunOptions,
+    /// The controller as built from the options, copied at the start of every run.
+    fresh: Controller,
+    /// The controller as the last run left it.
+    controller: Controller,
+    link: L,
+}
+
+impl ClosedLoop<Direct> {
+    /// A run of `options`, with nothing between the rig and the controller.
+    pub fn new(options: RunOptions) -> Result<Self, ConfigError> {
+        let controller = Controller::new(options.controller)
+            .map_err(|e| ConfigError::Controller(e.to_string()))?;
+        Ok(Self {
+            options,
+            fresh: controller,
+            controller,
+            link: Direct,
+        })
+    }
+}
+
+impl<L: Link> ClosedLoop<L> {
+    /// The same run with `link` between the rig and the controller.
+    pub fn with_link<M: Link>(self, link: M) -> ClosedLoop<M> {
+        ClosedLoop {
+            options: self.options,
+            fresh: self.fresh,
+            controller: self.controller,
+            link,
+        }
+    }
+
+    /// The run's options.
+    pub fn options(&self) -> &RunOptions {
+        &self.options
+    }
+
+    /// The link (as the last run left it).
+    pub fn link(&self) -> &L {
+        &self.link
+    }
+
+    /// The controller as the last run left it (its state at the stop), or as built before
+    /// the first run.
+    pub fn controller(&self) -> &Controller {
+        &self.controller
+    }
+
+    /// Run to the stop, reporting every tick to `observer`; returns the summary.
+    pub fn run(&mut self, observer: &mut impl Observer) -> RunSummary {
+        let opts = &self.options;
+        let scenario = &opts.scenario;
+        let period_s = scenario.plant.period_s;
+        let mut sim = Simulator::new(
+            scenario.plant,
+            &scenario.road,
+            InitialState::FreeRolling {
+                road_speed_m_s: scenario.initial_speed_m_s(),
+            },
+            opts.stop(),
+        );
+        let controller = &mut self.controller;
+        *controller = self.fresh;
+        let lugre = scenario.plant.friction.lugre;
+        let target = opts.controller.target_slip;
+        let mut metrics = RunMetrics::new(scenario, &opts.controller);
+        let mut timing = StepTiming::default();
+        let mut clock = (opts.pacing == Pacing::WallClock).then(WallClock::start);
+        let mut events = EventTracker::new(scenario.road.initial_alpha);
+        observer.on_start(&RunStart {
+            scenario: Some(scenario),
+            controller: Some(&opts.controller),
+            estimator: Some(&opts.controller.estimator),
+            period_s,
+        });
+        let (mut duty, mut outputs) = (0.0, idle_outputs());
+        loop {
+            let tick = sim.tick() + 1;
+            let action = opts.brake.action(tick, scenario);
+            let duty_applied = self.link.to_plant(tick, duty);
+            let sample = sim.step(&Command {
+                brake_duty: duty_applied,
+                drive: action.drive,
+                ideal_slip: None,
+            });
+            let t = sample.truth;
+            let true_mu = lugre::steady_state_mu(&lugre, t.road_alpha, target, t.road_speed_m_s);
+            let inputs = controller_inputs(&sample, action.brake_request, true_mu);
+            let delivered = self.link.to_controller(tick, Some(inputs));
+            if let Some(c) = clock.as_mut() {
+                c.wait_until(t.time_s - period_s);
+            }
+            let mut step_ns = 0;
+            if let Some(inputs) = &delivered {
+                let t0 = Instant::now();
+                outputs = controller.step(inputs);
+                step_ns = t0.elapsed().as_nanos() as u64;
+                duty = outputs.duty;
+            }
+            if let Some(c) = clock.as_mut() {
+                c.finished_by(t.time_s);
+            }
+            let record = TickRecord {
+                tick,
+                duty_applied,
+                brake_request: action.brake_request,
+                sample,
+                true_mu_sched: true_mu,
+                delivered,
+                outputs,
+                estimator: Some(*controller.estimator().last_output()),
+                step_ns,
+            };
+            events.observe(&record, period_s, |e| {
+                metrics.on_event(e);
+                observer.on_event(e);
+            });
+            metrics.on_tick(&record);
+            timing.on_tick(&record);
+            observer.on_tick(&record);
+            if let Some(reason) = sample.stop {
+                let summary = metrics.summary(timing.times(), clock.map(|c| c.report()));
+                observer.on_finish(&RunFinish {
+                    reason,
+                    last: &record,
+                    summary: Some(&summary),
+                });
+                return summary;
+            }
+        }
+    }
+}
+
+/// The controller's inputs for a simulator sample: its tick and encoder counts (only what the
+/// rig measures), the brake request, and the true scheduling friction (read by `oracle`
+/// only; NaN where it is not known).
+pub fn controller_inputs(sample: &Sample, brake_request: bool, true_mu: f64) -> Inputs {
+    Inputs {
+        tick: sample.measured.tick,
+        upper_counts: sample.measured.upper_counts,
+        lower_counts: sample.measured.lower_counts,
+        brake_request,
+        true_mu,
+    }
+}
+
+/// The outputs before the controller's first step: brake released, everything zero.
+pub fn idle_outputs() -> Outputs {
+    Outputs {
+        duty: 0.0,
+        torque_cmd_nm: 0.0,
+        torque_ff_nm: 0.0,
+        slip_hat: 0.0,
+        slip_ref: 0.0,
+        mu_hat: 0.0,
+        alpha_hat: 0.0,
+        road_speed_hat_m_s: 0.0,
+        gain: [0.0; 3],
+        theta: [0.0; 6],
+        integral_s: 0.0,
+        phase: Phase::Idle,
+        flags: Flags::default(),
+    }
+}

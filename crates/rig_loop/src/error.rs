@@ -1,0 +1,40 @@
+//! Errors of the engine's configuration. Each names what the user wrote.
+
+/// A configuration that cannot run.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ConfigError {
+    /// An unknown controller name.
+    #[error("{origin} = {name}: unknown controller (use one of {allowed})")]
+    UnknownController {
+        /// Where the name came from (`--controller`, or the scenario's key).
+        origin: String,
+        /// The name given.
+        name: String,
+        /// The names allowed.
+        allowed: String,
+    },
+    /// A bad value in the scenario's `[estimator]` table.
+    #[error("estimator.{key} = {value}: {message}")]
+    EstimatorValue {
+        /// Key inside `[estimator]`, dotted (`rig.lever_angle_deg`).
+        key: String,
+        /// The value as written.
+        value: String,
+        /// What is wrong with it.
+        message: String,
+    },
+    /// A bad key in the scenario's `[estimator]` table.
+    #[error("estimator.{key}: {message}")]
+    EstimatorKey {
+        /// Key inside `[estimator]`, dotted.
+        key: String,
+        /// What is wrong with it.
+        message: String,
+    },
+    /// The estimator's parameters after the overrides are invalid.
+    #[error("estimator parameters from the scenario: {0}")]
+    EstimatorParams(String),
+    /// The controller's parameters are invalid.
+    #[error("controller parameters: {0}")]
+    Controller(String),
+}

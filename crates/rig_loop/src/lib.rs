@@ -1,0 +1,59 @@
+//! # The closed-loop engine
+//!
+//! One engine couples the simulated rig (`rig_sim::Simulator`) and the real-time controller
+//! (`abs_rt::controller::Controller`) tick by tick, and everything that drives or watches a
+//! run plugs into it: the command line, the tests, the examples and benches, the telemetry
+//! sinks, the Python bindings and the campaigns.
+//!
+//! * [`RunOptions`] says what a run is (scenario, controller parameters, driver, clock
+//!   policy, stop conditions); [`ClosedLoop::run`] runs it and returns a [`RunSummary`].
+//! * An [`Observer`] watches: it receives every tick as one plain `Copy` [`TickRecord`] and
+//!   the run's [`Event`]s. The CSV writer ([`csv::CsvSink`]), the metrics
+//!   ([`metrics::RunMetrics`]) and the timing ([`metrics::StepTiming`]) are observers.
+//! * A [`Link`] sits between the rig and the controller: faults (spikes, lost, repeated
+//!   samples, a released brake) are links, and links compose.
+//! * [`Pacing`] is the clock policy: as fast as possible, or one tick per period against the
+//!   wall clock. It only waits.
+//! * [`OpenLoop`] drives the rig with a command source instead of the controller, with the
+//!   road estimator optionally attached; [`run_open_loop`], [`run_ideal_slip`] and
+//!   [`find_lock_threshold`] are the plant's reference runs.
+//! * [`fields`] is the one definition of a tick's telemetry columns, from which every
+//!   table and log derives.
+//!
+//! Sign convention: that of `lugre` (`v_rel = r2 w2 - r1 w1 >= 0` and `mu >= 0` in
+//! braking). Time is counted in ticks of the control period T (1 ms by default); a record's
+//! sample is the state at the end of its tick.
+#![deny(missing_docs)]
+
+pub mod clock;
+pub mod closed_loop;
+pub mod config;
+pub mod csv;
+pub mod driver;
+mod error;
+pub mod events;
+pub mod fields;
+pub mod link;
+pub mod metrics;
+pub mod observer;
+pub mod open_loop;
+pub mod options;
+pub mod plant_runs;
+pub mod reachability;
+pub mod record;
+pub mod summary;
+
+pub use clock::{Pacing, RealtimeReport};
+pub use closed_loop::{ClosedLoop, controller_inputs};
+pub use driver::BrakeSchedule;
+pub use error::ConfigError;
+pub use link::{Direct, Fault, FaultKind, Link, LinkExt};
+pub use observer::{Observer, Recorder, RunFinish, RunStart, on_tick};
+pub use open_loop::{CommandSource, Constant, OpenLoop};
+pub use options::RunOptions;
+pub use plant_runs::{
+    OpenLoopRun, OpenLoopSummary, find_lock_threshold, run_ideal_slip, run_open_loop,
+    run_open_loop_observed,
+};
+pub use record::{Event, EventKind, TickRecord};
+pub use summary::RunSummary;

@@ -1,0 +1,241 @@
+//! The closed-loop figures of `absrig run --json`.
+//!
+//! * `stop_distance_m`, `stop_time_s`: road-surface distance and time from brake onset to the
+//!   stop condition (the cut-off speed, 10 km/h unless the scenario says otherwise).
+//! * `slip_rmse`, `slip_within_002`: the true slip against the target from
+//!   [`SETTLE_WINDOW_S`] after onset to the stop, leaving out [`CHANGE_EXCLUSION_S`] after
+//!   each road change; `slip_within_002` is the share of those ticks with
+//!   `|slip - target| <= SLIP_BAND`. NaN (`null`) when no tick is in the window.
+//! * `max_slip`; `wheel_lock_s`, the time with true slip above [`LOCK_SLIP`].
+//! * `recovery_s`: after the last road change, [`recovery_time`] (`null` without a change).
+//! * `alpha_settle_s`: [`abs_rt::AlphaSettle`] of the controller's `alpha_hat`, counted from
+//!   the last road change where there is one.
+//! * `mu_hat_abs_err_rms`: the controller's scheduling friction against the true
+//!   `mu(lambda*, v, alpha)`, over every tick.
+//! * `saturated_frac`: the share of braking controller steps with the torque command at a
+//!   limit; `faults`: controller steps with a fault flag.
+
+use abs_rt::AlphaSettle;
+use abs_rt::controller::{ControllerParams, Phase};
+use rig_sim::Scenario;
+
+use super::{
+    CHANGE_EXCLUSION_S, LOCK_SLIP, SETTLE_WINDOW_S, SLIP_BAND, SlipWindow, StepTimes, recovery_time,
+};
+use crate::clock::RealtimeReport;
+use crate::observer::Observer;
+use crate::record::{Event, EventKind, TickRecord};
+use crate::summary::RunSummary;
+
+/// Brake onset: where the times and distances of the summary start.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Onset {
+    time_s: f64,
+    distance_m: f64,
+}
+
+/// Accumulates the deterministic figures of a closed-loop run.
+#[derive(Debug, Clone)]
+pub struct RunMetrics {
+    scenario: Scenario,
+    controller: &'static str,
+    target: f64,
+    period_s: f64,
+    onset: Option<Onset>,
+    prev_distance_m: f64,
+    changes: Vec<f64>,
+    in_band: Vec<(f64, bool)>,
+    window: SlipWindow,
+    settle: AlphaSettle,
+    max_slip: f64,
+    lock_ticks: u64,
+    mu_sq: f64,
+    braking: u64,
+    saturated: u64,
+    faults: u64,
+    last: Option<TickRecord>,
+}
+
+impl RunMetrics {
+    /// For a run of `params` on `scenario`.
+    pub fn new(scenario: &Scenario, params: &ControllerParams) -> Self {
+        Self {
+            scenario: scenario.clone(),
+            controller: params.kind.name(),
+            target: params.target_slip,
+            period_s: scenario.plant.period_s,
+            onset: None,
+            prev_distance_m: 0.0,
+            changes: Vec::new(),
+            in_band: Vec::new(),
+            window: SlipWindow::default(),
+            settle: AlphaSettle::new(AlphaSettle::DEFAULT_TOLERANCE),
+            max_slip: 0.0,
+            lock_ticks: 0,
+            mu_sq: 0.0,
+            braking: 0,
+            saturated: 0,
+            faults: 0,
+            last: None,
+        }
+    }
+
+    /// The slip statistics' window so far.
+    pub fn window(&self) -> &SlipWindow {
+        &self.window
+    }
+
+    /// The summary, with the wall-clock figures measured beside the run.
+    pub fn summary(&self, timing: StepTimes, realtime: Option<RealtimeReport>) -> RunSummary {
+        let onset = self.onset.unwrap_or(Onset {
+            time_s: 0.0,
+            distance_m: 0.0,
+        });
+        let (t, out, steps) = match &self.last {
+            Some(r) => (r.sample.truth, r.outputs, r.sample.measured.tick),
+            None => return self.empty_summary(timing, realtime),
+        };
+        RunSummary {
+            scenario: self.scenario.name.clone(),
+            controller: self.controller,
+            seed: self.scenario.plant.noise.seed,
+            period_s: self.period_s,
+            stop_distance_m: t.road_distance_m - onset.distance_m,
+            stop_time_s: t.time_s - onset.time_s,
+            slip_target: self.target,
+            slip_rmse: self.window.rmse(),
+            slip_within_002: self.window.within_band(),
+            max_slip: self.max_slip,
+            wheel_lock_s: self.lock_ticks as f64 * self.period_s,
+            recovery_s: (!self.changes.is_empty())
+                .then(|| recovery_time(&self.in_band, self.period_s))
+                .flatten(),
+            alpha_true_final: t.road_alpha,
+            alpha_hat_final: out.alpha_hat,
+            alpha_settle_s: self.settle.settle_time_s(),
+            mu_hat_abs_err_rms: (self.mu_sq / steps as f64).sqrt(),
+            steps,
+            step_ns_p50: timing.p50_ns,
+            step_ns_p99: timing.p99_ns,
+            step_ns_max: timing.max_ns,
+            saturated_frac: if self.braking > 0 {
+                self.saturated as f64 / self.braking as f64
+            } else {
+                0.0
+            },
+            faults: self.faults,
+            realtime,
+            warnings: self.unreached_changes(&t),
+        }
+    }
+
+    fn empty_summary(&self, timing: StepTimes, realtime: Option<RealtimeReport>) -> RunSummary {
+        RunSummary {
+            scenario: self.scenario.name.clone(),
+            controller: self.controller,
+            seed: self.scenario.plant.noise.seed,
+            period_s: self.period_s,
+            stop_distance_m: 0.0,
+            stop_time_s: 0.0,
+            slip_target: self.target,
+            slip_rmse: f64::NAN,
+            slip_within_002: f64::NAN,
+            max_slip: 0.0,
+            wheel_lock_s: 0.0,
+            recovery_s: None,
+            alpha_true_final: self.scenario.road.initial_alpha,
+            alpha_hat_final: f64::NAN,
+            alpha_settle_s: None,
+            mu_hat_abs_err_rms: f64::NAN,
+            steps: 0,
+            step_ns_p50: timing.p50_ns,
+            step_ns_p99: timing.p99_ns,
+            step_ns_max: timing.max_ns,
+            saturated_frac: 0.0,
+            faults: 0,
+            realtime,
+            warnings: Vec::new(),
+        }
+    }
+
+    /// The scenario's road changes that the run never reached (scheduled after its stop).
+    fn unreached_changes(&self, last: &rig_sim::Truth) -> Vec<String> {
+        let mut out = Vec::new();
+        for (i, c) in self.scenario.road.changes.iter().enumerate() {
+            if let Some(at) = c.at_time_s.filter(|at| *at >= last.time_s) {
+                out.push(format!(
+                    "road.changes[{i}].at_time_s = {at}: after the stop at {:.3} s, the change never happened",
+                    last.time_s
+                ));
+            }
+            if let Some(at) = c.at_distance_m.filter(|at| *at >= last.road_distance_m) {
+                out.push(format!(
+                    "road.changes[{i}].at_distance_m = {at}: beyond the stop at {:.3} m, the change never happened",
+                    last.road_distance_m
+                ));
+            }
+        }
+        out
+    }
+
+    fn record_braking(&mut self, r: &TickRecord, since_onset_s: f64) {
+        let t = &r.sample.truth;
+        let time = t.time_s;
+        let excluded = self
+            .changes
+            .iter()
+            .any(|c| time >= *c && time < c + CHANGE_EXCLUSION_S);
+        if since_onset_s >= SETTLE_WINDOW_S && !excluded {
+            self.window.record(t.slip - self.target);
+        }
+        let since_change = self.changes.last().map_or(since_onset_s, |c| time - c);
+        self.settle
+            .record(since_change, r.outputs.alpha_hat, t.road_alpha);
+        if !self.changes.is_empty() {
+            self.in_band
+                .push((since_change, (t.slip - self.target).abs() <= SLIP_BAND));
+        }
+    }
+
+    fn record_controller(&mut self, r: &TickRecord) {
+        if !r.stepped() {
+            return;
+        }
+        let out = &r.outputs;
+        self.braking += u64::from(out.phase == Phase::Braking);
+        self.saturated += u64::from(out.flags.saturated);
+        self.faults += u64::from(out.flags.fault());
+    }
+}
+
+impl Observer for RunMetrics {
+    fn on_event(&mut self, event: &Event) {
+        if let EventKind::RoadChange {
+            boundary_time_s, ..
+        } = event.kind
+        {
+            self.changes.push(boundary_time_s);
+            self.settle = AlphaSettle::new(AlphaSettle::DEFAULT_TOLERANCE);
+            self.in_band.clear();
+        }
+    }
+
+    fn on_tick(&mut self, r: &TickRecord) {
+        let t = &r.sample.truth;
+        if r.brake_request && self.onset.is_none() {
+            self.onset = Some(Onset {
+                time_s: (r.tick - 1) as f64 * self.period_s,
+                distance_m: self.prev_distance_m,
+            });
+        }
+        self.prev_distance_m = t.road_distance_m;
+        if let Some(onset) = self.onset {
+            self.record_braking(r, t.time_s - onset.time_s);
+        }
+        self.max_slip = self.max_slip.max(t.slip);
+        self.lock_ticks += u64::from(t.slip > LOCK_SLIP);
+        self.mu_sq += (r.outputs.mu_hat - r.true_mu_sched).powi(2);
+        self.record_controller(r);
+        self.last = Some(*r);
+    }
+}

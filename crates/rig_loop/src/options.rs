@@ -1,0 +1,87 @@
+//! [`RunOptions`]: what one closed-loop run is, as a builder.
+
+use abs_rt::controller::{ControllerKind, ControllerParams};
+use rig_sim::{Scenario, StopConditions};
+
+use crate::clock::Pacing;
+use crate::config::{controller_kind, controller_params};
+use crate::driver::BrakeSchedule;
+use crate::error::ConfigError;
+
+/// One closed-loop run: the scenario (plant, road, stop conditions), the controller's
+/// parameters, the driver, the clock policy.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunOptions {
+    /// The scenario. Must be valid (`Scenario::validate`; `Scenario::resolve` and
+    /// `Scenario::builtin` return valid ones).
+    pub scenario: Scenario,
+    /// The controller's parameters (its own copy of everything it models).
+    pub controller: ControllerParams,
+    /// When the brake is requested.
+    pub brake: BrakeSchedule,
+    /// As fast as possible, or paced to the wall clock.
+    pub pacing: Pacing,
+    /// Stop conditions instead of the scenario's.
+    pub stop: Option<StopConditions>,
+}
+
+impl RunOptions {
+    /// `gs` with its default parameters on `scenario`, braking from the first tick, as fast
+    /// as possible.
+    pub fn new(scenario: Scenario) -> Self {
+        Self {
+            scenario,
+            controller: ControllerParams::DEFAULT,
+            brake: BrakeSchedule::from_start(),
+            pacing: Pacing::AsFastAsPossible,
+            stop: None,
+        }
+    }
+
+    /// As the command line resolves a run: the controller named by `controller` (a flag),
+    /// else by the scenario's `controller` key, else `gs`, with the scenario's `[estimator]`
+    /// overrides applied.
+    pub fn from_scenario(
+        scenario: Scenario,
+        controller: Option<&str>,
+    ) -> Result<Self, ConfigError> {
+        let kind = controller_kind(controller, &scenario)?;
+        let params = controller_params(kind, &scenario)?;
+        Ok(Self::new(scenario).controller(params))
+    }
+
+    /// Controller `kind` with the scenario's `[estimator]` overrides.
+    pub fn kind(self, kind: ControllerKind) -> Result<Self, ConfigError> {
+        let params = controller_params(kind, &self.scenario)?;
+        Ok(self.controller(params))
+    }
+
+    /// These controller parameters.
+    pub fn controller(mut self, params: ControllerParams) -> Self {
+        self.controller = params;
+        self
+    }
+
+    /// This driver.
+    pub fn brake(mut self, brake: BrakeSchedule) -> Self {
+        self.brake = brake;
+        self
+    }
+
+    /// This clock policy.
+    pub fn pacing(mut self, pacing: Pacing) -> Self {
+        self.pacing = pacing;
+        self
+    }
+
+    /// These stop conditions instead of the scenario's.
+    pub fn stop_conditions(mut self, stop: StopConditions) -> Self {
+        self.stop = Some(stop);
+        self
+    }
+
+    /// The stop conditions in force.
+    pub fn stop(&self) -> StopConditions {
+        self.stop.unwrap_or_else(|| self.scenario.stop_conditions())
+    }
+}
