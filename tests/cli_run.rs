@@ -61,6 +61,25 @@ fn run_json_has_every_documented_key() {
 }
 
 #[test]
+fn a_road_change_after_the_stop_is_a_warning_on_stderr() {
+    let dir = Scratch::new("late-change");
+    let file = dir.join("late.toml");
+    std::fs::write(
+        &file,
+        "[road]\ninitial_alpha = 0.5\n[[road.changes]]\nat_distance_m = 500.0\nalpha = 1.0\n",
+    )
+    .unwrap();
+    let out = absrig_ok(&["run", "--scenario", file.to_str().unwrap(), "--json"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("warning: road.changes[0].at_distance_m = 500"),
+        "{err}"
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["warnings"].as_array().map(Vec::len), Some(1));
+}
+
+#[test]
 fn realtime_run_reports_its_pacing() {
     // a short stop: 12 km/h to the 10 km/h cut-off
     let dir = Scratch::new("rt");

@@ -187,3 +187,40 @@ fn ranking_follows_the_plant_not_the_name() {
     assert!(r.name.contains("smallest slip_rmse"), "{r:?}");
     assert!(card.checks.iter().all(|c| c.pass), "{:?}", card.checks);
 }
+
+/// A dry-to-frozen change at 0.2 s: the slip leaves the band at the change and comes back
+/// only after the 0.5 s window of `recovery_s`; the excursion still open at the window's end
+/// is followed until it ends (it used to give `null`).
+#[test]
+fn recovery_follows_an_excursion_past_the_window() {
+    let scenario = Scenario::from_toml_str(
+        "name = \"dry-to-frozen\"\n[road]\ninitial_alpha = 0.11\n[[road.changes]]\nat_time_s = 0.2\nalpha = 1.0\n",
+        "test",
+        true,
+    )
+    .unwrap();
+    let r = run(RunOptions::new(scenario)).0;
+    let rec = r.recovery_s.expect("recovers before the stop");
+    assert!((0.5..0.8).contains(&rec), "recovery {rec}");
+    assert!(r.stop_time_s > rec + 0.2);
+}
+
+/// A road change scheduled after the stop never happens: the summary says so.
+#[test]
+fn a_road_change_after_the_stop_is_reported() {
+    let scenario = Scenario::from_toml_str(
+        "[road]\ninitial_alpha = 0.5\n[[road.changes]]\nat_time_s = 5.0\nalpha = 1.0\n",
+        "late",
+        true,
+    )
+    .unwrap();
+    let r = run(RunOptions::new(scenario)).0;
+    assert_eq!(r.recovery_s, None);
+    assert_eq!(r.warnings.len(), 1, "{:?}", r.warnings);
+    assert!(
+        r.warnings[0].contains("road.changes[0].at_time_s = 5") && r.warnings[0].contains("never"),
+        "{:?}",
+        r.warnings
+    );
+    assert!(gs("wet-to-frozen").warnings.is_empty());
+}

@@ -244,12 +244,15 @@ fn ideal_slip_edge_cases() {
         t.slip
     );
     // NaN: rejected, duty applies instead
-    let mut sim = scenario.simulator();
-    let s = sim.step(&Command {
+    let nan_slip = Command {
         brake_duty: 0.0,
         drive: Drive::Released,
         ideal_slip: Some(f64::NAN),
-    });
+    };
+    let s = OpenLoop::new(&scenario, Constant(nan_slip))
+        .run_ticks(1, &mut ())
+        .unwrap()
+        .sample;
     assert!(s.truth.command_rejected && s.truth.brake_torque_nm == 0.0);
     // back from ideal control to duty control, and from a lock to ideal control: 100 ticks
     // locked (ideal slip 1), 1000 ticks at ideal slip 0.2, one tick of duty 0
