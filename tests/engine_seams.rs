@@ -154,7 +154,7 @@ fn a_custom_link_changes_what_the_controller_sees() {
     struct LoseEveryThird;
     impl Link for LoseEveryThird {
         fn to_controller(&mut self, tick: u64, inputs: Option<Inputs>) -> Option<Inputs> {
-            inputs.filter(|_| tick % 3 != 0)
+            inputs.filter(|_| !tick.is_multiple_of(3))
         }
     }
     let options = RunOptions::new(Scenario::builtin("wet").unwrap());
@@ -165,7 +165,7 @@ fn a_custom_link_changes_what_the_controller_sees() {
         .run(&mut records);
     assert_eq!(records.records.len() as u64, summary.steps);
     for r in &records.records {
-        assert_eq!(r.stepped(), r.tick % 3 != 0, "tick {}", r.tick);
+        assert_eq!(r.stepped(), !r.tick.is_multiple_of(3), "tick {}", r.tick);
         if !r.stepped() {
             assert_eq!(r.step_ns, 0);
         }
