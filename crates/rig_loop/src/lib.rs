@@ -20,6 +20,22 @@
 //! * [`fields`] is the one definition of a tick's telemetry columns, from which every
 //!   table and log derives.
 //!
+//! ```
+//! use rig_loop::{ClosedLoop, Fault, FaultKind, RunOptions, on_tick};
+//!
+//! # fn main() -> Result<(), Box<dyn std::error::Error>> {
+//! let scenario = rig_sim::Scenario::resolve("wet-to-frozen")?;
+//! let options = RunOptions::from_scenario(scenario, Some("gs"))?;
+//! let lost = Fault::new(FaultKind::Lost, 500, 20); // 20 samples lost from tick 500
+//! let mut max_slip = 0.0f64;
+//! let summary = ClosedLoop::new(options)?
+//!     .with_link(lost)
+//!     .run(&mut on_tick(|r| max_slip = max_slip.max(r.sample.truth.slip)));
+//! assert!(summary.stop_distance_m > 29.0 && max_slip < 0.3);
+//! # Ok(())
+//! # }
+//! ```
+//!
 //! Sign convention: that of `lugre` (`v_rel = r2 w2 - r1 w1 >= 0` and `mu >= 0` in
 //! braking). Time is counted in ticks of the control period T (1 ms by default); a record's
 //! sample is the state at the end of its tick.
