@@ -2,7 +2,7 @@
 
 use absrig::cli::{Cli, Command, RunArgs};
 use absrig::commands::{compare, curves, estimate, open_loop, run};
-use absrig::report::print_json;
+use absrig::report::{EXIT_INCOMPLETE, NonFiniteFigures, print_json};
 use clap::Parser;
 use std::process::ExitCode;
 
@@ -12,7 +12,11 @@ fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(err) => {
             eprintln!("error: {err:#}");
-            ExitCode::from(1)
+            if err.downcast_ref::<NonFiniteFigures>().is_some() {
+                ExitCode::from(EXIT_INCOMPLETE)
+            } else {
+                ExitCode::from(1)
+            }
         }
     }
 }
@@ -92,15 +96,16 @@ fn run_command(args: &RunArgs) -> anyhow::Result<()> {
         realtime: args.realtime,
         csv: args.csv.as_deref(),
     })?;
-    for warning in &report.summary.warnings {
+    for warning in &report.summary.warnings[report.warned_before_run..] {
         eprintln!("warning: {warning}");
     }
     if args.json {
-        print_json(&report)
+        print_json(&report)?;
     } else {
         run::print_text(&report, args.csv.as_deref());
-        Ok(())
     }
+    run::check_figures(&report)?;
+    Ok(())
 }
 
 /// Trajectory file of the default demo.

@@ -30,3 +30,12 @@ pub fn print_json<T: Serialize>(report: &T) -> anyhow::Result<()> {
     println!("{text}");
     Ok(())
 }
+
+/// A run that finished but whose figures are not all finite (other than the documented
+/// `null`s): the report is printed, and the program exits with status 3 naming the figures.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("not finite: {}; the run's result is incomplete (exit status 3)", .0.join(", "))]
+pub struct NonFiniteFigures(pub Vec<&'static str>);
+
+/// Exit status of a run whose result is incomplete.
+pub const EXIT_INCOMPLETE: u8 = 3;

@@ -93,8 +93,7 @@ fn estimator_params(args: &EstimateArgs) -> EstimatorParams {
 /// Run the estimation for validated arguments; the trajectory is streamed to `--csv`.
 pub fn run(args: &EstimateArgs) -> anyhow::Result<EstimateReport> {
     let scenario = Scenario::resolve(&args.scenario)?;
-    let mut params = estimator_params(args);
-    rig_loop::config::apply_estimator_overrides(&mut params, scenario.estimator.as_ref())?;
+    let params = rig_loop::config::estimator_params(estimator_params(args), &scenario)?;
     let mut open_loop =
         OpenLoop::new(&scenario, Constant(Command::brake(args.duty))).with_estimator(params)?;
     let mut metrics = EstimatorMetrics::default();

@@ -12,8 +12,18 @@
 //!   `saturated_frac`, `faults`.
 //! * `realtime`: with `--realtime`, the pacing report (`jitter_us_p99`, `jitter_us_max`,
 //!   `deadline_misses`).
-//! * `warnings`: what the scenario asked for and the run never did (a road change scheduled
-//!   after the stop); omitted when there is none. Each is also printed on stderr.
+//! * `stop_reason` (`below-stop-speed`, `locked`, `time-limit`), `stop_speed_kmh`,
+//!   `slip_window_ticks` (0: the stop ended before the window of `slip_rmse` began, which is
+//!   then `null`), `mismatches` (where the controller's model differs from the plant).
+//! * `warnings`: caveats found before the run (outside the design box, a stop speed below the
+//!   cut-off, a long run) and what the scenario asked for and the run never did (a road
+//!   change scheduled after the stop); omitted when there is none. Each is also printed on
+//!   stderr.
+//!
+//! `null`s: `recovery_s` without a road change or without a recovery before the stop,
+//! `alpha_settle_s` when alpha_hat is not within 5 % at the stop, `slip_rmse` and
+//! `slip_within_002` when `slip_window_ticks` is 0. Any other figure that is not finite makes
+//! the program exit with status 3, naming it.
 
 use std::fs::File;
 use std::io::BufWriter;
@@ -26,7 +36,7 @@ use rig_loop::{ClosedLoop, Pacing, RunOptions, RunSummary};
 use rig_sim::Scenario;
 use serde::Serialize;
 
-use crate::report::Header;
+use crate::report::{Header, NonFiniteFigures};
 
 /// Schema version of the `run` report.
 pub const SCHEMA_VERSION: u32 = 1;
@@ -40,6 +50,9 @@ pub struct RunReport {
     /// The run's figures.
     #[serde(flatten)]
     pub summary: RunSummary,
+    /// How many of the summary's warnings were printed before the run.
+    #[serde(skip)]
+    pub warned_before_run: usize,
 }
 
 impl RunReport {
@@ -48,6 +61,7 @@ impl RunReport {
         Self {
             header: Header::new("run", SCHEMA_VERSION),
             summary,
+            warned_before_run: 0,
         }
     }
 }
@@ -77,6 +91,11 @@ pub fn run(request: &RunRequest<'_>) -> anyhow::Result<RunReport> {
     };
     let options = RunOptions::from_scenario(scenario, request.controller)?.pacing(pacing);
     let mut engine = ClosedLoop::new(options)?;
+    // a long run or a caveat is said before the wait, not after
+    for warning in engine.warnings() {
+        eprintln!("warning: {warning}");
+    }
+    let warned_before_run = engine.warnings().len();
     let summary = match request.csv {
         Some(path) => {
             let mut sink = CsvSink::new(create_csv(path)?, Columns::closed_loop());
@@ -87,7 +106,20 @@ pub fn run(request: &RunRequest<'_>) -> anyhow::Result<RunReport> {
         }
         None => engine.run(&mut ()),
     };
-    Ok(RunReport::new(summary))
+    Ok(RunReport {
+        warned_before_run,
+        ..RunReport::new(summary)
+    })
+}
+
+/// The report's figures are all finite, except the documented `null`s.
+pub fn check_figures(report: &RunReport) -> Result<(), NonFiniteFigures> {
+    let bad = report.summary.non_finite_figures();
+    if bad.is_empty() {
+        Ok(())
+    } else {
+        Err(NonFiniteFigures(bad))
+    }
 }
 
 /// Create the `--csv` file (and its missing directories), naming the flag on failure.
@@ -98,6 +130,13 @@ pub fn create_csv(path: &Path) -> anyhow::Result<BufWriter<File>> {
     }
     let file = File::create(path).with_context(|| format!("--csv {}", path.display()))?;
     Ok(BufWriter::new(file))
+}
+
+fn setting(s: rig_loop::mismatch::Setting) -> String {
+    match s {
+        rig_loop::mismatch::Setting::Number(x) => rig_loop::fmt::number(x),
+        rig_loop::mismatch::Setting::Name(n) => n.to_string(),
+    }
 }
 
 /// Human-readable summary.
@@ -133,6 +172,14 @@ pub fn print_text(r: &RunReport, csv: Option<&Path>) {
         ),
     }
     println!("  mu_hat error RMS:  {:.4}", s.mu_hat_abs_err_rms);
+    for m in &s.mismatches {
+        println!(
+            "  controller model:  {} = {} (the rig has {})",
+            m.key,
+            setting(m.estimator),
+            setting(m.plant)
+        );
+    }
     println!(
         "  controller step:   p50 {} ns, p99 {} ns, max {} ns over {} steps; saturated {:.1}%; faults {}",
         s.step_ns_p50,

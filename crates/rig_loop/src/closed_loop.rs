@@ -13,6 +13,7 @@ use abs_rt::controller::{Controller, Flags, Inputs, Outputs, Phase};
 use rig_sim::{Command, InitialState, Sample, Simulator};
 
 use crate::clock::{Pacing, WallClock};
+use crate::envelope;
 use crate::error::ConfigError;
 use crate::events::EventTracker;
 use crate::link::{Direct, Link};
@@ -32,18 +33,30 @@ pub struct ClosedLoop<L = Direct> {
     /// The controller as the last run left it.
     controller: Controller,
     link: L,
+    /// Found before the run (see [`crate::envelope`]).
+    warnings: Vec<String>,
 }
 
 impl ClosedLoop<Direct> {
-    /// A run of `options`, with nothing between the rig and the controller.
+    /// A run of `options`, with nothing between the rig and the controller. Refused outside
+    /// the controller's speed envelope and above the work budget ([`crate::envelope`]).
     pub fn new(options: RunOptions) -> Result<Self, ConfigError> {
         let controller = Controller::new(options.controller)
             .map_err(|e| ConfigError::Controller(e.to_string()))?;
+        let stop = options.stop();
+        let mut warnings =
+            envelope::check_closed_loop(&options.scenario, &stop, &options.controller)?;
+        warnings.extend(envelope::check_work(
+            &options.scenario,
+            &stop,
+            envelope::CONTROLLER_STEP_COST_S,
+        )?);
         Ok(Self {
             options,
             fresh: controller,
             controller,
             link: Direct,
+            warnings,
         })
     }
 }
@@ -56,12 +69,18 @@ impl<L: Link> ClosedLoop<L> {
             fresh: self.fresh,
             controller: self.controller,
             link,
+            warnings: self.warnings,
         }
     }
 
     /// The run's options.
     pub fn options(&self) -> &RunOptions {
         &self.options
+    }
+
+    /// What the checks before the run found (also the first of the summary's warnings).
+    pub fn warnings(&self) -> &[String] {
+        &self.warnings
     }
 
     /// The link (as the last run left it).
@@ -92,7 +111,8 @@ impl<L: Link> ClosedLoop<L> {
         *controller = self.fresh;
         let lugre = scenario.plant.friction.lugre;
         let target = opts.controller.target_slip;
-        let mut metrics = RunMetrics::new(scenario, &opts.controller);
+        let mut metrics =
+            RunMetrics::new(scenario, &opts.controller).with_warnings(self.warnings.clone());
         let mut timing = StepTiming::default();
         let mut clock = (opts.pacing == Pacing::WallClock).then(WallClock::start);
         let mut events = EventTracker::new(scenario.road.initial_alpha);

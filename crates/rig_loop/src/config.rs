@@ -2,8 +2,16 @@
 //! flag) and its `[estimator]` table, kept apart from the plant's `[plant]` so that a
 //! scenario can give the estimator a model that differs from the simulated rig.
 //!
+//! The controller is configured for the rig it runs on: its estimator takes the rig's control
+//! period (`[plant] period_s`) and encoder resolution (`[plant.sensors]
+//! encoder_counts_per_rev`, with the quantization noise that goes with it) from the plant.
+//! A scenario that wants the controller to assume something else says so explicitly with
+//! `[estimator] period_s` / `encoder_counts_per_rev`; the run's summary lists every such
+//! mismatch (`mismatches`).
+//!
 //! `[estimator]` keys: `initial_alpha` (in [0.05, 2]), `measurement` (`"both"` or
-//! `"upper"`), `model` (`"average-lumped"` or `"point-contact"`), and a table `[estimator.rig]`
+//! `"upper"`), `model` (`"average-lumped"` or `"point-contact"`), `period_s` (in [1e-5, 0.1]),
+//! `encoder_counts_per_rev` (an integer in [1, 16777216]), and a table `[estimator.rig]`
 //! with any of `upper_radius_m`, `lower_radius_m`, `upper_inertia_kg_m2`,
 //! `lower_inertia_kg_m2`, `upper_viscous_nm_s`, `lower_viscous_nm_s`, `upper_static_nm`,
 //! `lower_static_nm`, `lever_torque_nm`, `lever_length_m`, `lever_angle_deg` (the units of
@@ -40,15 +48,49 @@ pub fn controller_names() -> Vec<&'static str> {
     ControllerKind::ALL.iter().map(|k| k.name()).collect()
 }
 
-/// The parameters of controller `kind` for `scenario`: the defaults with the scenario's
-/// `[estimator]` overrides applied to the estimator, validated.
+/// The parameters of controller `kind` for `scenario`: the defaults, the estimator
+/// configured for the rig ([`estimator_params`]), validated.
 pub fn controller_params(
     kind: ControllerKind,
     scenario: &Scenario,
 ) -> Result<ControllerParams, ConfigError> {
     let mut params = ControllerParams::with_kind(kind);
-    apply_estimator_overrides(&mut params.estimator, scenario.estimator.as_ref())?;
+    params.estimator = estimator_params(params.estimator, scenario)?;
     Ok(params)
+}
+
+/// The road estimator's parameters for the rig of `scenario`: `base` with the rig's period
+/// and encoder resolution ([`configure_for_plant`]), then the scenario's `[estimator]`
+/// overrides, validated.
+pub fn estimator_params(
+    base: EstimatorParams,
+    scenario: &Scenario,
+) -> Result<EstimatorParams, ConfigError> {
+    let mut params = base;
+    configure_for_plant(&mut params, &scenario.plant);
+    apply_estimator_overrides(&mut params, scenario.estimator.as_ref())?;
+    Ok(params)
+}
+
+/// The estimator runs at the plant's control period and reads encoders of the plant's
+/// resolution: `period_s`, `encoder_counts_per_rev` and the angle measurement noise, the
+/// quantization standard deviation `q / sqrt(12)` of that encoder.
+pub fn configure_for_plant(params: &mut EstimatorParams, plant: &rig_sim::PlantParams) {
+    params.period_s = plant.period_s;
+    set_encoder(params, plant.sensors.encoder_counts_per_rev);
+}
+
+/// The estimator's encoder resolution and the quantization noise that goes with it.
+fn set_encoder(params: &mut EstimatorParams, counts_per_rev: u32) {
+    params.encoder_counts_per_rev = counts_per_rev;
+    params.noise.angle_measurement_rad = quantization_std_rad(counts_per_rev);
+}
+
+/// `q / sqrt(12)`, `q = 2 pi / counts_per_rev`: the standard deviation of the angle error of
+/// an encoder read as the centre of its count (rad). Equal to
+/// `abs_rt::road_estimator::NoiseTuning::DEFAULT.angle_measurement_rad` for 4096 counts.
+pub fn quantization_std_rad(counts_per_rev: u32) -> f64 {
+    core::f64::consts::TAU / f64::from(counts_per_rev) / 3.464_101_615_137_754_6
 }
 
 fn number(key: &str, v: &toml::Value) -> Result<f64, ConfigError> {
@@ -113,6 +155,21 @@ pub fn apply_estimator_overrides(
                         ));
                     }
                 }
+            }
+            "period_s" => {
+                let t = number(key, value)?;
+                if !(1e-5..=0.1).contains(&t) {
+                    return Err(invalid(key, value, "outside the allowed range [1e-5, 0.1]"));
+                }
+                params.period_s = t;
+            }
+            "encoder_counts_per_rev" => {
+                let counts = value
+                    .as_integer()
+                    .and_then(|c| u32::try_from(c).ok())
+                    .filter(|c| (1..=1 << 24).contains(c))
+                    .ok_or_else(|| invalid(key, value, "expected an integer in [1, 16777216]"))?;
+                set_encoder(params, counts);
             }
             "rig" => apply_rig_overrides(params, value)?,
             _ => {
@@ -189,12 +246,42 @@ mod tests {
         assert_eq!(kind, ControllerKind::Pi);
         let p = controller_params(kind, &s).unwrap();
         assert_eq!(p.estimator.initial_alpha, 0.3);
+        // the documented rig's sensors and timing: the defaults, bit for bit
+        assert_eq!(p.estimator.period_s, EstimatorParams::DEFAULT.period_s);
+        assert_eq!(p.estimator.noise, EstimatorParams::DEFAULT.noise);
         assert_eq!(p.estimator.rig.lower_inertia_kg_m2, 0.027);
         let err = controller_kind(Some("abs"), &s).unwrap_err().to_string();
         assert!(
             err.contains("--controller = abs") && err.contains("gs, oracle"),
             "{err}"
         );
+    }
+
+    #[test]
+    fn the_estimator_takes_the_rigs_period_and_encoder_unless_told_otherwise() {
+        let parse = |text: &str| rig_sim::Scenario::from_toml_str(text, "t", true).unwrap();
+        let rig = parse(
+            "[road]\ninitial_alpha = 0.5\n[plant]\nperiod_s = 0.0005\n[plant.sensors]\nencoder_counts_per_rev = 1024\n",
+        );
+        let p = controller_params(ControllerKind::GainScheduled, &rig).unwrap();
+        assert_eq!(p.estimator.period_s, 0.0005);
+        assert_eq!(p.estimator.encoder_counts_per_rev, 1024);
+        assert_eq!(
+            p.estimator.noise.angle_measurement_rad,
+            4.0 * EstimatorParams::DEFAULT.noise.angle_measurement_rad
+        );
+        let mismatch = parse(
+            "[road]\ninitial_alpha = 0.5\n[plant.sensors]\nencoder_counts_per_rev = 1024\n[estimator]\nencoder_counts_per_rev = 4096\nperiod_s = 0.002\n",
+        );
+        let p = controller_params(ControllerKind::GainScheduled, &mismatch).unwrap();
+        assert_eq!(p.estimator.encoder_counts_per_rev, 4096);
+        assert_eq!(p.estimator.period_s, 0.002);
+        let msg = |text: &str| apply(text).unwrap_err().to_string();
+        assert!(
+            msg("encoder_counts_per_rev = 0\n").contains("estimator.encoder_counts_per_rev = 0")
+        );
+        assert!(msg("encoder_counts_per_rev = 1.5\n").contains("integer"));
+        assert!(msg("period_s = 1.0\n").contains("estimator.period_s = 1.0"));
     }
 
     #[test]

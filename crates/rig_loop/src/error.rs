@@ -34,6 +34,12 @@ pub enum ConfigError {
     /// The estimator's parameters after the overrides are invalid.
     #[error("estimator parameters from the scenario: {0}")]
     EstimatorParams(String),
+    /// The run starts outside what the controller can handle.
+    #[error("{0}")]
+    OutsideEnvelope(String),
+    /// The run would take too long.
+    #[error("{0}")]
+    TooMuchWork(String),
     /// The controller's parameters are invalid.
     #[error("controller parameters: {0}")]
     Controller(String),

@@ -54,6 +54,8 @@ pub struct RunMetrics {
     saturated: u64,
     faults: u64,
     last: Option<TickRecord>,
+    warnings: Vec<String>,
+    mismatches: Vec<crate::mismatch::Mismatch>,
 }
 
 impl RunMetrics {
@@ -77,7 +79,15 @@ impl RunMetrics {
             saturated: 0,
             faults: 0,
             last: None,
+            warnings: Vec::new(),
+            mismatches: crate::mismatch::mismatches(&scenario.plant, &params.estimator),
         }
+    }
+
+    /// The same, with warnings found before the run (they come first in the summary's).
+    pub fn with_warnings(mut self, warnings: Vec<String>) -> Self {
+        self.warnings = warnings;
+        self
     }
 
     /// The slip statistics' window so far.
@@ -102,9 +112,15 @@ impl RunMetrics {
             period_s: self.period_s,
             stop_distance_m: t.road_distance_m - onset.distance_m,
             stop_time_s: t.time_s - onset.time_s,
+            stop_reason: self
+                .last
+                .and_then(|r| r.sample.stop)
+                .map_or("none", |reason| reason.name()),
+            stop_speed_kmh: self.scenario.stop.speed_kmh,
             slip_target: self.target,
             slip_rmse: self.window.rmse(),
             slip_within_002: self.window.within_band(),
+            slip_window_ticks: self.window.ticks(),
             max_slip: self.max_slip,
             wheel_lock_s: self.lock_ticks as f64 * self.period_s,
             recovery_s: (!self.changes.is_empty())
@@ -124,8 +140,14 @@ impl RunMetrics {
                 0.0
             },
             faults: self.faults,
+            mismatches: self.mismatches.clone(),
             realtime,
-            warnings: self.unreached_changes(&t),
+            warnings: self
+                .warnings
+                .iter()
+                .cloned()
+                .chain(self.unreached_changes(&t))
+                .collect(),
         }
     }
 
@@ -137,9 +159,12 @@ impl RunMetrics {
             period_s: self.period_s,
             stop_distance_m: 0.0,
             stop_time_s: 0.0,
+            stop_reason: "none",
+            stop_speed_kmh: self.scenario.stop.speed_kmh,
             slip_target: self.target,
             slip_rmse: f64::NAN,
             slip_within_002: f64::NAN,
+            slip_window_ticks: 0,
             max_slip: 0.0,
             wheel_lock_s: 0.0,
             recovery_s: None,
@@ -153,8 +178,9 @@ impl RunMetrics {
             step_ns_max: timing.max_ns,
             saturated_frac: 0.0,
             faults: 0,
+            mismatches: self.mismatches.clone(),
             realtime,
-            warnings: Vec::new(),
+            warnings: self.warnings.clone(),
         }
     }
 
