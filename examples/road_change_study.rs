@@ -57,7 +57,7 @@
 
 use abs_rt::controller::{ControllerKind, ControllerParams};
 use lugre::DynamicModel;
-use rig_loop::metrics::recovery_time;
+use rig_loop::metrics::{BandSample, recovery_time};
 use rig_loop::{ClosedLoop, Fault, FaultKind, OpenLoop, Recorder, RunOptions};
 use rig_sim::{Command, RoadProfile, RoadTransition, Sample, Scenario};
 
@@ -142,12 +142,15 @@ fn outcome(samples: &[Sample], change_s: f64, period: f64, radii: (f64, f64)) ->
         .iter()
         .map(|s| (s.truth.time_s - change_s, s.truth.slip - TARGET))
         .collect();
-    let bands = |band: f64| -> Vec<(f64, bool)> {
+    let bands = |band: f64| -> Vec<BandSample> {
         after
             .iter()
             .map(|(_, s)| {
                 let t = &s.truth;
-                (t.time_s - change_s, (t.slip - TARGET).abs() <= band)
+                BandSample {
+                    since_change_s: t.time_s - change_s,
+                    in_band: (t.slip - TARGET).abs() <= band,
+                }
             })
             .collect()
     };
@@ -188,7 +191,7 @@ fn closed_loop(s: &Scenario, kind: ControllerKind, release_at_change: bool) -> V
     let mut params = ControllerParams::with_kind(kind);
     params.estimator.lugre = s.plant.friction.lugre;
     let engine =
-        ClosedLoop::new(RunOptions::new(s.clone()).controller(params)).expect("closed loop");
+        ClosedLoop::new(RunOptions::with_controller(s.clone(), params)).expect("closed loop");
     let mut recorder = Recorder::default();
     if release_at_change {
         let change_s = s.road.changes[0]

@@ -22,7 +22,7 @@ fn rmse(scenarios: &[Scenario], p: ControllerParams) -> Vec<f64> {
     scenarios
         .iter()
         .map(|s| {
-            ClosedLoop::new(RunOptions::new(s.clone()).controller(p))
+            ClosedLoop::new(RunOptions::with_controller(s.clone(), p))
                 .unwrap()
                 .run(&mut ())
                 .slip_rmse

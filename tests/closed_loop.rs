@@ -14,7 +14,7 @@ fn run(options: RunOptions) -> (RunSummary, Recorder) {
 }
 
 fn gs(name: &str) -> RunSummary {
-    run(RunOptions::new(Scenario::builtin(name).unwrap())).0
+    run(RunOptions::new(Scenario::builtin(name).unwrap()).unwrap()).0
 }
 
 #[test]
@@ -62,8 +62,9 @@ fn no_wheel_lock_anywhere() {
 #[test]
 fn dry_is_full_brake_without_wind_up() {
     let scenario = Scenario::builtin("dry").unwrap();
-    let (gs, records) = run(RunOptions::new(scenario.clone()));
+    let (gs, records) = run(RunOptions::new(scenario.clone()).unwrap());
     let none = run(RunOptions::new(scenario)
+        .unwrap()
         .kind(ControllerKind::None)
         .unwrap())
     .0;
@@ -111,6 +112,7 @@ fn scorecard_ranks_gs_first() {
 /// at the first braking tick, and the run's summary (times and distances from onset).
 fn brake_after_free_rolling(name: &str, preroll_ticks: u64) -> (f64, f64, RunSummary) {
     let options = RunOptions::new(Scenario::builtin(name).unwrap())
+        .unwrap()
         .brake(BrakeSchedule::after_free_rolling(preroll_ticks));
     let (mut before, mut at_onset) = (f64::NAN, f64::NAN);
     let summary = ClosedLoop::new(options)
@@ -199,7 +201,7 @@ fn recovery_follows_an_excursion_past_the_window() {
         true,
     )
     .unwrap();
-    let r = run(RunOptions::new(scenario)).0;
+    let r = run(RunOptions::new(scenario).unwrap()).0;
     let rec = r.recovery_s.expect("recovers before the stop");
     assert!((0.5..0.8).contains(&rec), "recovery {rec}");
     assert!(r.stop_time_s > rec + 0.2);
@@ -214,7 +216,7 @@ fn a_road_change_after_the_stop_is_reported() {
         true,
     )
     .unwrap();
-    let r = run(RunOptions::new(scenario)).0;
+    let r = run(RunOptions::new(scenario).unwrap()).0;
     assert_eq!(r.recovery_s, None);
     assert_eq!(r.warnings.len(), 1, "{:?}", r.warnings);
     assert!(

@@ -151,7 +151,7 @@ impl Observer for AfterFault {
 }
 
 fn run(scenario: &str, fault_tick: u64, fault: Fault) -> Outcome {
-    let options = RunOptions::new(Scenario::builtin(scenario).unwrap());
+    let options = RunOptions::new(Scenario::builtin(scenario).unwrap()).unwrap();
     let mut watch = AfterFault::new(fault_tick);
     ClosedLoop::new(options)
         .unwrap()
@@ -240,6 +240,7 @@ fn injected_faults_at_the_road_change_are_flagged_and_survived() {
 fn release_and_reapply(scenario: &str) -> (f64, f64) {
     let (release, reapply) = (1000u64, 1100u64);
     let options = RunOptions::new(Scenario::builtin(scenario).unwrap())
+        .unwrap()
         .brake(BrakeSchedule::from_start().with_release(release..reapply));
     let (mut max_slip, mut max_error) = (0.0f64, 0.0f64);
     ClosedLoop::new(options)

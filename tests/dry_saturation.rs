@@ -59,7 +59,10 @@ fn delayed_full_brake(scenario: &Scenario, delay_ticks: u64) -> DryRun {
 }
 
 fn closed_loop(scenario: &Scenario, kind: ControllerKind) -> DryRun {
-    let options = RunOptions::new(scenario.clone()).kind(kind).unwrap();
+    let options = RunOptions::new(scenario.clone())
+        .unwrap()
+        .kind(kind)
+        .unwrap();
     let mut recorder = Recorder::default();
     let summary = ClosedLoop::new(options).unwrap().run(&mut recorder);
     let speed = recorder

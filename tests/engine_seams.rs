@@ -107,7 +107,7 @@ fn golden_digest(case: &str) -> String {
 #[test]
 fn a_custom_observer_and_link_see_the_golden_trajectory() {
     for scenario in ["wet", "wet-to-frozen"] {
-        let options = RunOptions::new(Scenario::builtin(scenario).unwrap());
+        let options = RunOptions::new(Scenario::builtin(scenario).unwrap()).unwrap();
         let mut engine = ClosedLoop::new(options)
             .unwrap()
             .with_link(CountingLink::default());
@@ -157,7 +157,7 @@ fn a_custom_link_changes_what_the_controller_sees() {
             inputs.filter(|_| !tick.is_multiple_of(3))
         }
     }
-    let options = RunOptions::new(Scenario::builtin("wet").unwrap());
+    let options = RunOptions::new(Scenario::builtin("wet").unwrap()).unwrap();
     let mut records = rig_loop::Recorder::default();
     let summary = ClosedLoop::new(options)
         .unwrap()

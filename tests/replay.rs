@@ -168,6 +168,7 @@ fn closed_loop_matches_the_golden_runs() {
     for (scenario, kind) in CASES {
         let case = case_name(scenario, kind);
         let options = RunOptions::new(Scenario::builtin(scenario).unwrap())
+            .unwrap()
             .kind(kind)
             .unwrap();
         let mut run = Recorder::default();

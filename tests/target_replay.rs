@@ -27,7 +27,7 @@ fn data_file() -> PathBuf {
 
 fn encode() -> Vec<u8> {
     let mut run = Recorder::default();
-    ClosedLoop::new(RunOptions::new(Scenario::builtin(SCENARIO).unwrap()))
+    ClosedLoop::new(RunOptions::new(Scenario::builtin(SCENARIO).unwrap()).unwrap())
         .unwrap()
         .run(&mut run);
     let n = u32::try_from(run.records.len()).unwrap();

@@ -121,7 +121,7 @@ pub fn run(scenarios: &[Scenario]) -> anyhow::Result<CompareReport> {
         let ideal = run_ideal_slip(scenario, target).summary.stop_distance_m;
         let mut runs = Vec::new();
         for kind in ControllerKind::ALL {
-            let options = RunOptions::new(scenario.clone()).kind(kind)?;
+            let options = RunOptions::new(scenario.clone())?.kind(kind)?;
             let summary = ClosedLoop::new(options)?.run(&mut ());
             runs.push(RunReport::new(summary));
         }

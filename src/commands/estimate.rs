@@ -94,6 +94,8 @@ fn estimator_params(args: &EstimateArgs) -> EstimatorParams {
 pub fn run(args: &EstimateArgs) -> anyhow::Result<EstimateReport> {
     let scenario = Scenario::resolve(&args.scenario)?;
     let params = rig_loop::config::estimator_params(estimator_params(args), &scenario)?;
+    rig_loop::envelope::check_estimator_envelope(&scenario, &params)?;
+    crate::commands::run::check_work(&scenario, rig_loop::envelope::ESTIMATOR_STEP_COST_S)?;
     let mut open_loop =
         OpenLoop::new(&scenario, Constant(Command::brake(args.duty))).with_estimator(params)?;
     let mut metrics = EstimatorMetrics::default();

@@ -17,7 +17,7 @@ use std::path::Path;
 use anyhow::Context;
 use rig_loop::csv::CsvSink;
 use rig_loop::fields::Columns;
-use rig_loop::{OpenLoopSummary, run_open_loop, run_open_loop_observed};
+use rig_loop::{OpenLoopSummary, run_open_loop};
 use rig_sim::Scenario;
 use serde::Serialize;
 
@@ -45,15 +45,16 @@ pub struct OpenLoopReport {
 /// Run a scenario (built-in name or TOML file) at a constant duty; stream the CSV if asked.
 pub fn run(scenario_name: &str, duty: f64, csv: Option<&Path>) -> anyhow::Result<OpenLoopReport> {
     let scenario = Scenario::resolve(scenario_name)?;
+    crate::commands::run::check_work(&scenario, 0.0)?;
     let summary = match csv {
         Some(path) => {
             let mut sink = CsvSink::new(create_csv(path)?, Columns::open_loop());
-            let summary = run_open_loop_observed(&scenario, duty, &mut sink);
+            let summary = run_open_loop(&scenario, duty, &mut sink);
             sink.finish()
                 .with_context(|| format!("--csv {}", path.display()))?;
             summary
         }
-        None => run_open_loop(&scenario, duty, false).summary,
+        None => run_open_loop(&scenario, duty, &mut ()),
     };
     Ok(OpenLoopReport {
         header: Header::new("open-loop", SCHEMA_VERSION),

@@ -122,6 +122,16 @@ pub fn check_figures(report: &RunReport) -> Result<(), NonFiniteFigures> {
     }
 }
 
+/// The work budget of an open-loop run (`rig_loop::envelope::check_work`): refused above
+/// the limit, a warning on stderr above the warning level.
+pub fn check_work(scenario: &Scenario, per_tick_s: f64) -> anyhow::Result<()> {
+    let stop = scenario.stop_conditions();
+    if let Some(warning) = rig_loop::envelope::check_work(scenario, &stop, per_tick_s)? {
+        eprintln!("warning: {warning}");
+    }
+    Ok(())
+}
+
 /// Create the `--csv` file (and its missing directories), naming the flag on failure.
 pub fn create_csv(path: &Path) -> anyhow::Result<BufWriter<File>> {
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {

@@ -37,8 +37,7 @@ fn warmed(kind: ControllerKind) -> (Controller, Inputs) {
         time_limit_s: WARM_UP_TICKS as f64 * scenario.plant.period_s,
         ..scenario.stop_conditions()
     };
-    let options = RunOptions::new(scenario)
-        .controller(ControllerParams::with_kind(kind))
+    let options = RunOptions::with_controller(scenario, ControllerParams::with_kind(kind))
         .stop_conditions(stop);
     let mut engine = ClosedLoop::new(options).unwrap().with_link(Withhold {
         tick: WARM_UP_TICKS,

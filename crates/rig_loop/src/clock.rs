@@ -55,8 +55,8 @@ impl WallClock {
     }
 
     /// Waits until `time_s` after the start (the start of the tick whose sample has just
-    /// arrived) and records how late it woke.
-    pub fn wait_until(&mut self, time_s: f64) {
+    /// arrived), records how late it woke and returns it (ns).
+    pub fn wait_until(&mut self, time_s: f64) -> u64 {
         let deadline = self.at(time_s);
         let now = Instant::now();
         if now + Self::SPIN < deadline {
@@ -67,6 +67,7 @@ impl WallClock {
         }
         let late = Instant::now().saturating_duration_since(deadline);
         self.lateness_us.push(late.as_secs_f64() * 1e6);
+        u64::try_from(late.as_nanos()).unwrap_or(u64::MAX)
     }
 
     /// Counts a miss if the tick's work ended after `deadline_s`.

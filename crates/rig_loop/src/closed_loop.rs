@@ -14,7 +14,7 @@ use rig_sim::{Command, InitialState, Sample, Simulator};
 
 use crate::clock::{Pacing, WallClock};
 use crate::envelope;
-use crate::error::ConfigError;
+use crate::error::SetupError;
 use crate::events::EventTracker;
 use crate::link::{Direct, Link};
 use crate::metrics::{RunMetrics, StepTiming};
@@ -40,10 +40,11 @@ pub struct ClosedLoop<L = Direct> {
 impl ClosedLoop<Direct> {
     /// A run of `options`, with nothing between the rig and the controller. Refused outside
     /// the controller's speed envelope and above the work budget ([`crate::envelope`]).
-    pub fn new(options: RunOptions) -> Result<Self, ConfigError> {
-        let controller = Controller::new(options.controller)
-            .map_err(|e| ConfigError::Controller(e.to_string()))?;
+    pub fn new(options: RunOptions) -> Result<Self, SetupError> {
+        options.scenario.validate()?;
+        let controller = Controller::new(options.controller)?;
         let stop = options.stop();
+        envelope::check_stop_conditions(&stop)?;
         let mut warnings =
             envelope::check_closed_loop(&options.scenario, &stop, &options.controller)?;
         warnings.extend(envelope::check_work(
@@ -114,14 +115,20 @@ impl<L: Link> ClosedLoop<L> {
         let mut metrics =
             RunMetrics::new(scenario, &opts.controller).with_warnings(self.warnings.clone());
         let mut timing = StepTiming::default();
-        let mut clock = (opts.pacing == Pacing::WallClock).then(WallClock::start);
         let mut events = EventTracker::new(scenario.road.initial_alpha);
+        let stop = opts.stop();
+        self.link.reset();
         observer.on_start(&RunStart {
             scenario: Some(scenario),
+            options: Some(opts),
+            stop: Some(stop),
             controller: Some(&opts.controller),
             estimator: Some(&opts.controller.estimator),
             period_s,
         });
+        // started after the observers' setup, which is not the loop's to pay for
+        let mut clock = (opts.pacing == Pacing::WallClock).then(WallClock::start);
+        let last_tick = envelope::tick_limit(&stop, period_s);
         let (mut duty, mut outputs) = (0.0, idle_outputs());
         loop {
             let tick = sim.tick() + 1;
@@ -136,9 +143,9 @@ impl<L: Link> ClosedLoop<L> {
             let true_mu = lugre::steady_state_mu(&lugre, t.road_alpha, target, t.road_speed_m_s);
             let inputs = controller_inputs(&sample, action.brake_request, true_mu);
             let delivered = self.link.to_controller(tick, Some(inputs));
-            if let Some(c) = clock.as_mut() {
-                c.wait_until(t.time_s - period_s);
-            }
+            let late_ns = clock
+                .as_mut()
+                .map_or(0, |c| c.wait_until(t.time_s - period_s));
             let mut step_ns = 0;
             if let Some(inputs) = &delivered {
                 let t0 = Instant::now();
@@ -157,8 +164,11 @@ impl<L: Link> ClosedLoop<L> {
                 true_mu_sched: true_mu,
                 delivered,
                 outputs,
-                estimator: Some(*controller.estimator().last_output()),
+                estimator: delivered
+                    .is_some()
+                    .then(|| *controller.estimator().last_output()),
                 step_ns,
+                late_ns,
             };
             events.observe(&record, period_s, |e| {
                 metrics.on_event(e);
@@ -167,7 +177,12 @@ impl<L: Link> ClosedLoop<L> {
             metrics.on_tick(&record);
             timing.on_tick(&record);
             observer.on_tick(&record);
-            if let Some(reason) = sample.stop {
+            // the simulator's time limit ends every run; the cap guards against a simulator
+            // that would not (a stop it reported before, on a repeated call)
+            let stop_reason = sample
+                .stop
+                .or((tick >= last_tick).then_some(rig_sim::StopReason::TimeLimit));
+            if let Some(reason) = stop_reason {
                 let summary = metrics.summary(timing.times(), clock.map(|c| c.report()));
                 observer.on_finish(&RunFinish {
                     reason,

@@ -23,20 +23,20 @@ use abs_rt::road_estimator::MeasurementMode;
 use lugre::DynamicModel;
 use rig_sim::Scenario;
 
-use crate::error::ConfigError;
+use crate::error::SetupError;
 
 /// The controller named by `flag` (e.g. `--controller`), else by the scenario's
 /// `controller` key, else `gs`.
 pub fn controller_kind(
     flag: Option<&str>,
     scenario: &Scenario,
-) -> Result<ControllerKind, ConfigError> {
+) -> Result<ControllerKind, SetupError> {
     let (name, origin) = match (flag, scenario.controller.as_deref()) {
         (Some(f), _) => (f, "--controller".to_string()),
         (None, Some(s)) => (s, format!("controller (scenario '{}')", scenario.name)),
         (None, None) => ("gs", "--controller".to_string()),
     };
-    ControllerKind::from_name(name).ok_or_else(|| ConfigError::UnknownController {
+    ControllerKind::from_name(name).ok_or_else(|| SetupError::UnknownController {
         origin,
         name: name.to_string(),
         allowed: controller_names().join(", "),
@@ -53,7 +53,7 @@ pub fn controller_names() -> Vec<&'static str> {
 pub fn controller_params(
     kind: ControllerKind,
     scenario: &Scenario,
-) -> Result<ControllerParams, ConfigError> {
+) -> Result<ControllerParams, SetupError> {
     let mut params = ControllerParams::with_kind(kind);
     params.estimator = estimator_params(params.estimator, scenario)?;
     Ok(params)
@@ -65,7 +65,7 @@ pub fn controller_params(
 pub fn estimator_params(
     base: EstimatorParams,
     scenario: &Scenario,
-) -> Result<EstimatorParams, ConfigError> {
+) -> Result<EstimatorParams, SetupError> {
     let mut params = base;
     configure_for_plant(&mut params, &scenario.plant);
     apply_estimator_overrides(&mut params, scenario.estimator.as_ref())?;
@@ -93,7 +93,7 @@ pub fn quantization_std_rad(counts_per_rev: u32) -> f64 {
     core::f64::consts::TAU / f64::from(counts_per_rev) / 3.464_101_615_137_754_6
 }
 
-fn number(key: &str, v: &toml::Value) -> Result<f64, ConfigError> {
+fn number(key: &str, v: &toml::Value) -> Result<f64, SetupError> {
     let x = match v {
         toml::Value::Float(f) => *f,
         toml::Value::Integer(i) => *i as f64,
@@ -105,8 +105,8 @@ fn number(key: &str, v: &toml::Value) -> Result<f64, ConfigError> {
     Ok(x)
 }
 
-fn invalid(key: &str, value: &toml::Value, message: &str) -> ConfigError {
-    ConfigError::EstimatorValue {
+fn invalid(key: &str, value: &toml::Value, message: &str) -> SetupError {
+    SetupError::EstimatorValue {
         key: key.to_string(),
         value: value.to_string(),
         message: message.to_string(),
@@ -117,7 +117,7 @@ fn invalid(key: &str, value: &toml::Value, message: &str) -> ConfigError {
 pub fn apply_estimator_overrides(
     params: &mut EstimatorParams,
     table: Option<&toml::Table>,
-) -> Result<(), ConfigError> {
+) -> Result<(), SetupError> {
     let Some(table) = table else { return Ok(()) };
     for (key, value) in table {
         match key.as_str() {
@@ -173,23 +173,21 @@ pub fn apply_estimator_overrides(
             }
             "rig" => apply_rig_overrides(params, value)?,
             _ => {
-                return Err(ConfigError::EstimatorKey {
+                return Err(SetupError::EstimatorKey {
                     key: key.clone(),
                     message: "unknown key (allowed: initial_alpha, measurement, model, rig)".into(),
                 });
             }
         }
     }
-    params
-        .validate()
-        .map_err(|e| ConfigError::EstimatorParams(e.to_string()))
+    Ok(params.validate()?)
 }
 
 fn apply_rig_overrides(
     params: &mut EstimatorParams,
     value: &toml::Value,
-) -> Result<(), ConfigError> {
-    let rig_table = value.as_table().ok_or_else(|| ConfigError::EstimatorKey {
+) -> Result<(), SetupError> {
+    let rig_table = value.as_table().ok_or_else(|| SetupError::EstimatorKey {
         key: "rig".into(),
         message: "expected a table".into(),
     })?;
@@ -212,7 +210,7 @@ fn apply_rig_overrides(
                 continue;
             }
             _ => {
-                return Err(ConfigError::EstimatorKey {
+                return Err(SetupError::EstimatorKey {
                     key: full,
                     message: "unknown key".into(),
                 });
@@ -227,7 +225,7 @@ fn apply_rig_overrides(
 mod tests {
     use super::*;
 
-    fn apply(text: &str) -> Result<EstimatorParams, ConfigError> {
+    fn apply(text: &str) -> Result<EstimatorParams, SetupError> {
         let table: toml::Table = toml::from_str(text).unwrap();
         let mut p = EstimatorParams::DEFAULT;
         apply_estimator_overrides(&mut p, Some(&table))?;

@@ -13,10 +13,11 @@
 //!   is refused; both messages say how long it would take. The estimate uses the costs
 //!   measured on the 2-core reference machine ([`SUBSTEP_COST_S`], [`CONTROLLER_STEP_COST_S`]).
 
+use abs_rt::EstimatorParams;
 use abs_rt::controller::ControllerParams;
 use rig_sim::{Scenario, StopConditions};
 
-use crate::error::ConfigError;
+use crate::error::SetupError;
 
 /// Wall time of one plant sub-step (s), measured (`rig_sim` bench `braking_runs`: about
 /// 0.38 us per sub-step).
@@ -24,10 +25,36 @@ pub const SUBSTEP_COST_S: f64 = 0.4e-6;
 /// Wall time of one controller step (s), measured (`abs_rt` bench `controller_step`: 3.3 to
 /// 4 us).
 pub const CONTROLLER_STEP_COST_S: f64 = 4e-6;
+/// Wall time of one road-estimator step (s), measured (`abs_rt` bench `estimator_step`: 3 to
+/// 3.7 us).
+pub const ESTIMATOR_STEP_COST_S: f64 = 3.7e-6;
 /// Estimated wall time above which a run gets a warning (s).
 pub const WORK_WARN_S: f64 = 60.0;
 /// Estimated wall time above which a run is refused (s).
 pub const WORK_LIMIT_S: f64 = 1800.0;
+
+/// The stop conditions end a run: a finite, positive time limit and a finite, non-negative
+/// stop speed (a scenario file's are validated; conditions set in code may not be).
+pub fn check_stop_conditions(stop: &StopConditions) -> Result<(), SetupError> {
+    if !(stop.time_limit_s.is_finite() && stop.time_limit_s > 0.0) {
+        return Err(SetupError::StopConditions(format!(
+            "time_limit_s = {}: must be finite and > 0",
+            crate::fmt::number(stop.time_limit_s)
+        )));
+    }
+    if !(stop.stop_speed_m_s.is_finite() && stop.stop_speed_m_s >= 0.0) {
+        return Err(SetupError::StopConditions(format!(
+            "stop speed {} m/s: must be finite and >= 0",
+            crate::fmt::number(stop.stop_speed_m_s)
+        )));
+    }
+    Ok(())
+}
+
+/// The last tick a run can have: its time limit, rounded up, plus one.
+pub fn tick_limit(stop: &StopConditions, period_s: f64) -> u64 {
+    (stop.time_limit_s / period_s).ceil() as u64 + 1
+}
 
 /// The estimated wall time of a run (s): its ticks (time limit over period) times the cost
 /// of a tick (the plant's sub-steps plus `per_tick_s`, e.g. the controller's step).
@@ -42,7 +69,7 @@ pub fn check_work(
     scenario: &Scenario,
     stop: &StopConditions,
     per_tick_s: f64,
-) -> Result<Option<String>, ConfigError> {
+) -> Result<Option<String>, SetupError> {
     let wall = estimated_wall_s(scenario, stop, per_tick_s);
     let what = format!(
         "time_limit_s = {}, period_s = {}, substeps = {}: up to {} ticks of {} sub-steps, \
@@ -55,7 +82,7 @@ pub fn check_work(
         crate::fmt::duration(wall)
     );
     if wall > WORK_LIMIT_S {
-        return Err(ConfigError::TooMuchWork(format!(
+        return Err(SetupError::TooMuchWork(format!(
             "{what}, above the limit of {} (shorten time_limit_s, or raise period_s or lower \
              substeps)",
             crate::fmt::duration(WORK_LIMIT_S)
@@ -67,14 +94,38 @@ pub fn check_work(
 /// The road speed (m/s) above which the estimator sees the wheels turn faster than it
 /// accepts: `max_wheel_speed_rad_s` times the smaller wheel radius, scaled by how the
 /// estimator reads the plant's counts (its own encoder resolution and period).
-pub fn envelope_speed_m_s(scenario: &Scenario, params: &ControllerParams) -> f64 {
+pub fn envelope_speed_m_s(scenario: &Scenario, est: &EstimatorParams) -> f64 {
     let plant = &scenario.plant;
-    let est = &params.estimator;
     let radius = plant.rig.upper_radius_m.min(plant.rig.lower_radius_m);
     // counts per tick = w T_plant cpr_plant / 2 pi, read as w T_plant cpr_plant / (T_est cpr_est)
     let read_as = (plant.period_s * f64::from(plant.sensors.encoder_counts_per_rev))
         / (est.period_s * f64::from(est.encoder_counts_per_rev));
     est.max_wheel_speed_rad_s * radius / read_as
+}
+
+/// km/h to one decimal, for messages.
+fn kmh(v_m_s: f64) -> String {
+    crate::fmt::number((v_m_s * 3.6 * 10.0).round() / 10.0)
+}
+
+/// The road estimator can follow the scenario's initial speed: an error naming the envelope
+/// otherwise (every encoder sample would be rejected as implausible).
+pub fn check_estimator_envelope(
+    scenario: &Scenario,
+    est: &EstimatorParams,
+) -> Result<(), SetupError> {
+    let envelope = envelope_speed_m_s(scenario, est);
+    if scenario.initial_speed_m_s() > envelope {
+        return Err(SetupError::OutsideEnvelope(format!(
+            "initial_speed_kmh = {}: above the controller's envelope of {} km/h (its road \
+             estimator accepts wheel speeds up to max_wheel_speed_rad_s = {} rad/s; faster, \
+             every encoder sample would be rejected and the controller would never brake)",
+            crate::fmt::number(scenario.initial_speed_kmh),
+            kmh(envelope),
+            crate::fmt::number(est.max_wheel_speed_rad_s)
+        )));
+    }
+    Ok(())
 }
 
 /// The speed envelope and the cut-off of a closed-loop run: an error outside the envelope,
@@ -83,20 +134,9 @@ pub fn check_closed_loop(
     scenario: &Scenario,
     stop: &StopConditions,
     params: &ControllerParams,
-) -> Result<Vec<String>, ConfigError> {
-    let kmh = |v: f64| crate::fmt::number((v * 3.6 * 10.0).round() / 10.0);
+) -> Result<Vec<String>, SetupError> {
+    check_estimator_envelope(scenario, &params.estimator)?;
     let v0 = scenario.initial_speed_m_s();
-    let envelope = envelope_speed_m_s(scenario, params);
-    if v0 > envelope {
-        return Err(ConfigError::OutsideEnvelope(format!(
-            "initial_speed_kmh = {}: above the controller's envelope of {} km/h (its road \
-             estimator accepts wheel speeds up to max_wheel_speed_rad_s = {} rad/s; faster, \
-             every encoder sample would be rejected and the controller would never brake)",
-            crate::fmt::number(scenario.initial_speed_kmh),
-            kmh(envelope),
-            crate::fmt::number(params.estimator.max_wheel_speed_rad_s)
-        )));
-    }
     let mut warnings = Vec::new();
     let design_top = abs_rt::gain_table::BOUNDS[0][1] * params.estimator.rig.lower_radius_m;
     if v0 > design_top * (1.0 + 1e-9) {
@@ -131,7 +171,7 @@ mod tests {
         let p = ControllerParams::DEFAULT;
         let wet = Scenario::builtin("wet").unwrap();
         // 400 rad/s on the 0.099 m road wheel
-        assert!((envelope_speed_m_s(&wet, &p) * 3.6 - 142.56).abs() < 0.01);
+        assert!((envelope_speed_m_s(&wet, &p.estimator) * 3.6 - 142.56).abs() < 0.01);
         assert_eq!(
             check_closed_loop(&wet, &wet.stop_conditions(), &p),
             Ok(vec![])

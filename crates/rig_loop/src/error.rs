@@ -1,8 +1,11 @@
-//! Errors of the engine's configuration. Each names what the user wrote.
+//! Why a run cannot be set up. Each message names what the user wrote.
 
-/// A configuration that cannot run.
+/// A run that cannot be set up.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum ConfigError {
+pub enum SetupError {
+    /// The scenario is invalid.
+    #[error(transparent)]
+    Scenario(#[from] rig_sim::ConfigError),
     /// An unknown controller name.
     #[error("{origin} = {name}: unknown controller (use one of {allowed})")]
     UnknownController {
@@ -33,14 +36,17 @@ pub enum ConfigError {
     },
     /// The estimator's parameters after the overrides are invalid.
     #[error("estimator parameters from the scenario: {0}")]
-    EstimatorParams(String),
+    EstimatorParams(#[from] abs_rt::EstimatorError),
     /// The run starts outside what the controller can handle.
     #[error("{0}")]
     OutsideEnvelope(String),
     /// The run would take too long.
     #[error("{0}")]
     TooMuchWork(String),
+    /// The stop conditions would not end the run.
+    #[error("stop conditions: {0}")]
+    StopConditions(String),
     /// The controller's parameters are invalid.
     #[error("controller parameters: {0}")]
-    Controller(String),
+    Controller(#[from] abs_rt::controller::ControllerError),
 }

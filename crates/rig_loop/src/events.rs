@@ -41,12 +41,10 @@ impl EventTracker {
             self.brake_request = record.brake_request;
             push(EventKind::BrakeRequest(record.brake_request));
         }
-        if let Some((boundary_time_s, alpha_before)) =
-            self.road.observe(t.time_s, period_s, t.road_alpha)
-        {
+        if let Some(change) = self.road.observe(t.time_s, period_s, t.road_alpha) {
             push(EventKind::RoadChange {
-                boundary_time_s,
-                alpha_before,
+                boundary_time_s: change.boundary_time_s,
+                alpha_before: change.alpha_before,
             });
         }
         if record.stepped() {

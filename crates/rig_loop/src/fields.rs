@@ -15,6 +15,7 @@
 use crate::record::TickRecord;
 use abs_rt::EstimatorOutput;
 use abs_rt::controller::Inputs;
+use abs_rt::road_estimator::{IDX_ALPHA, IDX_TH1, IDX_TH2, IDX_TORQUE, IDX_W1, IDX_W2, IDX_Z};
 
 /// The channel a field belongs to (the future MCAP topic).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -705,49 +706,49 @@ pub static FIELDS: &[Field] = &[
         "m^2",
         Estimator,
         "covariance diagonal: z",
-        |r| est_var(r, 0),
+        |r| est_var(r, IDX_Z),
     ),
     real(
         "est_var_upper_omega",
         "rad^2/s^2",
         Estimator,
         "covariance diagonal: omega1",
-        |r| est_var(r, 1),
+        |r| est_var(r, IDX_W1),
     ),
     real(
         "est_var_lower_omega",
         "rad^2/s^2",
         Estimator,
         "covariance diagonal: omega2",
-        |r| est_var(r, 2),
+        |r| est_var(r, IDX_W2),
     ),
     real(
         "est_var_alpha",
         "1",
         Estimator,
         "covariance diagonal: alpha",
-        |r| est_var(r, 3),
+        |r| est_var(r, IDX_ALPHA),
     ),
     real(
         "est_var_torque",
         "N^2 m^2",
         Estimator,
         "covariance diagonal: M",
-        |r| est_var(r, 4),
+        |r| est_var(r, IDX_TORQUE),
     ),
     real(
         "est_var_upper_angle",
         "rad^2",
         Estimator,
         "covariance diagonal: theta1",
-        |r| est_var(r, 5),
+        |r| est_var(r, IDX_TH1),
     ),
     real(
         "est_var_lower_angle",
         "rad^2",
         Estimator,
         "covariance diagonal: theta2",
-        |r| est_var(r, 6),
+        |r| est_var(r, IDX_TH2),
     ),
     real(
         "est_nis",
@@ -823,6 +824,13 @@ pub static FIELDS: &[Field] = &[
         Timing,
         "wall time of Controller::step (0 when it did not run)",
         |r| r.step_ns,
+    ),
+    unsigned(
+        "late_ns",
+        "ns",
+        Timing,
+        "how late the wall-clock pacer woke (0 when not paced)",
+        |r| r.late_ns,
     ),
 ];
 

@@ -65,14 +65,14 @@ pub mod summary;
 pub use clock::{Pacing, RealtimeReport};
 pub use closed_loop::{ClosedLoop, controller_inputs};
 pub use driver::BrakeSchedule;
-pub use error::ConfigError;
+pub use error::SetupError;
 pub use link::{Direct, Fault, FaultKind, Link, LinkExt};
 pub use observer::{Observer, Recorder, RunFinish, RunStart, on_tick};
 pub use open_loop::{CommandSource, Constant, OpenLoop};
 pub use options::RunOptions;
 pub use plant_runs::{
-    OpenLoopRun, OpenLoopSummary, find_lock_threshold, run_ideal_slip, run_open_loop,
-    run_open_loop_observed,
+    OpenLoopRun, OpenLoopSummary, find_lock_threshold, record_open_loop, run_ideal_slip,
+    run_open_loop,
 };
 pub use record::{Event, EventKind, TickRecord};
 pub use summary::RunSummary;

@@ -20,6 +20,9 @@ pub trait Link {
         let _ = tick;
         duty
     }
+
+    /// Forget what a previous run left (the engine calls it at the start of every run).
+    fn reset(&mut self) {}
 }
 
 impl<L: Link + ?Sized> Link for &mut L {
@@ -29,14 +32,22 @@ impl<L: Link + ?Sized> Link for &mut L {
     fn to_plant(&mut self, tick: u64, duty: f64) -> f64 {
         (**self).to_plant(tick, duty)
     }
+    fn reset(&mut self) {
+        (**self).reset();
+    }
 }
 
+/// A boxed link; `Box<dyn Link + Send>` keeps the engine `Send` (a rayon campaign moves runs
+/// across threads).
 impl<L: Link + ?Sized> Link for Box<L> {
     fn to_controller(&mut self, tick: u64, inputs: Option<Inputs>) -> Option<Inputs> {
         (**self).to_controller(tick, inputs)
     }
     fn to_plant(&mut self, tick: u64, duty: f64) -> f64 {
         (**self).to_plant(tick, duty)
+    }
+    fn reset(&mut self) {
+        (**self).reset();
     }
 }
 
@@ -68,6 +79,10 @@ impl<A: Link, B: Link> Link for Chain<A, B> {
     fn to_plant(&mut self, tick: u64, duty: f64) -> f64 {
         let duty = self.second.to_plant(tick, duty);
         self.first.to_plant(tick, duty)
+    }
+    fn reset(&mut self) {
+        self.first.reset();
+        self.second.reset();
     }
 }
 
@@ -166,6 +181,10 @@ impl Link for Fault {
             duty
         }
     }
+
+    fn reset(&mut self) {
+        self.last_passed = None;
+    }
 }
 
 #[cfg(test)]
@@ -210,6 +229,10 @@ mod tests {
             .map(|k| stall.to_controller(k, inputs(k)).unwrap().tick)
             .collect();
         assert_eq!(ticks, [1, 2, 2, 2, 5]);
+
+        // a new run starts without the old one's samples
+        stall.reset();
+        assert_eq!(stall.to_controller(3, inputs(3)).unwrap().tick, 3);
 
         let mut release = Fault::new(FaultKind::BrakeReleased, 10, u64::MAX);
         assert_eq!(

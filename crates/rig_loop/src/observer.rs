@@ -10,13 +10,19 @@ use crate::record::{Event, TickRecord};
 use crate::summary::RunSummary;
 use abs_rt::EstimatorParams;
 use abs_rt::controller::ControllerParams;
-use rig_sim::{Scenario, StopReason};
+use rig_sim::{Scenario, StopConditions, StopReason};
+
+use crate::options::RunOptions;
 
 /// What a run is, given to [`Observer::on_start`].
 #[derive(Debug, Clone, Copy)]
 pub struct RunStart<'a> {
     /// The scenario (plant, road, stop conditions); `None` for a simulator built by hand.
     pub scenario: Option<&'a Scenario>,
+    /// The closed-loop run's options (driver, pacing, stop conditions); `None` in open loop.
+    pub options: Option<&'a RunOptions>,
+    /// The stop conditions in force, where known (a simulator built by hand keeps its own).
+    pub stop: Option<StopConditions>,
     /// The controller's parameters (closed loop only).
     pub controller: Option<&'a ControllerParams>,
     /// The road estimator's parameters, where one runs.

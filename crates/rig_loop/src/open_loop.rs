@@ -6,7 +6,7 @@ use abs_rt::{EstimatorInput, EstimatorParams, RoadEstimator};
 use rig_sim::{Command, Sample, Scenario, Simulator, StopReason};
 
 use crate::closed_loop::idle_outputs;
-use crate::error::ConfigError;
+use crate::error::SetupError;
 use crate::events::EventTracker;
 use crate::observer::{Observer, RunFinish, RunStart};
 use crate::record::TickRecord;
@@ -43,6 +43,8 @@ pub struct OpenLoop<S> {
     estimator: Option<RoadEstimator>,
     events: EventTracker,
     last: Option<Sample>,
+    /// The record at which a stop condition first held, once it has.
+    stopped: Option<(TickRecord, StopReason)>,
 }
 
 impl<S: CommandSource> OpenLoop<S> {
@@ -56,6 +58,7 @@ impl<S: CommandSource> OpenLoop<S> {
             estimator: None,
             events: EventTracker::new(scenario.road.initial_alpha),
             last: None,
+            stopped: None,
         }
     }
 
@@ -69,13 +72,13 @@ impl<S: CommandSource> OpenLoop<S> {
             estimator: None,
             events: EventTracker::new(initial_alpha),
             last: None,
+            stopped: None,
         }
     }
 
     /// The road estimator runs on the encoder counts and the commanded duty.
-    pub fn with_estimator(mut self, params: EstimatorParams) -> Result<Self, ConfigError> {
-        let est =
-            RoadEstimator::new(params).map_err(|e| ConfigError::EstimatorParams(e.to_string()))?;
+    pub fn with_estimator(mut self, params: EstimatorParams) -> Result<Self, SetupError> {
+        let est = RoadEstimator::new(params)?;
         self.estimator = Some(est);
         Ok(self)
     }
@@ -90,8 +93,13 @@ impl<S: CommandSource> OpenLoop<S> {
         &self.sim
     }
 
-    /// Run until a stop condition holds; returns the last record and the reason.
+    /// Run until a stop condition holds; returns the last record and the reason. The
+    /// simulator reports a stop once: after it (by an earlier `run`, or `run_ticks` past it),
+    /// `run` returns that stop again without stepping.
     pub fn run(&mut self, observer: &mut impl Observer) -> (TickRecord, StopReason) {
+        if let Some(stopped) = self.stopped {
+            return stopped;
+        }
         self.start(observer);
         loop {
             let record = self.tick(observer);
@@ -116,6 +124,8 @@ impl<S: CommandSource> OpenLoop<S> {
     fn start(&mut self, observer: &mut impl Observer) {
         observer.on_start(&RunStart {
             scenario: self.scenario.as_ref(),
+            options: None,
+            stop: self.scenario.as_ref().map(Scenario::stop_conditions),
             controller: None,
             estimator: self.estimator.as_ref().map(|e| e.params()),
             period_s: self.sim.params().period_s,
@@ -153,7 +163,11 @@ impl<S: CommandSource> OpenLoop<S> {
             outputs: idle_outputs(),
             estimator,
             step_ns: 0,
+            late_ns: 0,
         };
+        if let Some(reason) = sample.stop {
+            self.stopped.get_or_insert((record, reason));
+        }
         let period_s = self.sim.params().period_s;
         self.events
             .observe(&record, period_s, |e| observer.on_event(e));

@@ -6,7 +6,7 @@ use rig_sim::{Scenario, StopConditions};
 use crate::clock::Pacing;
 use crate::config::{controller_kind, controller_params};
 use crate::driver::BrakeSchedule;
-use crate::error::ConfigError;
+use crate::error::SetupError;
 
 /// One closed-loop run: the scenario (plant, road, stop conditions), the controller's
 /// parameters, the driver, the clock policy.
@@ -26,32 +26,36 @@ pub struct RunOptions {
 }
 
 impl RunOptions {
-    /// `gs` with its default parameters on `scenario`, braking from the first tick, as fast
-    /// as possible.
-    pub fn new(scenario: Scenario) -> Self {
+    /// The run the scenario describes, as the command line resolves it: its `controller`
+    /// key (else `gs`), the controller configured for the rig and the scenario's
+    /// `[estimator]` overrides ([`crate::config`]), braking from the first tick, as fast as
+    /// possible.
+    pub fn new(scenario: Scenario) -> Result<Self, SetupError> {
+        Self::from_scenario(scenario, None)
+    }
+
+    /// As [`RunOptions::new`], with the controller named by `controller` (a flag such as
+    /// `--controller`) in place of the scenario's key.
+    pub fn from_scenario(scenario: Scenario, controller: Option<&str>) -> Result<Self, SetupError> {
+        let kind = controller_kind(controller, &scenario)?;
+        let params = controller_params(kind, &scenario)?;
+        Ok(Self::with_controller(scenario, params))
+    }
+
+    /// `scenario` run by a controller with exactly these parameters (nothing of the
+    /// scenario's `controller` key or `[estimator]` table is applied).
+    pub fn with_controller(scenario: Scenario, controller: ControllerParams) -> Self {
         Self {
             scenario,
-            controller: ControllerParams::DEFAULT,
+            controller,
             brake: BrakeSchedule::from_start(),
             pacing: Pacing::AsFastAsPossible,
             stop: None,
         }
     }
 
-    /// As the command line resolves a run: the controller named by `controller` (a flag),
-    /// else by the scenario's `controller` key, else `gs`, with the scenario's `[estimator]`
-    /// overrides applied.
-    pub fn from_scenario(
-        scenario: Scenario,
-        controller: Option<&str>,
-    ) -> Result<Self, ConfigError> {
-        let kind = controller_kind(controller, &scenario)?;
-        let params = controller_params(kind, &scenario)?;
-        Ok(Self::new(scenario).controller(params))
-    }
-
     /// Controller `kind` with the scenario's `[estimator]` overrides.
-    pub fn kind(self, kind: ControllerKind) -> Result<Self, ConfigError> {
+    pub fn kind(self, kind: ControllerKind) -> Result<Self, SetupError> {
         let params = controller_params(kind, &self.scenario)?;
         Ok(self.controller(params))
     }

@@ -69,19 +69,27 @@ impl Observer for LockWatch {
 }
 
 /// Brake with constant `duty` from the free-rolling equilibrium at the scenario's initial
-/// speed (motor released at onset) until a stop condition holds; `record` keeps every
-/// sample. The scenario must be valid.
-pub fn run_open_loop(scenario: &Scenario, duty: f64, record: bool) -> OpenLoopRun {
-    run_constant(scenario, &Command::brake(duty), record, &mut ())
-}
-
-/// [`run_open_loop`] reporting every tick to `observer` as well (a CSV writer, say).
-pub fn run_open_loop_observed(
+/// speed (motor released at onset) until a stop condition holds, reporting every tick to
+/// `observer` (`&mut ()` for none, a [`Recorder`] to keep the samples). The scenario must be
+/// valid.
+pub fn run_open_loop(
     scenario: &Scenario,
     duty: f64,
     observer: &mut impl Observer,
 ) -> OpenLoopSummary {
-    run_constant(scenario, &Command::brake(duty), false, observer).summary
+    run_constant(scenario, &Command::brake(duty), Keep::Nothing, observer).summary
+}
+
+/// [`run_open_loop`] keeping every sample.
+pub fn record_open_loop(scenario: &Scenario, duty: f64) -> OpenLoopRun {
+    run_constant(scenario, &Command::brake(duty), Keep::Samples, &mut ())
+}
+
+/// Whether a run keeps its samples.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Keep {
+    Nothing,
+    Samples,
 }
 
 /// The ideal reference stop: hold the slip at exactly `slip` (clamped to `[0, 1]`) with an
@@ -99,14 +107,14 @@ pub fn run_ideal_slip(scenario: &Scenario, slip: f64) -> OpenLoopRun {
         drive: Drive::Released,
         ideal_slip: Some(slip),
     };
-    run_constant(scenario, &command, true, &mut ())
+    run_constant(scenario, &command, Keep::Samples, &mut ())
 }
 
 /// Run with `command` held from brake onset to the stop.
 fn run_constant(
     scenario: &Scenario,
     command: &Command,
-    record: bool,
+    keep: Keep,
     observer: &mut impl Observer,
 ) -> OpenLoopRun {
     let mut run = OpenLoop::new(scenario, Constant(*command));
@@ -120,7 +128,7 @@ fn run_constant(
     };
     let mut lock = LockWatch::default();
     let mut recorder = Recorder::default();
-    let (last, reason) = if record {
+    let (last, reason) = if keep == Keep::Samples {
         run.run(&mut (&mut lock, &mut recorder, observer))
     } else {
         run.run(&mut (&mut lock, observer))
@@ -162,11 +170,11 @@ fn summarize(
 }
 
 /// Smallest constant duty that locks the wheel before the stop speed, by bisection to
-/// `tolerance` in duty; `None` if even full duty does not lock it.
+/// `tolerance` in duty (or to adjacent floats, if that is coarser); `None` if even full duty
+/// does not lock it.
 pub fn find_lock_threshold(scenario: &Scenario, tolerance: f64) -> Option<f64> {
     let locks = |duty: f64| {
-        run_open_loop(scenario, duty, false)
-            .summary
+        run_open_loop(scenario, duty, &mut ())
             .lock_onset_s
             .is_some()
     };
@@ -176,6 +184,9 @@ pub fn find_lock_threshold(scenario: &Scenario, tolerance: f64) -> Option<f64> {
     let (mut lo, mut hi) = (scenario.plant.actuator.threshold_duty, 1.0);
     while hi - lo > tolerance {
         let mid = 0.5 * (lo + hi);
+        if mid <= lo || mid >= hi {
+            break; // adjacent floats, or a tolerance that is not a positive number
+        }
         if locks(mid) {
             hi = mid;
         } else {

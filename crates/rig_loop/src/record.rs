@@ -18,10 +18,12 @@ use rig_sim::{Sample, StopReason};
 pub struct TickRecord {
     /// Tick of the rig (1 after the first step).
     pub tick: u64,
-    /// Brake PWM duty the plant held over this tick, in `[0, 1]` as commanded (the
-    /// controller's output of the previous tick after the link, or the open-loop command).
+    /// Brake PWM duty commanded to the plant for this tick (the controller's output of the
+    /// previous tick after the link, or the open-loop command, as given: the plant clamps it
+    /// to `[0, 1]` and treats NaN as 0; not applied in ideal-slip mode).
     pub duty_applied: f64,
-    /// The driver requested braking during this tick.
+    /// The driver requested braking during this tick (closed loop); always `true` in open
+    /// loop, which is one brake application from start to stop.
     pub brake_request: bool,
     /// What the rig measured and the simulator's truth at the end of the tick.
     pub sample: Sample,
@@ -34,12 +36,16 @@ pub struct TickRecord {
     /// The controller's outputs of this tick; when nothing was delivered, the last outputs,
     /// still in force. All zero (`Phase::Idle`) in open loop.
     pub outputs: Outputs,
-    /// What the road estimator reported beside the outputs (its state, covariance, NIS and
-    /// health); `None` where no estimator runs.
+    /// What the road estimator reported beside the outputs on this tick (its state,
+    /// covariance, NIS and health); `None` where no estimator runs, or when the controller
+    /// did not run on this tick (nothing was delivered).
     pub estimator: Option<EstimatorOutput>,
     /// Wall time of `Controller::step` (ns); 0 when the controller did not run. Not
     /// deterministic: metrics that must replay leave it alone.
     pub step_ns: u64,
+    /// How late the wall-clock pacer woke for this tick (ns); 0 when the run is not paced.
+    /// Not deterministic either.
+    pub late_ns: u64,
 }
 
 impl TickRecord {

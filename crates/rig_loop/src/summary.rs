@@ -112,7 +112,7 @@ mod tests {
     #[test]
     fn only_the_documented_nulls_may_be_missing() {
         let scenario = rig_sim::Scenario::builtin("wet").unwrap();
-        let mut s = ClosedLoop::new(RunOptions::new(scenario))
+        let mut s = ClosedLoop::new(RunOptions::new(scenario).unwrap())
             .unwrap()
             .run(&mut ());
         assert!(s.non_finite_figures().is_empty());

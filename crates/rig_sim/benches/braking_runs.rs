@@ -15,10 +15,10 @@ fn braking_runs(c: &mut Criterion) {
         ("wet-to-frozen", 0.48),
     ] {
         let scenario = Scenario::builtin(name).unwrap();
-        let simulated_s = run_open_loop(&scenario, duty, false).summary.stop_time_s;
+        let simulated_s = run_open_loop(&scenario, duty, &mut ()).stop_time_s;
         group.bench_function(
             format!("{name}_duty{duty}_{simulated_s:.3}s_simulated"),
-            |b| b.iter(|| run_open_loop(black_box(&scenario), black_box(duty), false)),
+            |b| b.iter(|| run_open_loop(black_box(&scenario), black_box(duty), &mut ())),
         );
     }
     group.finish();

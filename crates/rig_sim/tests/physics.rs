@@ -1,7 +1,8 @@
 //! Physics checks of the rig simulator (issue "must show" 1-5).
 
 use rig_loop::{
-    Constant, OpenLoop, OpenLoopRun, find_lock_threshold, on_tick, run_ideal_slip, run_open_loop,
+    Constant, OpenLoop, OpenLoopRun, find_lock_threshold, on_tick, record_open_loop,
+    run_ideal_slip, run_open_loop,
 };
 use rig_sim::{
     Command, Drive, InitialState, PlantParams, RoadProfile, Sample, Scenario, Simulator,
@@ -11,7 +12,7 @@ use rig_sim::{
 const ROADS: [&str; 4] = ["dry", "wet", "frozen", "wet-to-frozen"];
 
 fn record(scenario: &Scenario, duty: f64) -> Vec<Sample> {
-    run_open_loop(scenario, duty, true).samples
+    record_open_loop(scenario, duty).samples
 }
 
 /// Kinetic energy lost since brake onset equals the integrated dissipation (tire, brake,
@@ -36,7 +37,7 @@ fn kinetic_energy_lost_equals_integrated_dissipation() {
     for name in ROADS {
         let scenario = Scenario::builtin(name).unwrap();
         for duty in [0.45, 0.48, 0.6, 1.0] {
-            let run = run_open_loop(&scenario, duty, true);
+            let run = record_open_loop(&scenario, duty);
             // at every 50th tick and the last, not only at the end
             assert_energy_balance(&run, &format!("{name} duty {duty}"));
             assert!(run.summary.energy_balance_rel.abs() < 1e-4, "{name} {duty}");
@@ -103,7 +104,7 @@ fn ideal_slip_holds_exactly_and_beats_the_best_open_loop_stop() {
     for (name, duty) in [("wet", 0.5), ("frozen", 0.45)] {
         let scenario = Scenario::builtin(name).unwrap();
         let ideal = run_ideal_slip(&scenario, 0.2);
-        let open = run_open_loop(&scenario, duty, false).summary;
+        let open = run_open_loop(&scenario, duty, &mut ());
         assert_eq!(open.stop_reason, "below-stop-speed");
         assert_eq!(open.lock_onset_s, None, "{name} duty {duty} locks");
         let s = ideal.summary;
@@ -353,7 +354,7 @@ fn lock_thresholds_and_stiction() {
         "{frozen_threshold}"
     );
     assert_eq!(find_lock_threshold(&dry, 1e-3), None);
-    assert_eq!(run_open_loop(&dry, 1.0, false).summary.lock_onset_s, None);
+    assert_eq!(run_open_loop(&dry, 1.0, &mut ()).lock_onset_s, None);
 
     for scenario in [&wet, &frozen] {
         // Above the threshold: locks and stays locked, never turning backwards.

@@ -39,7 +39,15 @@ pub struct EstimatorMetrics {
     slip_err: f64,
     degraded: u64,
     n: u64,
-    last: Option<(f64, f64, f64)>,
+    last: Option<LastTick>,
+}
+
+/// What the figures keep of the last tick.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct LastTick {
+    time_s: f64,
+    alpha_true: f64,
+    alpha_hat: f64,
 }
 
 impl Default for EstimatorMetrics {
@@ -59,13 +67,17 @@ impl Default for EstimatorMetrics {
 impl EstimatorMetrics {
     /// The figures so far.
     pub fn figures(&self) -> EstimatorFigures {
-        let (time, alpha_true, alpha_hat) = self.last.unwrap_or((f64::NAN, f64::NAN, f64::NAN));
+        let last = self.last.unwrap_or(LastTick {
+            time_s: f64::NAN,
+            alpha_true: f64::NAN,
+            alpha_hat: f64::NAN,
+        });
         let n = self.n as f64;
         EstimatorFigures {
             steps: self.n,
-            stop_time_s: time,
-            alpha_true_final: alpha_true,
-            alpha_hat_final: alpha_hat,
+            stop_time_s: last.time_s,
+            alpha_true_final: last.alpha_true,
+            alpha_hat_final: last.alpha_hat,
             alpha_settle_s: self.settle.settle_time_s(),
             mu_hat_abs_err_rms: (self.sq_mu_hat / n).sqrt(),
             mu_inst_abs_err_rms: (self.sq_mu_inst / n).sqrt(),
@@ -85,6 +97,10 @@ impl Observer for EstimatorMetrics {
         self.slip_err = self.slip_err.max((out.slip - t.slip).abs());
         self.degraded += u64::from(out.health.degraded());
         self.n += 1;
-        self.last = Some((t.time_s, t.road_alpha, out.road_alpha));
+        self.last = Some(LastTick {
+            time_s: t.time_s,
+            alpha_true: t.road_alpha,
+            alpha_hat: out.road_alpha,
+        });
     }
 }

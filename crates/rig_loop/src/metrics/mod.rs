@@ -14,8 +14,8 @@ mod slip_window;
 mod timing;
 
 pub use estimator_metrics::{EstimatorFigures, EstimatorMetrics};
-pub use recovery::{RECOVERY_HOLD_S, RECOVERY_WINDOW_S, recovery_time};
-pub use road_changes::RoadChangeDetector;
+pub use recovery::{BandSample, RECOVERY_HOLD_S, RECOVERY_WINDOW_S, recovery_time};
+pub use road_changes::{RoadChange, RoadChangeDetector};
 pub use run_metrics::RunMetrics;
 pub use slip_window::SlipWindow;
 pub use timing::{StepTimes, StepTiming};

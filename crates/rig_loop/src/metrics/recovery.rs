@@ -6,27 +6,35 @@ pub const RECOVERY_WINDOW_S: f64 = 0.5;
 /// How long the slip must stay in the band to count as recovered (s).
 pub const RECOVERY_HOLD_S: f64 = 0.05;
 
-/// `recovery_s` from `(time since the change, |slip - target| <= SLIP_BAND)` per tick
-/// ([`super::SLIP_BAND`]): the
+/// One tick after a road change, for [`recovery_time`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BandSample {
+    /// Time since the change (s).
+    pub since_change_s: f64,
+    /// `|slip - target| <= SLIP_BAND` ([`super::SLIP_BAND`]).
+    pub in_band: bool,
+}
+
+/// `recovery_s` from the ticks after a road change: the
 /// start of the first in-band stretch lasting [`RECOVERY_HOLD_S`] after the last excursion
 /// that begins within [`RECOVERY_WINDOW_S`] of the change; 0 if the slip never left the band
 /// in the window; `None` if it did not recover before the stop. An excursion still open at
 /// the window's end, or one that cuts a shorter in-band stretch short, is followed until the
 /// slip recovers.
-pub fn recovery_time(in_band: &[(f64, bool)], period: f64) -> Option<f64> {
-    let last_out = in_band
+pub fn recovery_time(ticks: &[BandSample], period: f64) -> Option<f64> {
+    let last_out = ticks
         .iter()
-        .rposition(|(t, ok)| !ok && *t < RECOVERY_WINDOW_S);
+        .rposition(|s| !s.in_band && s.since_change_s < RECOVERY_WINDOW_S);
     let Some(i) = last_out else { return Some(0.0) };
     let mut j = i + 1;
-    while j < in_band.len() {
-        if !in_band[j].1 {
+    while j < ticks.len() {
+        if !ticks[j].in_band {
             j += 1;
             continue;
         }
-        let start = in_band[j].0;
-        let end = j + in_band[j..].iter().take_while(|(_, ok)| *ok).count();
-        let held = in_band[end - 1].0 - start;
+        let start = ticks[j].since_change_s;
+        let end = j + ticks[j..].iter().take_while(|s| s.in_band).count();
+        let held = ticks[end - 1].since_change_s - start;
         if held >= RECOVERY_HOLD_S - 0.5 * period {
             return Some(start.max(0.0));
         }
@@ -39,11 +47,14 @@ pub fn recovery_time(in_band: &[(f64, bool)], period: f64) -> Option<f64> {
 mod tests {
     use super::*;
 
-    fn trace(pattern: &[(usize, bool)]) -> Vec<(f64, bool)> {
+    fn trace(pattern: &[(usize, bool)]) -> Vec<BandSample> {
         let mut out = Vec::new();
-        for &(n, ok) in pattern {
+        for &(n, in_band) in pattern {
             for _ in 0..n {
-                out.push(((out.len() + 1) as f64 * 1e-3, ok));
+                out.push(BandSample {
+                    since_change_s: (out.len() + 1) as f64 * 1e-3,
+                    in_band,
+                });
             }
         }
         out

@@ -3,6 +3,15 @@
 
 use super::CHANGE_EXCLUSION_S;
 
+/// A road change as the truth shows it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RoadChange {
+    /// The start of the tick in which a new boundary entered the patch (s).
+    pub boundary_time_s: f64,
+    /// Patch-averaged alpha before that tick.
+    pub alpha_before: f64,
+}
+
 /// Detects road changes from the truth's patch-averaged alpha.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RoadChangeDetector {
@@ -19,11 +28,10 @@ impl RoadChangeDetector {
         }
     }
 
-    /// The tick ending at `time_s` (period `period_s`) with patch-averaged `alpha`: returns
-    /// the change's time (the start of the tick in which a new boundary entered the patch)
-    /// and alpha before it, if one did. Movements within `2 CHANGE_EXCLUSION_S` of the last
-    /// change are the same change still crossing the patch.
-    pub fn observe(&mut self, time_s: f64, period_s: f64, alpha: f64) -> Option<(f64, f64)> {
+    /// The tick ending at `time_s` (period `period_s`) with patch-averaged `alpha`: the road
+    /// change, if a new boundary entered the patch during it. Movements within
+    /// `2 CHANGE_EXCLUSION_S` of the last change are the same change still crossing the patch.
+    pub fn observe(&mut self, time_s: f64, period_s: f64, alpha: f64) -> Option<RoadChange> {
         let before = self.prev_alpha;
         self.prev_alpha = alpha;
         let moved = (alpha - before).abs() > 1e-12;
@@ -33,7 +41,10 @@ impl RoadChangeDetector {
         if moved && new {
             let at = time_s - period_s;
             self.last_change_s = Some(at);
-            Some((at, before))
+            Some(RoadChange {
+                boundary_time_s: at,
+                alpha_before: before,
+            })
         } else {
             None
         }

@@ -2,16 +2,19 @@
 //!
 //! * `stop_distance_m`, `stop_time_s`: road-surface distance and time from brake onset to the
 //!   stop condition (the cut-off speed, 10 km/h unless the scenario says otherwise).
+//! * Brake onset is the start of the first tick with a brake request (time 0 for a run that
+//!   brakes from its first tick); the ticks before it (free rolling) are in no figure.
 //! * `slip_rmse`, `slip_within_002`: the true slip against the target from
-//!   [`SETTLE_WINDOW_S`] after onset to the stop, leaving out [`CHANGE_EXCLUSION_S`] after
-//!   each road change; `slip_within_002` is the share of those ticks with
+//!   [`SETTLE_WINDOW_S`] after the latest engagement (onset, or a new request after the
+//!   driver let go) to the stop, leaving out [`CHANGE_EXCLUSION_S`] after each road change
+//!   and the ticks without a request; `slip_within_002` is the share of those ticks with
 //!   `|slip - target| <= SLIP_BAND`. NaN (`null`) when no tick is in the window.
 //! * `max_slip`; `wheel_lock_s`, the time with true slip above [`LOCK_SLIP`].
 //! * `recovery_s`: after the last road change, [`recovery_time`] (`null` without a change).
 //! * `alpha_settle_s`: [`abs_rt::AlphaSettle`] of the controller's `alpha_hat`, counted from
 //!   the last road change where there is one.
 //! * `mu_hat_abs_err_rms`: the controller's scheduling friction against the true
-//!   `mu(lambda*, v, alpha)`, over every tick.
+//!   `mu(lambda*, v, alpha)`, over every tick from onset; `steps` counts those ticks.
 //! * `saturated_frac`: the share of braking controller steps with the torque command at a
 //!   limit; `faults`: controller steps with a fault flag.
 
@@ -20,7 +23,8 @@ use abs_rt::controller::{ControllerParams, Phase};
 use rig_sim::Scenario;
 
 use super::{
-    CHANGE_EXCLUSION_S, LOCK_SLIP, SETTLE_WINDOW_S, SLIP_BAND, SlipWindow, StepTimes, recovery_time,
+    BandSample, CHANGE_EXCLUSION_S, LOCK_SLIP, SETTLE_WINDOW_S, SLIP_BAND, SlipWindow, StepTimes,
+    recovery_time,
 };
 use crate::clock::RealtimeReport;
 use crate::observer::Observer;
@@ -30,7 +34,9 @@ use crate::summary::RunSummary;
 /// Brake onset: where the times and distances of the summary start.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Onset {
-    time_s: f64,
+    /// The tick before the first one with a brake request (0 when braking from the start).
+    tick_before: u64,
+    /// Road distance at the end of that tick (m).
     distance_m: f64,
 }
 
@@ -42,9 +48,12 @@ pub struct RunMetrics {
     target: f64,
     period_s: f64,
     onset: Option<Onset>,
+    /// The tick before the latest rising edge of the brake request.
+    engaged_tick_before: u64,
+    prev_request: bool,
     prev_distance_m: f64,
     changes: Vec<f64>,
-    in_band: Vec<(f64, bool)>,
+    in_band: Vec<BandSample>,
     window: SlipWindow,
     settle: AlphaSettle,
     max_slip: f64,
@@ -67,6 +76,8 @@ impl RunMetrics {
             target: params.target_slip,
             period_s: scenario.plant.period_s,
             onset: None,
+            engaged_tick_before: 0,
+            prev_request: false,
             prev_distance_m: 0.0,
             changes: Vec::new(),
             in_band: Vec::new(),
@@ -97,21 +108,18 @@ impl RunMetrics {
 
     /// The summary, with the wall-clock figures measured beside the run.
     pub fn summary(&self, timing: StepTimes, realtime: Option<RealtimeReport>) -> RunSummary {
-        let onset = self.onset.unwrap_or(Onset {
-            time_s: 0.0,
-            distance_m: 0.0,
-        });
-        let (t, out, steps) = match &self.last {
-            Some(r) => (r.sample.truth, r.outputs, r.sample.measured.tick),
-            None => return self.empty_summary(timing, realtime),
+        let (Some(onset), Some(last)) = (self.onset, &self.last) else {
+            return self.empty_summary(timing, realtime);
         };
+        let (t, out) = (last.sample.truth, last.outputs);
+        let steps = last.tick - onset.tick_before;
         RunSummary {
             scenario: self.scenario.name.clone(),
             controller: self.controller,
             seed: self.scenario.plant.noise.seed,
             period_s: self.period_s,
             stop_distance_m: t.road_distance_m - onset.distance_m,
-            stop_time_s: t.time_s - onset.time_s,
+            stop_time_s: steps as f64 * self.period_s,
             stop_reason: self
                 .last
                 .and_then(|r| r.sample.stop)
@@ -204,22 +212,28 @@ impl RunMetrics {
         out
     }
 
-    fn record_braking(&mut self, r: &TickRecord, since_onset_s: f64) {
+    /// The slip statistics of a braking tick: the window from [`SETTLE_WINDOW_S`] after the
+    /// latest engagement (the first onset, or a request after a release), leaving out
+    /// [`CHANGE_EXCLUSION_S`] after each road change; released ticks are not in it.
+    fn record_slip(&mut self, r: &TickRecord, since_onset_s: f64) {
         let t = &r.sample.truth;
         let time = t.time_s;
+        let since_engaged_s = (r.tick - self.engaged_tick_before) as f64 * self.period_s;
         let excluded = self
             .changes
             .iter()
             .any(|c| time >= *c && time < c + CHANGE_EXCLUSION_S);
-        if since_onset_s >= SETTLE_WINDOW_S && !excluded {
+        if r.brake_request && since_engaged_s >= SETTLE_WINDOW_S && !excluded {
             self.window.record(t.slip - self.target);
         }
         let since_change = self.changes.last().map_or(since_onset_s, |c| time - c);
         self.settle
             .record(since_change, r.outputs.alpha_hat, t.road_alpha);
-        if !self.changes.is_empty() {
-            self.in_band
-                .push((since_change, (t.slip - self.target).abs() <= SLIP_BAND));
+        if r.brake_request && !self.changes.is_empty() {
+            self.in_band.push(BandSample {
+                since_change_s: since_change,
+                in_band: (t.slip - self.target).abs() <= SLIP_BAND,
+            });
         }
     }
 
@@ -248,16 +262,18 @@ impl Observer for RunMetrics {
 
     fn on_tick(&mut self, r: &TickRecord) {
         let t = &r.sample.truth;
-        if r.brake_request && self.onset.is_none() {
-            self.onset = Some(Onset {
-                time_s: (r.tick - 1) as f64 * self.period_s,
+        if r.brake_request && !self.prev_request {
+            self.engaged_tick_before = r.tick - 1;
+            self.onset.get_or_insert(Onset {
+                tick_before: r.tick - 1,
                 distance_m: self.prev_distance_m,
             });
         }
+        self.prev_request = r.brake_request;
         self.prev_distance_m = t.road_distance_m;
-        if let Some(onset) = self.onset {
-            self.record_braking(r, t.time_s - onset.time_s);
-        }
+        // everything before brake onset (free rolling) stays out of the figures
+        let Some(onset) = self.onset else { return };
+        self.record_slip(r, (r.tick - onset.tick_before) as f64 * self.period_s);
         self.max_slip = self.max_slip.max(t.slip);
         self.lock_ticks += u64::from(t.slip > LOCK_SLIP);
         self.mu_sq += (r.outputs.mu_hat - r.true_mu_sched).powi(2);
