@@ -2,15 +2,32 @@
 
 use serde::Serialize;
 
-/// Every `--json` report starts with these keys.
+/// Every `--json` report starts with these keys. Each command's keys are described by a JSON
+/// Schema, `schemas/<command>.schema.json`, which the tests check the real outputs against.
+///
+/// The rule: `schema_version` is bumped when a key is removed, renamed, or changes meaning
+/// or type (a consumer must check it); `schema_minor` is bumped when keys are added, and
+/// reset to 0 with a new `schema_version` (a consumer may ignore keys it does not know).
 #[derive(Debug, Clone, Serialize)]
 pub struct Header {
     /// Package version (`CARGO_PKG_VERSION`).
     pub version: &'static str,
-    /// Version of this report's key set; bumped when a key changes meaning or disappears.
+    /// Version of this report's key set: changed or removed keys.
     pub schema_version: u32,
+    /// Keys added since `schema_version` was last bumped.
+    pub schema_minor: u32,
     /// Subcommand that produced the report.
     pub command: &'static str,
+}
+
+/// `schema_minor` of each command's report (see [`Header`]): `run` added `stop_reason`,
+/// `stop_speed_kmh`, `slip_window_ticks`, `mismatches` and `warnings`; `compare` added
+/// `scenarios[].reachability` and `checks[].status`.
+fn schema_minor(command: &str) -> u32 {
+    match command {
+        "run" | "compare" => 1,
+        _ => 0,
+    }
 }
 
 impl Header {
@@ -19,6 +36,7 @@ impl Header {
         Self {
             version: crate::VERSION,
             schema_version,
+            schema_minor: schema_minor(command),
             command,
         }
     }
