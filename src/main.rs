@@ -1,47 +1,96 @@
 //! The `absrig` command-line program. See the README for the subcommands.
+//!
+//! Exit status: 0 on success, and also when the reader of stdout goes away before the output
+//! is written (`absrig ... | head -c 1`), which ends the program quietly; 1 for a runtime
+//! error (a scenario or CSV file, a full disk on stdout: `error: stdout: <reason>`); 2 for a
+//! usage error (clap's); 3 for a run whose figures are incomplete (its report is printed
+//! first). Writing to stdout or stderr never panics.
 
 use absrig::cli::{Cli, Command, RunArgs};
 use absrig::commands::{compare, curves, estimate, open_loop, run};
-use absrig::report::{EXIT_INCOMPLETE, NonFiniteFigures, print_json};
+use absrig::report::{EXIT_INCOMPLETE, NonFiniteFigures, StdoutError, print_json};
 use clap::Parser;
+use std::io::{self, BufWriter, Write};
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
-    let cli = Cli::parse();
-    match dispatch(cli) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(err) => {
-            eprintln!("error: {err:#}");
-            if err.downcast_ref::<NonFiniteFigures>().is_some() {
-                ExitCode::from(EXIT_INCOMPLETE)
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(err) => return clap_exit(&err),
+    };
+    let stdout = io::stdout();
+    let mut out = BufWriter::new(stdout.lock());
+    let result = dispatch(cli, &mut out);
+    // what was written goes out before any error is said (a run with incomplete figures
+    // prints its report, then exits 3)
+    let flushed = emit(out.flush());
+    let (first, second) = match result {
+        Ok(()) => (flushed.err(), None),
+        // a failed write to stdout: the flush fails the same way
+        Err(err) if err.is::<StdoutError>() => (Some(err), None),
+        Err(err) => (Some(err), flushed.err()),
+    };
+    let mut code = 0;
+    for err in [first, second].into_iter().flatten() {
+        if err
+            .downcast_ref::<StdoutError>()
+            .is_some_and(StdoutError::is_broken_pipe)
+        {
+            continue;
+        }
+        let _ = writeln!(io::stderr(), "error: {err:#}");
+        if code == 0 {
+            code = if err.is::<NonFiniteFigures>() {
+                EXIT_INCOMPLETE
             } else {
-                ExitCode::from(1)
-            }
+                1
+            };
+        }
+    }
+    ExitCode::from(code)
+}
+
+/// Print clap's message and give its status: `--help` and `--version` go to stdout (status
+/// 0, or 1 if stdout is full), usage errors to stderr (status 2).
+fn clap_exit(err: &clap::Error) -> ExitCode {
+    let printed = err.print().and_then(|()| io::stdout().flush());
+    if err.use_stderr() {
+        return ExitCode::from(u8::try_from(err.exit_code()).unwrap_or(2));
+    }
+    match printed {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) if e.kind() == io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
+        Err(e) => {
+            let _ = writeln!(io::stderr(), "error: {}", StdoutError(e));
+            ExitCode::from(1)
         }
     }
 }
 
-fn dispatch(cli: Cli) -> anyhow::Result<()> {
+/// A write to stdout, its failure tagged as [`StdoutError`].
+fn emit(result: io::Result<()>) -> anyhow::Result<()> {
+    result.map_err(|e| StdoutError(e).into())
+}
+
+fn dispatch(cli: Cli, out: &mut impl Write) -> anyhow::Result<()> {
     match cli.command {
         Some(Command::Curves(args)) => {
             let report = curves::run(&args)?;
             if args.json {
-                print_json(&report)
+                print_json(out, &report)
             } else {
-                curves::print_text(&report);
-                Ok(())
+                emit(curves::print_text(out, &report))
             }
         }
         Some(Command::OpenLoop(args)) => {
             let report = open_loop::run(&args.scenario, args.duty, args.csv.as_deref())?;
             if args.json {
-                print_json(&report)
+                print_json(out, &report)
             } else {
-                open_loop::print_text(&report);
-                Ok(())
+                emit(open_loop::print_text(out, &report))
             }
         }
-        Some(Command::Run(args)) => run_command(&args),
+        Some(Command::Run(args)) => run_command(out, &args),
         Some(Command::Compare(args)) => {
             let report = if args.scenarios.is_empty() {
                 compare::run_builtin()?
@@ -54,42 +103,51 @@ fn dispatch(cli: Cli) -> anyhow::Result<()> {
                 compare::run(&scenarios)?
             };
             if args.json {
-                print_json(&report)
+                print_json(out, &report)
             } else {
-                compare::print_text(&report);
-                Ok(())
+                emit(compare::print_text(out, &report))
             }
         }
         Some(Command::Estimate(args)) => {
             let report = estimate::run(&args)?;
             if args.json {
-                print_json(&report)
+                print_json(out, &report)
             } else {
-                estimate::print_text(&report);
-                Ok(())
+                emit(estimate::print_text(out, &report))
             }
         }
         None => {
-            println!(
-                "absrig: no subcommand given, so running the main job: a closed-loop ABS stop"
-            );
-            println!(
-                "on the simulated rig (scenario 'wet', 50 -> 10 km/h, gain-scheduled controller 'gs')."
-            );
-            println!("See `absrig --help` for the other commands.\n");
-            run_command(&RunArgs {
-                scenario: "wet".into(),
-                controller: None,
-                json: false,
-                csv: Some(DEMO_CSV.into()),
-                realtime: false,
-            })
+            // said (and flushed) before the run, so a full or closed stdout stops it here
+            emit(
+                writeln!(
+                    out,
+                    "absrig: no subcommand given, so running the main job: a closed-loop ABS stop"
+                )
+                .and_then(|()| {
+                    writeln!(
+                        out,
+                        "on the simulated rig (scenario 'wet', 50 -> 10 km/h, gain-scheduled controller 'gs')."
+                    )
+                })
+                .and_then(|()| writeln!(out, "See `absrig --help` for the other commands.\n"))
+                .and_then(|()| out.flush()),
+            )?;
+            run_command(
+                out,
+                &RunArgs {
+                    scenario: "wet".into(),
+                    controller: None,
+                    json: false,
+                    csv: Some(DEMO_CSV.into()),
+                    realtime: false,
+                },
+            )
         }
     }
 }
 
 /// `absrig run` (also the main job, with the demo's arguments).
-fn run_command(args: &RunArgs) -> anyhow::Result<()> {
+fn run_command(out: &mut impl Write, args: &RunArgs) -> anyhow::Result<()> {
     let report = run::run(&run::RunRequest {
         scenario: &args.scenario,
         controller: args.controller.as_deref(),
@@ -97,12 +155,12 @@ fn run_command(args: &RunArgs) -> anyhow::Result<()> {
         csv: args.csv.as_deref(),
     })?;
     for warning in &report.summary.warnings[report.warned_before_run..] {
-        eprintln!("warning: {warning}");
+        let _ = writeln!(io::stderr(), "warning: {warning}");
     }
     if args.json {
-        print_json(&report)?;
+        print_json(out, &report)?;
     } else {
-        run::print_text(&report, args.csv.as_deref());
+        emit(run::print_text(out, &report, args.csv.as_deref()))?;
     }
     run::check_figures(&report)?;
     Ok(())

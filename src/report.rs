@@ -1,4 +1,6 @@
-//! Shared shape of JSON reports.
+//! Shared shape of JSON reports, and writing them.
+
+use std::io::{self, Write};
 
 use serde::Serialize;
 
@@ -24,10 +26,30 @@ impl Header {
     }
 }
 
-/// Print a report as one JSON object on stdout.
-pub fn print_json<T: Serialize>(report: &T) -> anyhow::Result<()> {
+/// Writing the program's output to stdout failed. Displayed as `stdout: <reason>`; the
+/// binary ends quietly with status 0 when the reason is a closed pipe
+/// ([`StdoutError::is_broken_pipe`]) and reports any other reason with status 1.
+#[derive(Debug, thiserror::Error)]
+#[error("stdout: {0}")]
+pub struct StdoutError(pub io::Error);
+
+impl StdoutError {
+    /// The reader of the pipe went away (`absrig ... | head`).
+    pub fn is_broken_pipe(&self) -> bool {
+        self.0.kind() == io::ErrorKind::BrokenPipe
+    }
+}
+
+impl From<io::Error> for StdoutError {
+    fn from(e: io::Error) -> Self {
+        Self(e)
+    }
+}
+
+/// Write a report as one JSON object on one line.
+pub fn print_json<T: Serialize>(out: &mut impl Write, report: &T) -> anyhow::Result<()> {
     let text = serde_json::to_string(report)?;
-    println!("{text}");
+    writeln!(out, "{text}").map_err(StdoutError)?;
     Ok(())
 }
 

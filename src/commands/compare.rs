@@ -17,6 +17,8 @@
 //! the criteria (`name`, `status` = "pass" | "fail" | "not-ranked", `pass` (false only for
 //! "fail"), `detail`).
 
+use std::io::{self, Write};
+
 use abs_rt::controller::{ControllerKind, ControllerParams};
 use anyhow::Context;
 use rig_loop::reachability::{Reachability, target_slip_reachability};
@@ -252,19 +254,22 @@ fn ranking(s: &ScenarioScore) -> Check {
 }
 
 /// Print the scorecard as a Markdown table (the README's scorecard), then the checks.
-pub fn print_text(r: &CompareReport) {
-    println!(
+pub fn print_text(out: &mut impl Write, r: &CompareReport) -> io::Result<()> {
+    writeln!(
+        out,
         "| scenario | controller | stop distance (m) | vs ideal | slip RMSE | within 0.02 | max slip | lock (s) | recovery (s) | alpha settle (s) | saturated |"
-    );
-    println!("|---|---|---|---|---|---|---|---|---|---|---|");
+    )?;
+    writeln!(out, "|---|---|---|---|---|---|---|---|---|---|---|")?;
     for s in &r.scenarios {
-        println!(
+        writeln!(
+            out,
             "| {} | ideal (slip 0.2, no lag) | {:.3} | | | | | | | | |",
             s.scenario, s.ideal_stop_distance_m
-        );
+        )?;
         for run in s.runs.iter().map(|r| &r.summary) {
             let opt = |v: Option<f64>| v.map_or("-".to_string(), |x| format!("{x:.3}"));
-            println!(
+            writeln!(
+                out,
                 "| {} | {} | {:.3} | {:+.1}% | {:.5} | {:.3} | {:.3} | {:.3} | {} | {} | {:.2} |",
                 s.scenario,
                 run.controller,
@@ -277,16 +282,17 @@ pub fn print_text(r: &CompareReport) {
                 opt(run.recovery_s),
                 opt(run.alpha_settle_s),
                 run.saturated_frac
-            );
+            )?;
         }
     }
-    println!();
+    writeln!(out)?;
     for c in &r.checks {
         let word = match c.status {
             Status::Pass => "PASS",
             Status::Fail => "FAIL",
             Status::NotRanked => "NOT RANKED",
         };
-        println!("{word} {} ({})", c.name, c.detail);
+        writeln!(out, "{word} {} ({})", c.name, c.detail)?;
     }
+    Ok(())
 }

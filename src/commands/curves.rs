@@ -5,6 +5,8 @@
 //! `mu` (friction coefficient at each slip), `peak_lambda`, `peak_mu` (the maximum found by
 //! golden-section search, not restricted to the grid).
 
+use std::io::{self, Write};
+
 use crate::cli::CurvesArgs;
 use crate::report::Header;
 use lugre::{LugreParams, fill_curve, find_peak};
@@ -58,17 +60,20 @@ pub fn run(args: &CurvesArgs) -> anyhow::Result<CurvesReport> {
 }
 
 /// Human-readable table.
-pub fn print_text(report: &CurvesReport) {
-    println!(
+pub fn print_text(out: &mut impl Write, report: &CurvesReport) -> io::Result<()> {
+    writeln!(
+        out,
         "LuGre steady-state mu-lambda curve (rig parameter set), alpha = {}, road speed = {} km/h",
         report.alpha, report.speed_kmh
-    );
-    println!("{:>8}  {:>8}", "lambda", "mu");
+    )?;
+    writeln!(out, "{:>8}  {:>8}", "lambda", "mu")?;
     for (l, m) in report.lambda.iter().zip(&report.mu) {
-        println!("{l:>8.4}  {m:>8.5}");
+        writeln!(out, "{l:>8.4}  {m:>8.5}")?;
     }
-    println!(
+    writeln!(
+        out,
         "peak: mu = {:.5} at lambda = {:.5}",
         report.peak_mu, report.peak_lambda
-    );
+    )?;
+    Ok(())
 }

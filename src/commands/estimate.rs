@@ -21,6 +21,8 @@
 //! `alpha_hat_final`, `alpha_settle_s` (null if not settled at the stop),
 //! `mu_hat_abs_err_rms`, `mu_inst_abs_err_rms`, `slip_abs_err_max`, `degraded_ticks`.
 
+use std::io::{self, Write};
+
 use abs_rt::EstimatorParams;
 use abs_rt::road_estimator::MeasurementMode;
 use anyhow::Context;
@@ -137,30 +139,42 @@ pub fn run(args: &EstimateArgs) -> anyhow::Result<EstimateReport> {
 }
 
 /// Human-readable summary.
-pub fn print_text(r: &EstimateReport) {
-    println!(
+pub fn print_text(out: &mut impl Write, r: &EstimateReport) -> io::Result<()> {
+    writeln!(
+        out,
         "road estimation, scenario '{}', open-loop duty {}, {} encoder(s), {} friction model, alpha_hat(0) = {}",
         r.scenario, r.duty, r.measure, r.model, r.initial_alpha
-    );
-    println!(
+    )?;
+    writeln!(
+        out,
         "  stop after:          {:.3} s ({} ticks)",
         r.stop_time_s, r.steps
-    );
-    println!(
+    )?;
+    writeln!(
+        out,
         "  alpha true / hat:    {:.4} / {:.4} at the stop",
         r.alpha_true_final, r.alpha_hat_final
-    );
+    )?;
     match r.alpha_settle_s {
-        Some(t) => println!("  alpha_settle_s:      {t:.3} s (within 5% from then to the stop)"),
-        None => println!("  alpha_settle_s:      not settled (outside 5% at the stop)"),
-    }
-    println!(
+        Some(t) => writeln!(
+            out,
+            "  alpha_settle_s:      {t:.3} s (within 5% from then to the stop)"
+        ),
+        None => writeln!(
+            out,
+            "  alpha_settle_s:      not settled (outside 5% at the stop)"
+        ),
+    }?;
+    writeln!(
+        out,
         "  mu_hat error RMS:    {:.4} (scheduling mu at slip 0.2)",
         r.mu_hat_abs_err_rms
-    );
-    println!(
+    )?;
+    writeln!(
+        out,
         "  mu_inst error RMS:   {:.4} (instantaneous mu)",
         r.mu_inst_abs_err_rms
-    );
-    println!("  slip error max:      {:.4}", r.slip_abs_err_max);
+    )?;
+    writeln!(out, "  slip error max:      {:.4}", r.slip_abs_err_max)?;
+    Ok(())
 }

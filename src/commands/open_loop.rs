@@ -12,6 +12,7 @@
 //! `brake_torque_nm`, `alpha_true`, `road_distance_m`, `locked`, the encoder counts and the
 //! differenced speeds.
 
+use std::io::{self, Write};
 use std::path::Path;
 
 use anyhow::Context;
@@ -65,28 +66,45 @@ pub fn run(scenario_name: &str, duty: f64, csv: Option<&Path>) -> anyhow::Result
 }
 
 /// Human-readable summary.
-pub fn print_text(r: &OpenLoopReport) {
+pub fn print_text(out: &mut impl Write, r: &OpenLoopReport) -> io::Result<()> {
     let s = &r.summary;
-    println!(
+    writeln!(
+        out,
         "open-loop braking, scenario '{}', constant duty {}",
         r.scenario, s.duty
-    );
-    println!(
+    )?;
+    writeln!(
+        out,
         "  stop:            {} after {:.3} s",
         s.stop_reason, s.stop_time_s
-    );
-    println!(
+    )?;
+    writeln!(
+        out,
         "  stop distance:   {:.3} m (road surface, brake onset to stop)",
         s.stop_distance_m
-    );
-    println!(
+    )?;
+    writeln!(
+        out,
         "  final slip:      {:.4}  (max {:.4})",
         s.final_slip, s.max_slip
-    );
+    )?;
     match s.lock_onset_s {
-        Some(t) => println!("  wheel locked:    at {t:.3} s, {:.3} s in all", s.locked_s),
-        None => println!("  wheel locked:    never"),
-    }
-    println!("  ticks:           {} at T = {} s", s.steps, r.period_s);
-    println!("  energy balance:  {:.2e} (relative)", s.energy_balance_rel);
+        Some(t) => writeln!(
+            out,
+            "  wheel locked:    at {t:.3} s, {:.3} s in all",
+            s.locked_s
+        ),
+        None => writeln!(out, "  wheel locked:    never"),
+    }?;
+    writeln!(
+        out,
+        "  ticks:           {} at T = {} s",
+        s.steps, r.period_s
+    )?;
+    writeln!(
+        out,
+        "  energy balance:  {:.2e} (relative)",
+        s.energy_balance_rel
+    )?;
+    Ok(())
 }

@@ -26,7 +26,7 @@
 //! the program exit with status 3, naming it.
 
 use std::fs::File;
-use std::io::BufWriter;
+use std::io::{self, BufWriter, Write};
 use std::path::Path;
 
 use anyhow::Context;
@@ -93,7 +93,7 @@ pub fn run(request: &RunRequest<'_>) -> anyhow::Result<RunReport> {
     let mut engine = ClosedLoop::new(options)?;
     // a long run or a caveat is said before the wait, not after
     for warning in engine.warnings() {
-        eprintln!("warning: {warning}");
+        let _ = writeln!(io::stderr(), "warning: {warning}");
     }
     let warned_before_run = engine.warnings().len();
     let summary = match request.csv {
@@ -127,7 +127,7 @@ pub fn check_figures(report: &RunReport) -> Result<(), NonFiniteFigures> {
 pub fn check_work(scenario: &Scenario, per_tick_s: f64) -> anyhow::Result<()> {
     let stop = scenario.stop_conditions();
     if let Some(warning) = rig_loop::envelope::check_work(scenario, &stop, per_tick_s)? {
-        eprintln!("warning: {warning}");
+        let _ = writeln!(io::stderr(), "warning: {warning}");
     }
     Ok(())
 }
@@ -150,47 +150,57 @@ fn setting(s: rig_loop::mismatch::Setting) -> String {
 }
 
 /// Human-readable summary.
-pub fn print_text(r: &RunReport, csv: Option<&Path>) {
+pub fn print_text(out: &mut impl Write, r: &RunReport, csv: Option<&Path>) -> io::Result<()> {
     let s = &r.summary;
-    println!(
+    writeln!(
+        out,
         "closed-loop ABS braking, scenario '{}', controller '{}'",
         s.scenario, s.controller
-    );
-    println!(
+    )?;
+    writeln!(
+        out,
         "  stop:              {:.3} m in {:.3} s (brake onset to 10 km/h)",
         s.stop_distance_m, s.stop_time_s
-    );
-    println!(
+    )?;
+    writeln!(
+        out,
         "  slip:              RMSE {:.4} vs target {}, {:.1}% within +-0.02, max {:.3}, locked {:.3} s",
         s.slip_rmse,
         s.slip_target,
         100.0 * s.slip_within_002,
         s.max_slip,
         s.wheel_lock_s
-    );
+    )?;
     if let Some(rec) = s.recovery_s {
-        println!("  recovery:          {rec:.3} s after the last road change");
+        writeln!(
+            out,
+            "  recovery:          {rec:.3} s after the last road change"
+        )?;
     }
     match s.alpha_settle_s {
-        Some(t) => println!(
+        Some(t) => writeln!(
+            out,
             "  road estimate:     alpha_hat {:.3} (true {:.3}), settled after {t:.3} s",
             s.alpha_hat_final, s.alpha_true_final
         ),
-        None => println!(
+        None => writeln!(
+            out,
             "  road estimate:     alpha_hat {:.3} (true {:.3}), not settled",
             s.alpha_hat_final, s.alpha_true_final
         ),
-    }
-    println!("  mu_hat error RMS:  {:.4}", s.mu_hat_abs_err_rms);
+    }?;
+    writeln!(out, "  mu_hat error RMS:  {:.4}", s.mu_hat_abs_err_rms)?;
     for m in &s.mismatches {
-        println!(
+        writeln!(
+            out,
             "  controller model:  {} = {} (the rig has {})",
             m.key,
             setting(m.estimator),
             setting(m.plant)
-        );
+        )?;
     }
-    println!(
+    writeln!(
+        out,
         "  controller step:   p50 {} ns, p99 {} ns, max {} ns over {} steps; saturated {:.1}%; faults {}",
         s.step_ns_p50,
         s.step_ns_p99,
@@ -198,14 +208,16 @@ pub fn print_text(r: &RunReport, csv: Option<&Path>) {
         s.steps,
         100.0 * s.saturated_frac,
         s.faults
-    );
+    )?;
     if let Some(rt) = s.realtime {
-        println!(
+        writeln!(
+            out,
             "  real time:         jitter p99 {:.1} us, max {:.1} us, {} deadline misses",
             rt.jitter_us_p99, rt.jitter_us_max, rt.deadline_misses
-        );
+        )?;
     }
     if let Some(p) = csv {
-        println!("  trajectory:        {}", p.display());
+        writeln!(out, "  trajectory:        {}", p.display())?;
     }
+    Ok(())
 }

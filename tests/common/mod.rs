@@ -59,3 +59,37 @@ impl Drop for Scratch {
         let _ = std::fs::remove_dir_all(&self.0);
     }
 }
+
+/// Run the `absrig` binary with `args` and its stdout on `/dev/full` (every write fails with
+/// "No space left on device"); stderr is captured.
+pub fn absrig_stdout_full(args: &[&str]) -> Output {
+    let full = std::fs::OpenOptions::new()
+        .write(true)
+        .open("/dev/full")
+        .expect("open /dev/full");
+    Command::new(env!("CARGO_BIN_EXE_absrig"))
+        .args(args)
+        .stdout(full)
+        .output()
+        .expect("the binary runs")
+}
+
+/// Run the `absrig` binary with `args` and its stdout on a pipe whose reader reads `keep`
+/// bytes and then closes it (as `| head -c keep` does); returns the bytes read and the
+/// output (stderr captured, stdout empty).
+pub fn absrig_stdout_closed_after(args: &[&str], keep: usize) -> (Vec<u8>, Output) {
+    use std::io::Read;
+    use std::process::Stdio;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_absrig"))
+        .args(args)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the binary runs");
+    let mut stdout = child.stdout.take().expect("piped stdout");
+    let mut head = vec![0; keep];
+    stdout.read_exact(&mut head).expect("read the first bytes");
+    drop(stdout);
+    let out = child.wait_with_output().expect("the binary ends");
+    (head, out)
+}
