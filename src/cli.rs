@@ -133,7 +133,7 @@ pub struct CurvesArgs {
     #[arg(long = "speed-kmh", allow_hyphen_values = true, value_parser = parse_speed_kmh)]
     pub speed_kmh: f64,
     /// Number of slip points from 0 to 1 inclusive, in [2, 100001].
-    #[arg(long, default_value_t = 101, value_parser = clap::value_parser!(u32).range(2..=100_001))]
+    #[arg(long, default_value_t = 101, allow_hyphen_values = true, value_parser = parse_points)]
     pub points: u32,
     /// Print one JSON object instead of the table.
     #[arg(long)]
@@ -167,6 +167,27 @@ pub fn parse_in_range(text: &str, lo: f64, lo_open: bool, hi: f64) -> Result<f64
     }
 }
 
+/// Parse a whole number in `[lo, hi]`, naming the problem.
+pub fn parse_count(text: &str, lo: u32, hi: u32) -> Result<u32, String> {
+    let value: i128 = match text.trim().parse() {
+        Ok(v) => v,
+        Err(_) if parse_finite(text).is_ok() => {
+            return Err(format!(
+                "'{text}' is not a whole number (allowed range [{lo}, {hi}])"
+            ));
+        }
+        Err(_) => return Err(format!("'{text}' is not a number")),
+    };
+    match u32::try_from(value) {
+        Ok(v) if (lo..=hi).contains(&v) => Ok(v),
+        _ => Err(format!("{value} is outside the allowed range [{lo}, {hi}]")),
+    }
+}
+
+fn parse_points(text: &str) -> Result<u32, String> {
+    parse_count(text, 2, 100_001)
+}
+
 fn parse_alpha(text: &str) -> Result<f64, String> {
     parse_in_range(text, lugre::ALPHA_MIN, false, lugre::ALPHA_MAX)
 }
@@ -193,5 +214,9 @@ mod tests {
         assert!(parse_speed_kmh("-5").is_err());
         assert!(parse_speed_kmh("0").is_err());
         assert_eq!(parse_speed_kmh("50"), Ok(50.0));
+        assert_eq!(parse_points("101"), Ok(101));
+        assert!(parse_points("-1").unwrap_err().contains("outside"));
+        assert!(parse_points("99999999999999999999999").is_err());
+        assert!(parse_points("2.5").unwrap_err().contains("whole"));
     }
 }

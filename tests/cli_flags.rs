@@ -1,0 +1,104 @@
+//! Numeric flags: every one takes a negative number as its value and rejects it through
+//! validation, naming the flag, the value and the allowed range (exit status 2).
+
+mod common;
+use common::{absrig, absrig_ok};
+
+/// Every numeric flag: the subcommand, the other required flags, the flag.
+const NUMERIC_FLAGS: [(&str, &[&str], &str); 6] = [
+    ("curves", &["--speed-kmh", "50"], "--alpha"),
+    ("curves", &["--alpha", "0.5"], "--speed-kmh"),
+    (
+        "curves",
+        &["--alpha", "0.5", "--speed-kmh", "50"],
+        "--points",
+    ),
+    ("open-loop", &[], "--duty"),
+    ("estimate", &[], "--duty"),
+    ("estimate", &["--duty", "0.5"], "--initial-alpha"),
+];
+
+/// Flags whose value is not a number.
+const OTHER_VALUE_FLAGS: [&str; 5] = [
+    "--scenario",
+    "--controller",
+    "--csv",
+    "--measure",
+    "--model",
+];
+
+/// Usage error (status 2), no panic, nothing on stdout, and stderr names every needle.
+#[track_caller]
+fn assert_usage_error(args: &[&str], needles: &[&str]) -> String {
+    let out = absrig(args);
+    let err = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert!(!err.contains("panicked"), "{args:?} panicked: {err}");
+    assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+    for needle in needles {
+        assert!(err.contains(needle), "{args:?}: '{needle}' not in: {err}");
+    }
+    assert!(out.stdout.is_empty(), "{args:?} printed to stdout");
+    err
+}
+
+fn args<'a>(command: &'a str, others: &[&'a str], flag: &'a str, value: &'a str) -> Vec<&'a str> {
+    let mut v = vec![command];
+    v.extend_from_slice(others);
+    v.extend([flag, value]);
+    v
+}
+
+#[test]
+fn the_list_of_numeric_flags_is_complete() {
+    for command in ["curves", "open-loop", "estimate", "run", "compare"] {
+        let out = absrig_ok(&[command, "--help"]);
+        let help = String::from_utf8(out.stdout).unwrap();
+        for line in help.lines() {
+            let mut words = line.split_whitespace();
+            let (Some(flag), Some(value)) = (words.next(), words.next()) else {
+                continue;
+            };
+            if !flag.starts_with("--") || !value.starts_with('<') {
+                continue;
+            }
+            assert!(
+                OTHER_VALUE_FLAGS.contains(&flag)
+                    || NUMERIC_FLAGS
+                        .iter()
+                        .any(|(c, _, f)| *c == command && *f == flag),
+                "{command} {flag} is not in NUMERIC_FLAGS"
+            );
+        }
+    }
+}
+
+#[test]
+fn a_negative_number_reaches_validation_for_every_numeric_flag() {
+    for (command, others, flag) in NUMERIC_FLAGS {
+        for value in ["-1", "-0.5", "-1e300"] {
+            assert_usage_error(
+                &args(command, others, flag, value),
+                &[flag, &format!("'{value}'"), "allowed range"],
+            );
+        }
+    }
+}
+
+#[test]
+fn points_name_their_range() {
+    let base = ["curves", "--alpha", "0.5", "--speed-kmh", "50", "--points"];
+    for (value, needle) in [
+        ("-1", "-1 is outside the allowed range [2, 100001]"),
+        ("1", "1 is outside the allowed range [2, 100001]"),
+        ("100002", "100002 is outside the allowed range [2, 100001]"),
+        (
+            "1.5",
+            "'1.5' is not a whole number (allowed range [2, 100001])",
+        ),
+        ("many", "'many' is not a number"),
+    ] {
+        let mut a = base.to_vec();
+        a.push(value);
+        assert_usage_error(&a, &["--points", needle]);
+    }
+}
