@@ -129,7 +129,7 @@ pub struct CurvesArgs {
     /// Road parameter alpha (0.11 dry, 0.5 wet, 1.0 frozen), in [0.05, 2].
     #[arg(long, allow_hyphen_values = true, value_parser = parse_alpha)]
     pub alpha: f64,
-    /// Road speed r2*omega2 in km/h, in (0, 200].
+    /// Road speed r2*omega2 in km/h, in [0.1, 200].
     #[arg(long = "speed-kmh", allow_hyphen_values = true, value_parser = parse_speed_kmh)]
     pub speed_kmh: f64,
     /// Number of slip points from 0 to 1 inclusive, in [2, 100001].
@@ -196,8 +196,17 @@ fn parse_duty(text: &str) -> Result<f64, String> {
     parse_in_range(text, 0.0, false, 1.0)
 }
 
+/// Lowest road speed of `curves --speed-kmh` (km/h). The curve changes little below it (on
+/// wet, mu(0.2) is 0.2007 at 0.1 km/h and 0.2024 in the limit of zero speed), while an open
+/// bound at 0 lets a subnormal speed through that underflows to 0 m/s and gives mu = 0
+/// everywhere. 0.1 km/h is also well below the smallest stop speed of a scenario (0.5 km/h).
+pub const SPEED_KMH_MIN: f64 = 0.1;
+
+/// Highest road speed of `curves --speed-kmh` (km/h), as for scenarios.
+pub const SPEED_KMH_MAX: f64 = 200.0;
+
 fn parse_speed_kmh(text: &str) -> Result<f64, String> {
-    parse_in_range(text, 0.0, true, 200.0)
+    parse_in_range(text, SPEED_KMH_MIN, false, SPEED_KMH_MAX)
 }
 
 #[cfg(test)]
@@ -213,6 +222,8 @@ mod tests {
         assert_eq!(parse_alpha("0.5"), Ok(0.5));
         assert!(parse_speed_kmh("-5").is_err());
         assert!(parse_speed_kmh("0").is_err());
+        assert!(parse_speed_kmh("5e-324").is_err());
+        assert_eq!(parse_speed_kmh("0.1"), Ok(0.1));
         assert_eq!(parse_speed_kmh("50"), Ok(50.0));
         assert_eq!(parse_points("101"), Ok(101));
         assert!(parse_points("-1").unwrap_err().contains("outside"));

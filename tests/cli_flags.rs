@@ -102,3 +102,35 @@ fn points_name_their_range() {
         assert_usage_error(&a, &["--points", needle]);
     }
 }
+
+#[test]
+fn speed_has_a_plausible_lower_bound() {
+    let curve = |speed: &str| {
+        let out = absrig_ok(&[
+            "curves",
+            "--alpha",
+            "0.5",
+            "--speed-kmh",
+            speed,
+            "--points",
+            "11",
+            "--json",
+        ]);
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        v["mu"].as_array().unwrap()[2].as_f64().unwrap()
+    };
+    // the lowest speed allowed still gives the low-speed curve, not zero
+    let slow = curve("0.1");
+    assert!((0.15..0.25).contains(&slow), "mu(0.2) at 0.1 km/h: {slow}");
+    // below it (5e-324 km/h underflows to 0 m/s, mu = 0 everywhere) is rejected
+    for value in ["5e-324", "1e-300", "0.05", "0.0999", "0", "-0"] {
+        assert_usage_error(
+            &["curves", "--alpha", "0.5", "--speed-kmh", value],
+            &[
+                "--speed-kmh",
+                &format!("'{value}'"),
+                "allowed range [0.1, 200]",
+            ],
+        );
+    }
+}
