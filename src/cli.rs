@@ -1,10 +1,13 @@
 //! Command-line interface: subcommands, flags and validated value parsers.
 //!
 //! Every numeric flag goes through a parser that rejects NaN, infinities and values outside
-//! the documented range with a message naming the value and the range; clap adds the flag's
-//! name and exits with status 2.
+//! the documented range with a message naming the value and the range (numbers in their
+//! short form, [`fmt_number`]); clap adds the flag's name and the value as typed, and exits
+//! with status 2.
 
 use clap::{Args, Parser, Subcommand};
+
+use crate::report::fmt_number;
 
 /// absrig: ABS laboratory rig simulation, road estimation and gain-scheduled slip control.
 #[derive(Debug, Parser)]
@@ -162,25 +165,30 @@ pub fn parse_in_range(text: &str, lo: f64, lo_open: bool, hi: f64) -> Result<f64
     } else {
         let open = if lo_open { "(" } else { "[" };
         Err(format!(
-            "{value} is outside the allowed range {open}{lo}, {hi}]"
+            "{} is outside the allowed range {open}{}, {}]",
+            fmt_number(value),
+            fmt_number(lo),
+            fmt_number(hi)
         ))
     }
 }
 
 /// Parse a whole number in `[lo, hi]`, naming the problem.
 pub fn parse_count(text: &str, lo: u32, hi: u32) -> Result<u32, String> {
-    let value: i128 = match text.trim().parse() {
-        Ok(v) => v,
-        Err(_) if parse_finite(text).is_ok() => {
-            return Err(format!(
-                "'{text}' is not a whole number (allowed range [{lo}, {hi}])"
-            ));
-        }
-        Err(_) => return Err(format!("'{text}' is not a number")),
-    };
-    match u32::try_from(value) {
-        Ok(v) if (lo..=hi).contains(&v) => Ok(v),
-        _ => Err(format!("{value} is outside the allowed range [{lo}, {hi}]")),
+    let value = parse_finite(text)?;
+    if value.fract() != 0.0 {
+        return Err(format!(
+            "'{text}' is not a whole number (allowed range [{lo}, {hi}])"
+        ));
+    }
+    if value >= f64::from(lo) && value <= f64::from(hi) {
+        // whole and within u32
+        Ok(value as u32)
+    } else {
+        Err(format!(
+            "{} is outside the allowed range [{lo}, {hi}]",
+            fmt_number(value)
+        ))
     }
 }
 

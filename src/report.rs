@@ -26,6 +26,20 @@ impl Header {
     }
 }
 
+/// A number in its shortest form for messages and text summaries: Rust's `{}` (the shortest
+/// decimal that reads back as the same `f64`) for ordinary magnitudes, and `{:e}` where
+/// the decimal would be long, for `|x| >= 1e16` and `0 < |x| < 1e-6` (`{}` prints `1e300` as
+/// 301 digits, `5e-324` as 326 characters). `fmt_number(1e300)` is `1e300`,
+/// `fmt_number(0.25)` is `0.25`, `fmt_number(1.5e-7)` is `1.5e-7`.
+pub fn fmt_number(x: f64) -> String {
+    let magnitude = x.abs();
+    if magnitude >= 1e16 && magnitude.is_finite() || magnitude > 0.0 && magnitude < 1e-6 {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
+}
+
 /// Writing the program's output to stdout failed. Displayed as `stdout: <reason>`; the
 /// binary ends quietly with status 0 when the reason is a closed pipe
 /// ([`StdoutError::is_broken_pipe`]) and reports any other reason with status 1.
@@ -61,3 +75,30 @@ pub struct NonFiniteFigures(pub Vec<&'static str>);
 
 /// Exit status of a run whose result is incomplete.
 pub const EXIT_INCOMPLETE: u8 = 3;
+
+#[cfg(test)]
+mod tests {
+    use super::fmt_number;
+
+    #[test]
+    fn numbers_are_short() {
+        for (x, text) in [
+            (0.0, "0"),
+            (-0.0, "-0"),
+            (0.25, "0.25"),
+            (200.0, "200"),
+            (-1.5, "-1.5"),
+            (1e-6, "0.000001"),
+            (9.99e-7, "9.99e-7"),
+            (5e-324, "5e-324"),
+            (1e300, "1e300"),
+            (-1.5e200, "-1.5e200"),
+            (1e16, "1e16"),
+            (9999999999999998.0, "9999999999999998"),
+            (f64::INFINITY, "inf"),
+            (f64::NAN, "NaN"),
+        ] {
+            assert_eq!(fmt_number(x), text);
+        }
+    }
+}

@@ -134,3 +134,72 @@ fn speed_has_a_plausible_lower_bound() {
         );
     }
 }
+
+/// The longest run of consecutive digits in `text`.
+fn longest_digit_run(text: &str) -> usize {
+    text.split(|c: char| !c.is_ascii_digit())
+        .map(str::len)
+        .max()
+        .unwrap_or(0)
+}
+
+#[test]
+fn very_large_and_tiny_numbers_are_printed_short() {
+    for (args, needle) in [
+        (
+            &["curves", "--alpha", "0.5", "--speed-kmh", "1e300"][..],
+            "1e300 is outside the allowed range [0.1, 200]",
+        ),
+        (
+            &["curves", "--alpha", "1e-300", "--speed-kmh", "50"],
+            "1e-300 is outside the allowed range [0.05, 2]",
+        ),
+        (
+            &["curves", "--alpha", "-1.5e200", "--speed-kmh", "50"],
+            "-1.5e200 is outside the allowed range [0.05, 2]",
+        ),
+        (
+            &["open-loop", "--duty", "1e300"],
+            "1e300 is outside the allowed range [0, 1]",
+        ),
+        (
+            &[
+                "curves",
+                "--alpha",
+                "0.5",
+                "--speed-kmh",
+                "50",
+                "--points",
+                "1e300",
+            ],
+            "1e300 is outside the allowed range [2, 100001]",
+        ),
+        (
+            &[
+                "curves",
+                "--alpha",
+                "0.5",
+                "--speed-kmh",
+                "50",
+                "--points",
+                &"9".repeat(60),
+            ],
+            "1e60 is outside the allowed range [2, 100001]",
+        ),
+    ] {
+        let err = assert_usage_error(args, &[needle]);
+        // the value as typed is echoed by clap; the message itself is short
+        let typed = args.last().unwrap().len();
+        assert!(longest_digit_run(&err) <= typed.max(6), "{args:?}: {err}");
+    }
+    // a tiny duty is valid, and the text summaries print it as typed
+    for args in [
+        &["open-loop", "--scenario", "dry", "--duty", "5e-324"][..],
+        &["estimate", "--scenario", "dry", "--duty", "5e-324"],
+    ] {
+        let out = absrig_ok(args);
+        let text = String::from_utf8(out.stdout).unwrap();
+        assert!(text.contains("duty 5e-324"), "{args:?}: {text}");
+        assert!(longest_digit_run(&text) < 20, "{args:?}: {text}");
+    }
+}

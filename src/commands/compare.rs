@@ -27,7 +27,7 @@ use rig_sim::{BUILTIN_SCENARIOS, Scenario};
 use serde::Serialize;
 
 use crate::commands::run::RunReport;
-use crate::report::Header;
+use crate::report::{Header, fmt_number};
 
 /// Schema version of the `compare` report.
 pub const SCHEMA_VERSION: u32 = 1;
@@ -178,7 +178,7 @@ pub fn checks(s: &ScenarioScore, road_changes: bool) -> Vec<Check> {
     out.push(Check::holds(
         format!("{name}: no wheel lock with gs"),
         gs.wheel_lock_s == 0.0,
-        format!("wheel_lock_s {}", gs.wheel_lock_s),
+        format!("wheel_lock_s {}", fmt_number(gs.wheel_lock_s)),
     ));
     if road_changes {
         let rec = gs.recovery_s.unwrap_or(f64::INFINITY);
@@ -241,7 +241,7 @@ fn ranking(s: &ScenarioScore) -> Check {
              brake gives at most {:.2} N m, so every controller brakes at full duty and slip_rmse \
              only ranks how late full duty came (tests/dry_saturation.rs; gs {:.5}, best other \
              {:.5}); stop: gs {:.3} m, none {:.3} m ({rel:+.2}%)",
-            r.target_slip,
+            fmt_number(r.target_slip),
             r.min_equilibrium_torque_nm,
             r.max_equilibrium_torque_nm,
             r.brake_max_torque_nm,

@@ -8,7 +8,7 @@
 use std::io::{self, Write};
 
 use crate::cli::CurvesArgs;
-use crate::report::Header;
+use crate::report::{Header, fmt_number};
 use lugre::{LugreParams, fill_curve, find_peak};
 use serde::Serialize;
 
@@ -45,8 +45,12 @@ pub fn run(args: &CurvesArgs) -> anyhow::Result<CurvesReport> {
     let lambda: Vec<f64> = (0..n).map(|i| i as f64 / (n - 1) as f64).collect();
     let mut mu = vec![0.0; n];
     fill_curve(&params, args.alpha, v, &lambda, &mut mu);
-    let peak = find_peak(&params, args.alpha, v)
-        .ok_or_else(|| anyhow::anyhow!("the curve is not finite at alpha = {}", args.alpha))?;
+    let peak = find_peak(&params, args.alpha, v).ok_or_else(|| {
+        anyhow::anyhow!(
+            "the curve is not finite at alpha = {}",
+            fmt_number(args.alpha)
+        )
+    })?;
     Ok(CurvesReport {
         header: Header::new("curves", SCHEMA_VERSION),
         alpha: args.alpha,
@@ -64,7 +68,8 @@ pub fn print_text(out: &mut impl Write, report: &CurvesReport) -> io::Result<()>
     writeln!(
         out,
         "LuGre steady-state mu-lambda curve (rig parameter set), alpha = {}, road speed = {} km/h",
-        report.alpha, report.speed_kmh
+        fmt_number(report.alpha),
+        fmt_number(report.speed_kmh)
     )?;
     writeln!(out, "{:>8}  {:>8}", "lambda", "mu")?;
     for (l, m) in report.lambda.iter().zip(&report.mu) {

@@ -36,7 +36,7 @@ use serde::Serialize;
 
 use crate::cli::{EstimateArgs, MeasureArg, ModelArg};
 use crate::commands::run::create_csv;
-use crate::report::Header;
+use crate::report::{Header, fmt_number};
 
 /// Schema version of the `estimate` report.
 pub const SCHEMA_VERSION: u32 = 1;
@@ -143,7 +143,11 @@ pub fn print_text(out: &mut impl Write, r: &EstimateReport) -> io::Result<()> {
     writeln!(
         out,
         "road estimation, scenario '{}', open-loop duty {}, {} encoder(s), {} friction model, alpha_hat(0) = {}",
-        r.scenario, r.duty, r.measure, r.model, r.initial_alpha
+        r.scenario,
+        fmt_number(r.duty),
+        r.measure,
+        r.model,
+        fmt_number(r.initial_alpha)
     )?;
     writeln!(
         out,

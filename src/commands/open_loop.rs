@@ -23,7 +23,7 @@ use rig_sim::Scenario;
 use serde::Serialize;
 
 use crate::commands::run::create_csv;
-use crate::report::Header;
+use crate::report::{Header, fmt_number};
 
 /// Schema version of the `open-loop` report.
 pub const SCHEMA_VERSION: u32 = 1;
@@ -71,7 +71,8 @@ pub fn print_text(out: &mut impl Write, r: &OpenLoopReport) -> io::Result<()> {
     writeln!(
         out,
         "open-loop braking, scenario '{}', constant duty {}",
-        r.scenario, s.duty
+        r.scenario,
+        fmt_number(s.duty)
     )?;
     writeln!(
         out,
@@ -99,7 +100,8 @@ pub fn print_text(out: &mut impl Write, r: &OpenLoopReport) -> io::Result<()> {
     writeln!(
         out,
         "  ticks:           {} at T = {} s",
-        s.steps, r.period_s
+        s.steps,
+        fmt_number(r.period_s)
     )?;
     writeln!(
         out,

@@ -36,7 +36,7 @@ use rig_loop::{ClosedLoop, Pacing, RunOptions, RunSummary};
 use rig_sim::Scenario;
 use serde::Serialize;
 
-use crate::report::{Header, NonFiniteFigures};
+use crate::report::{Header, NonFiniteFigures, fmt_number};
 
 /// Schema version of the `run` report.
 pub const SCHEMA_VERSION: u32 = 1;
@@ -144,7 +144,7 @@ pub fn create_csv(path: &Path) -> anyhow::Result<BufWriter<File>> {
 
 fn setting(s: rig_loop::mismatch::Setting) -> String {
     match s {
-        rig_loop::mismatch::Setting::Number(x) => rig_loop::fmt::number(x),
+        rig_loop::mismatch::Setting::Number(x) => fmt_number(x),
         rig_loop::mismatch::Setting::Name(n) => n.to_string(),
     }
 }
@@ -166,7 +166,7 @@ pub fn print_text(out: &mut impl Write, r: &RunReport, csv: Option<&Path>) -> io
         out,
         "  slip:              RMSE {:.4} vs target {}, {:.1}% within +-0.02, max {:.3}, locked {:.3} s",
         s.slip_rmse,
-        s.slip_target,
+        fmt_number(s.slip_target),
         100.0 * s.slip_within_002,
         s.max_slip,
         s.wheel_lock_s
