@@ -143,3 +143,44 @@ fn bad_input_is_rejected() {
     .unwrap();
     assert_rejected(&["run", "--scenario", file.to_str().unwrap()], &["magic"]);
 }
+
+/// The text summary of `run` on a scenario file with `toml` as its text.
+fn run_text(tag: &str, toml: &str, extra: &[&str]) -> String {
+    let dir = Scratch::new(tag);
+    let file = dir.join("s.toml");
+    std::fs::write(&file, toml).unwrap();
+    let mut args = vec!["run", "--scenario", file.to_str().unwrap()];
+    args.extend_from_slice(extra);
+    String::from_utf8(absrig_ok(&args).stdout).unwrap()
+}
+
+#[test]
+fn the_text_summary_names_the_stop_speed_and_how_the_run_ended() {
+    let text = String::from_utf8(absrig_ok(&["run"]).stdout).unwrap();
+    assert!(text.contains("(brake onset to 10 km/h)"), "{text}");
+    let text = run_text(
+        "stop-25",
+        "[road]\ninitial_alpha = 0.5\n[stop]\nspeed_kmh = 25.0\n",
+        &[],
+    );
+    assert!(text.contains("(brake onset to 25 km/h)"), "{text}");
+    assert!(!text.contains("10 km/h"), "{text}");
+    let text = run_text(
+        "time-limit",
+        "[road]\ninitial_alpha = 0.5\n[stop]\nspeed_kmh = 25.0\ntime_limit_s = 0.5\n",
+        &[],
+    );
+    assert!(
+        text.contains("in 0.500 s (brake onset to the time limit, still above 25 km/h)"),
+        "{text}"
+    );
+    let text = run_text(
+        "locked",
+        "[road]\ninitial_alpha = 0.5\n[stop]\nlocked_for_s = 0.1\n",
+        &["--controller", "none"],
+    );
+    assert!(
+        text.contains("(brake onset to the lock limit (stop.locked_for_s), still above 10 km/h)"),
+        "{text}"
+    );
+}

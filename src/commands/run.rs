@@ -149,6 +149,20 @@ fn setting(s: rig_loop::mismatch::Setting) -> String {
     }
 }
 
+/// What the stop figures run to: `brake onset to 25 km/h`, or the limit that ended the run
+/// before the stop speed.
+fn stop_words(s: &RunSummary) -> String {
+    let speed = fmt_number(s.stop_speed_kmh);
+    match s.stop_reason {
+        "below-stop-speed" => format!("brake onset to {speed} km/h"),
+        "time-limit" => format!("brake onset to the time limit, still above {speed} km/h"),
+        "locked" => {
+            format!("brake onset to the lock limit (stop.locked_for_s), still above {speed} km/h")
+        }
+        other => format!("brake onset to the stop ({other}), stop speed {speed} km/h"),
+    }
+}
+
 /// Human-readable summary.
 pub fn print_text(out: &mut impl Write, r: &RunReport, csv: Option<&Path>) -> io::Result<()> {
     let s = &r.summary;
@@ -159,8 +173,10 @@ pub fn print_text(out: &mut impl Write, r: &RunReport, csv: Option<&Path>) -> io
     )?;
     writeln!(
         out,
-        "  stop:              {:.3} m in {:.3} s (brake onset to 10 km/h)",
-        s.stop_distance_m, s.stop_time_s
+        "  stop:              {:.3} m in {:.3} s ({})",
+        s.stop_distance_m,
+        s.stop_time_s,
+        stop_words(s)
     )?;
     writeln!(
         out,
