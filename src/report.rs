@@ -40,6 +40,16 @@ pub fn fmt_number(x: f64) -> String {
     }
 }
 
+/// `x` with `decimals` digits after the point, as `{:.N}` prints it, or `n/a` for NaN (a
+/// figure without a value, `null` in the JSON).
+pub fn fmt_fixed(x: f64, decimals: usize) -> String {
+    if x.is_nan() {
+        "n/a".to_string()
+    } else {
+        format!("{x:.decimals$}")
+    }
+}
+
 /// Writing the program's output to stdout failed. Displayed as `stdout: <reason>`; the
 /// binary ends quietly with status 0 when the reason is a closed pipe
 /// ([`StdoutError::is_broken_pipe`]) and reports any other reason with status 1.
@@ -78,7 +88,7 @@ pub const EXIT_INCOMPLETE: u8 = 3;
 
 #[cfg(test)]
 mod tests {
-    use super::fmt_number;
+    use super::{fmt_fixed, fmt_number};
 
     #[test]
     fn numbers_are_short() {
@@ -100,5 +110,7 @@ mod tests {
         ] {
             assert_eq!(fmt_number(x), text);
         }
+        assert_eq!(fmt_fixed(0.00059, 4), "0.0006");
+        assert_eq!(fmt_fixed(f64::NAN, 4), "n/a");
     }
 }

@@ -184,3 +184,52 @@ fn the_text_summary_names_the_stop_speed_and_how_the_run_ended() {
         "{text}"
     );
 }
+
+#[test]
+fn a_stop_shorter_than_the_settling_window_prints_n_a_not_nan() {
+    // 12 km/h to the 10 km/h cut-off: about 0.1 s, inside the 0.3 s before the slip window
+    let toml = "initial_speed_kmh = 12.0\n[road]\ninitial_alpha = 0.5\n";
+    let text = run_text("short-text", toml, &[]);
+    assert!(
+        text.contains("RMSE n/a (stop shorter than 0.3 s)"),
+        "{text}"
+    );
+    assert!(!text.contains("NaN"), "{text}");
+    // the wheel locked at once, stopped by the lock limit before 0.3 s
+    let text = run_text(
+        "short-locked",
+        "[road]\ninitial_alpha = 0.5\n[stop]\nlocked_for_s = 0.1\n",
+        &["--controller", "none"],
+    );
+    assert!(
+        text.contains("RMSE n/a (stop shorter than 0.3 s)"),
+        "{text}"
+    );
+    assert!(!text.contains("NaN"), "{text}");
+    // the JSON keeps null
+    let dir = Scratch::new("short-json");
+    let file = dir.join("s.toml");
+    std::fs::write(&file, toml).unwrap();
+    let out = absrig_ok(&["run", "--scenario", file.to_str().unwrap(), "--json"]);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(
+        v["slip_rmse"].is_null() && v["slip_within_002"].is_null(),
+        "{v}"
+    );
+}
+
+#[test]
+fn the_scorecard_of_a_short_stop_prints_n_a_not_nan() {
+    let dir = Scratch::new("short-compare");
+    let file = dir.join("short.toml");
+    std::fs::write(
+        &file,
+        "initial_speed_kmh = 12.0\n[road]\ninitial_alpha = 0.5\n",
+    )
+    .unwrap();
+    let out = absrig_ok(&["compare", "--scenario", file.to_str().unwrap()]);
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("| short | gs |"), "{text}");
+    assert!(text.contains(" n/a "), "{text}");
+    assert!(!text.contains("NaN"), "{text}");
+}

@@ -27,7 +27,7 @@ use rig_sim::{BUILTIN_SCENARIOS, Scenario};
 use serde::Serialize;
 
 use crate::commands::run::RunReport;
-use crate::report::{Header, fmt_number};
+use crate::report::{Header, fmt_fixed, fmt_number};
 
 /// Schema version of the `compare` report.
 pub const SCHEMA_VERSION: u32 = 1;
@@ -201,7 +201,11 @@ pub fn checks(s: &ScenarioScore, road_changes: bool) -> Vec<Check> {
         out.push(Check::holds(
             format!("{name}: gs slip_rmse <= 0.003 and slip_within_002 >= 0.99"),
             gs.slip_rmse <= 0.003 && gs.slip_within_002 >= 0.99,
-            format!("rmse {:.4}, within {:.4}", gs.slip_rmse, gs.slip_within_002),
+            format!(
+                "rmse {}, within {}",
+                fmt_fixed(gs.slip_rmse, 4),
+                fmt_fixed(gs.slip_within_002, 4)
+            ),
         ));
     }
     out
@@ -221,7 +225,11 @@ fn ranking(s: &ScenarioScore) -> Check {
         return Check::holds(
             format!("{name}: gs has the smallest slip_rmse of the ABS controllers"),
             gs.slip_rmse <= best_other,
-            format!("gs {:.5}, best other {:.5}", gs.slip_rmse, best_other),
+            format!(
+                "gs {}, best other {}",
+                fmt_fixed(gs.slip_rmse, 5),
+                fmt_fixed(best_other, 5)
+            ),
         );
     }
     let none = get(s, ControllerKind::None);
@@ -239,14 +247,14 @@ fn ranking(s: &ScenarioScore) -> Check {
         format!(
             "holding slip {} takes {:.2} to {:.2} N m of brake torque over the stop (Eq. 15), the \
              brake gives at most {:.2} N m, so every controller brakes at full duty and slip_rmse \
-             only ranks how late full duty came (tests/dry_saturation.rs; gs {:.5}, best other \
-             {:.5}); stop: gs {:.3} m, none {:.3} m ({rel:+.2}%)",
+             only ranks how late full duty came (tests/dry_saturation.rs; gs {}, best other \
+             {}); stop: gs {:.3} m, none {:.3} m ({rel:+.2}%)",
             fmt_number(r.target_slip),
             r.min_equilibrium_torque_nm,
             r.max_equilibrium_torque_nm,
             r.brake_max_torque_nm,
-            gs.slip_rmse,
-            best_other,
+            fmt_fixed(gs.slip_rmse, 5),
+            fmt_fixed(best_other, 5),
             gs.stop_distance_m,
             none.stop_distance_m
         ),
@@ -270,13 +278,13 @@ pub fn print_text(out: &mut impl Write, r: &CompareReport) -> io::Result<()> {
             let opt = |v: Option<f64>| v.map_or("-".to_string(), |x| format!("{x:.3}"));
             writeln!(
                 out,
-                "| {} | {} | {:.3} | {:+.1}% | {:.5} | {:.3} | {:.3} | {:.3} | {} | {} | {:.2} |",
+                "| {} | {} | {:.3} | {:+.1}% | {} | {} | {:.3} | {:.3} | {} | {} | {:.2} |",
                 s.scenario,
                 run.controller,
                 run.stop_distance_m,
                 percent(run.stop_distance_m, s.ideal_stop_distance_m),
-                run.slip_rmse,
-                run.slip_within_002,
+                fmt_fixed(run.slip_rmse, 5),
+                fmt_fixed(run.slip_within_002, 3),
                 run.max_slip,
                 run.wheel_lock_s,
                 opt(run.recovery_s),

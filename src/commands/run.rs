@@ -32,11 +32,12 @@ use std::path::Path;
 use anyhow::Context;
 use rig_loop::csv::CsvSink;
 use rig_loop::fields::Columns;
+use rig_loop::metrics::{CHANGE_EXCLUSION_S, SETTLE_WINDOW_S};
 use rig_loop::{ClosedLoop, Pacing, RunOptions, RunSummary};
 use rig_sim::Scenario;
 use serde::Serialize;
 
-use crate::report::{Header, NonFiniteFigures, fmt_number};
+use crate::report::{Header, NonFiniteFigures, fmt_fixed, fmt_number};
 
 /// Schema version of the `run` report.
 pub const SCHEMA_VERSION: u32 = 1;
@@ -163,9 +164,26 @@ fn stop_words(s: &RunSummary) -> String {
     }
 }
 
-/// Human-readable summary.
+/// Why the slip statistics have no value.
+fn empty_window_reason(s: &RunSummary) -> String {
+    if s.slip_window_ticks > 0 {
+        "not finite".to_string()
+    } else if s.stop_time_s < SETTLE_WINDOW_S {
+        format!("stop shorter than {} s", fmt_number(SETTLE_WINDOW_S))
+    } else {
+        format!(
+            "no tick in the window: {} s after onset and {} s after each road change are left out",
+            fmt_number(SETTLE_WINDOW_S),
+            fmt_number(CHANGE_EXCLUSION_S)
+        )
+    }
+}
+
+/// Human-readable summary. A figure without a value (NaN, `null` in the JSON) prints as
+/// `n/a`: the slip statistics of a stop shorter than the 0.3 s settling window say why.
 pub fn print_text(out: &mut impl Write, r: &RunReport, csv: Option<&Path>) -> io::Result<()> {
     let s = &r.summary;
+    let f = fmt_fixed;
     writeln!(
         out,
         "closed-loop ABS braking, scenario '{}', controller '{}'",
@@ -173,39 +191,48 @@ pub fn print_text(out: &mut impl Write, r: &RunReport, csv: Option<&Path>) -> io
     )?;
     writeln!(
         out,
-        "  stop:              {:.3} m in {:.3} s ({})",
-        s.stop_distance_m,
-        s.stop_time_s,
+        "  stop:              {} m in {} s ({})",
+        f(s.stop_distance_m, 3),
+        f(s.stop_time_s, 3),
         stop_words(s)
     )?;
+    let empty_window = s.slip_window_ticks == 0;
+    let (rmse, within) = if empty_window || s.slip_rmse.is_nan() || s.slip_within_002.is_nan() {
+        (
+            format!("n/a ({})", empty_window_reason(s)),
+            "n/a".to_string(),
+        )
+    } else {
+        (
+            f(s.slip_rmse, 4),
+            format!("{}%", f(100.0 * s.slip_within_002, 1)),
+        )
+    };
     writeln!(
         out,
-        "  slip:              RMSE {:.4} vs target {}, {:.1}% within +-0.02, max {:.3}, locked {:.3} s",
-        s.slip_rmse,
+        "  slip:              RMSE {rmse} vs target {}, {within} within +-0.02, max {}, locked {} s",
         fmt_number(s.slip_target),
-        100.0 * s.slip_within_002,
-        s.max_slip,
-        s.wheel_lock_s
+        f(s.max_slip, 3),
+        f(s.wheel_lock_s, 3)
     )?;
     if let Some(rec) = s.recovery_s {
         writeln!(
             out,
-            "  recovery:          {rec:.3} s after the last road change"
+            "  recovery:          {} s after the last road change",
+            f(rec, 3)
         )?;
     }
-    match s.alpha_settle_s {
-        Some(t) => writeln!(
-            out,
-            "  road estimate:     alpha_hat {:.3} (true {:.3}), settled after {t:.3} s",
-            s.alpha_hat_final, s.alpha_true_final
-        ),
-        None => writeln!(
-            out,
-            "  road estimate:     alpha_hat {:.3} (true {:.3}), not settled",
-            s.alpha_hat_final, s.alpha_true_final
-        ),
-    }?;
-    writeln!(out, "  mu_hat error RMS:  {:.4}", s.mu_hat_abs_err_rms)?;
+    let settled = match s.alpha_settle_s {
+        Some(t) => format!("settled after {} s", f(t, 3)),
+        None => "not settled".to_string(),
+    };
+    writeln!(
+        out,
+        "  road estimate:     alpha_hat {} (true {}), {settled}",
+        f(s.alpha_hat_final, 3),
+        f(s.alpha_true_final, 3)
+    )?;
+    writeln!(out, "  mu_hat error RMS:  {}", f(s.mu_hat_abs_err_rms, 4))?;
     for m in &s.mismatches {
         writeln!(
             out,
@@ -217,19 +244,21 @@ pub fn print_text(out: &mut impl Write, r: &RunReport, csv: Option<&Path>) -> io
     }
     writeln!(
         out,
-        "  controller step:   p50 {} ns, p99 {} ns, max {} ns over {} steps; saturated {:.1}%; faults {}",
+        "  controller step:   p50 {} ns, p99 {} ns, max {} ns over {} steps; saturated {}%; faults {}",
         s.step_ns_p50,
         s.step_ns_p99,
         s.step_ns_max,
         s.steps,
-        100.0 * s.saturated_frac,
+        f(100.0 * s.saturated_frac, 1),
         s.faults
     )?;
     if let Some(rt) = s.realtime {
         writeln!(
             out,
-            "  real time:         jitter p99 {:.1} us, max {:.1} us, {} deadline misses",
-            rt.jitter_us_p99, rt.jitter_us_max, rt.deadline_misses
+            "  real time:         jitter p99 {} us, max {} us, {} deadline misses",
+            f(rt.jitter_us_p99, 1),
+            f(rt.jitter_us_max, 1),
+            rt.deadline_misses
         )?;
     }
     if let Some(p) = csv {
