@@ -11,12 +11,19 @@ use crate::report::fmt_number;
 
 /// absrig: ABS laboratory rig simulation, road estimation and gain-scheduled slip control.
 #[derive(Debug, Parser)]
-#[command(name = "absrig", version, about, long_about = None)]
+#[command(name = "absrig", version, about, long_about = None, after_help = MAIN_JOB_HELP)]
 pub struct Cli {
-    /// Subcommand; without one, the default demo runs.
+    /// Subcommand; without one, the main job runs ([`MAIN_JOB_HELP`]).
     #[command(subcommand)]
     pub command: Option<Command>,
 }
+
+/// What runs without a subcommand, as the top-level `--help` says it.
+pub const MAIN_JOB_HELP: &str = "\
+Without a command, absrig runs the main job: a closed-loop ABS stop of the simulated rig
+on the built-in scenario 'wet' (50 -> 10 km/h) with the gain-scheduled controller 'gs'.
+It prints the summary and writes the trajectory to out/run-wet-gs.csv, as
+`absrig run --scenario wet --csv out/run-wet-gs.csv` does.";
 
 /// The subcommands.
 #[derive(Debug, Subcommand)]
