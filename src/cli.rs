@@ -99,15 +99,18 @@ pub struct EstimateArgs {
     /// Brake PWM duty in [0, 1].
     #[arg(long, allow_hyphen_values = true, value_parser = parse_duty)]
     pub duty: f64,
-    /// Encoders used by the estimator.
-    #[arg(long, value_enum, default_value_t = MeasureArg::Both)]
-    pub measure: MeasureArg,
-    /// Friction model of the estimator.
-    #[arg(long, value_enum, default_value_t = ModelArg::Lumped)]
-    pub model: ModelArg,
-    /// Initial road estimate alpha_hat, in [0.05, 2].
-    #[arg(long = "initial-alpha", default_value_t = 0.5, allow_hyphen_values = true, value_parser = parse_alpha)]
-    pub initial_alpha: f64,
+    /// Encoders used by the estimator (default: the scenario's `[estimator] measurement`, else
+    /// both).
+    #[arg(long, value_enum)]
+    pub measure: Option<MeasureArg>,
+    /// Friction model of the estimator (default: the scenario's `[estimator] model`, else
+    /// lumped).
+    #[arg(long, value_enum)]
+    pub model: Option<ModelArg>,
+    /// Initial road estimate alpha_hat, in [0.05, 2] (default: the scenario's `[estimator]
+    /// initial_alpha`, else 0.5).
+    #[arg(long = "initial-alpha", allow_hyphen_values = true, value_parser = parse_alpha)]
+    pub initial_alpha: Option<f64>,
     /// Print one JSON object instead of the text summary.
     #[arg(long)]
     pub json: bool,

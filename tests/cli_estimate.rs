@@ -64,3 +64,41 @@ fn bad_input_is_rejected() {
         &["mud"],
     );
 }
+
+#[test]
+fn flags_given_win_over_the_scenario_estimator_table() {
+    let dir = common::Scratch::new("est-flags");
+    let file = dir.join("est.toml");
+    std::fs::write(
+        &file,
+        "[road]\ninitial_alpha = 0.5\n[estimator]\ninitial_alpha = 0.3\nmeasurement = \"upper\"\nmodel = \"point-contact\"\n",
+    )
+    .unwrap();
+    let file = file.to_str().unwrap();
+    // without flags the file's values apply
+    let v = estimate(file, "0.48", &[]);
+    assert_eq!(v["initial_alpha"], 0.3);
+    assert_eq!(v["measure"], "upper");
+    assert_eq!(v["model"], "point-contact");
+    // the flags given on the command line win
+    let v = estimate(
+        file,
+        "0.48",
+        &[
+            "--initial-alpha",
+            "1.5",
+            "--measure",
+            "both",
+            "--model",
+            "lumped",
+        ],
+    );
+    assert_eq!(v["initial_alpha"], 1.5);
+    assert_eq!(v["measure"], "both");
+    assert_eq!(v["model"], "lumped");
+    // and the defaults are unchanged without a table
+    let v = estimate("wet", "0.48", &[]);
+    assert_eq!(v["initial_alpha"], 0.5);
+    assert_eq!(v["measure"], "both");
+    assert_eq!(v["model"], "lumped");
+}

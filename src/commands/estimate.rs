@@ -77,25 +77,33 @@ pub struct EstimateReport {
     pub degraded_ticks: u64,
 }
 
-fn estimator_params(args: &EstimateArgs) -> EstimatorParams {
-    EstimatorParams {
-        measurement: match args.measure {
+/// The estimator's parameters: the defaults configured for the scenario's rig, then the
+/// scenario's `[estimator]` table (`rig_loop::config::estimator_params`), then the flags
+/// given on the command line.
+fn estimator_params(args: &EstimateArgs, scenario: &Scenario) -> anyhow::Result<EstimatorParams> {
+    let mut params = rig_loop::config::estimator_params(EstimatorParams::DEFAULT, scenario)?;
+    if let Some(measure) = args.measure {
+        params.measurement = match measure {
             MeasureArg::Both => MeasurementMode::BothEncoders,
             MeasureArg::Upper => MeasurementMode::UpperEncoderOnly,
-        },
-        friction_model: match args.model {
+        };
+    }
+    if let Some(model) = args.model {
+        params.friction_model = match model {
             ModelArg::Lumped => DynamicModel::AverageLumped,
             ModelArg::PointContact => DynamicModel::PointContact,
-        },
-        initial_alpha: args.initial_alpha,
-        ..EstimatorParams::DEFAULT
+        };
     }
+    if let Some(alpha) = args.initial_alpha {
+        params.initial_alpha = alpha;
+    }
+    Ok(params)
 }
 
 /// Run the estimation for validated arguments; the trajectory is streamed to `--csv`.
 pub fn run(args: &EstimateArgs) -> anyhow::Result<EstimateReport> {
     let scenario = Scenario::resolve(&args.scenario)?;
-    let params = rig_loop::config::estimator_params(estimator_params(args), &scenario)?;
+    let params = estimator_params(args, &scenario)?;
     rig_loop::envelope::check_estimator_envelope(&scenario, &params)?;
     crate::commands::run::check_work(&scenario, rig_loop::envelope::ESTIMATOR_STEP_COST_S)?;
     let mut open_loop =
