@@ -1,19 +1,29 @@
 //! Command-line interface: subcommands, flags and validated value parsers.
 //!
 //! Every numeric flag goes through a parser that rejects NaN, infinities and values outside
-//! the documented range with a message naming the value and the range; clap adds the flag's
-//! name and exits with status 2.
+//! the documented range with a message naming the value and the range (numbers in their
+//! short form, [`fmt_number`]); clap adds the flag's name and the value as typed, and exits
+//! with status 2.
 
 use clap::{Args, Parser, Subcommand};
 
+use crate::report::fmt_number;
+
 /// absrig: ABS laboratory rig simulation, road estimation and gain-scheduled slip control.
 #[derive(Debug, Parser)]
-#[command(name = "absrig", version, about, long_about = None)]
+#[command(name = "absrig", version, about, long_about = None, after_help = MAIN_JOB_HELP)]
 pub struct Cli {
-    /// Subcommand; without one, the default demo runs.
+    /// Subcommand; without one, the main job runs ([`MAIN_JOB_HELP`]).
     #[command(subcommand)]
     pub command: Option<Command>,
 }
+
+/// What runs without a subcommand, as the top-level `--help` says it.
+pub const MAIN_JOB_HELP: &str = "\
+Without a command, absrig runs the main job: a closed-loop ABS stop of the simulated rig
+on the built-in scenario 'wet' (50 -> 10 km/h) with the gain-scheduled controller 'gs'.
+It prints the summary and writes the trajectory to out/run-wet-gs.csv, as
+`absrig run --scenario wet --csv out/run-wet-gs.csv` does.";
 
 /// The subcommands.
 #[derive(Debug, Subcommand)]
@@ -89,15 +99,18 @@ pub struct EstimateArgs {
     /// Brake PWM duty in [0, 1].
     #[arg(long, allow_hyphen_values = true, value_parser = parse_duty)]
     pub duty: f64,
-    /// Encoders used by the estimator.
-    #[arg(long, value_enum, default_value_t = MeasureArg::Both)]
-    pub measure: MeasureArg,
-    /// Friction model of the estimator.
-    #[arg(long, value_enum, default_value_t = ModelArg::Lumped)]
-    pub model: ModelArg,
-    /// Initial road estimate alpha_hat, in [0.05, 2].
-    #[arg(long = "initial-alpha", default_value_t = 0.5, allow_hyphen_values = true, value_parser = parse_alpha)]
-    pub initial_alpha: f64,
+    /// Encoders used by the estimator (default: the scenario's `[estimator] measurement`, else
+    /// both).
+    #[arg(long, value_enum)]
+    pub measure: Option<MeasureArg>,
+    /// Friction model of the estimator (default: the scenario's `[estimator] model`, else
+    /// lumped).
+    #[arg(long, value_enum)]
+    pub model: Option<ModelArg>,
+    /// Initial road estimate alpha_hat, in [0.05, 2] (default: the scenario's `[estimator]
+    /// initial_alpha`, else 0.5).
+    #[arg(long = "initial-alpha", allow_hyphen_values = true, value_parser = parse_alpha)]
+    pub initial_alpha: Option<f64>,
     /// Print one JSON object instead of the text summary.
     #[arg(long)]
     pub json: bool,
@@ -129,11 +142,11 @@ pub struct CurvesArgs {
     /// Road parameter alpha (0.11 dry, 0.5 wet, 1.0 frozen), in [0.05, 2].
     #[arg(long, allow_hyphen_values = true, value_parser = parse_alpha)]
     pub alpha: f64,
-    /// Road speed r2*omega2 in km/h, in (0, 200].
+    /// Road speed r2*omega2 in km/h, in [0.1, 200].
     #[arg(long = "speed-kmh", allow_hyphen_values = true, value_parser = parse_speed_kmh)]
     pub speed_kmh: f64,
     /// Number of slip points from 0 to 1 inclusive, in [2, 100001].
-    #[arg(long, default_value_t = 101, value_parser = clap::value_parser!(u32).range(2..=100_001))]
+    #[arg(long, default_value_t = 101, allow_hyphen_values = true, value_parser = parse_points)]
     pub points: u32,
     /// Print one JSON object instead of the table.
     #[arg(long)]
@@ -162,9 +175,35 @@ pub fn parse_in_range(text: &str, lo: f64, lo_open: bool, hi: f64) -> Result<f64
     } else {
         let open = if lo_open { "(" } else { "[" };
         Err(format!(
-            "{value} is outside the allowed range {open}{lo}, {hi}]"
+            "{} is outside the allowed range {open}{}, {}]",
+            fmt_number(value),
+            fmt_number(lo),
+            fmt_number(hi)
         ))
     }
+}
+
+/// Parse a whole number in `[lo, hi]`, naming the problem.
+pub fn parse_count(text: &str, lo: u32, hi: u32) -> Result<u32, String> {
+    let value = parse_finite(text)?;
+    if value.fract() != 0.0 {
+        return Err(format!(
+            "'{text}' is not a whole number (allowed range [{lo}, {hi}])"
+        ));
+    }
+    if value >= f64::from(lo) && value <= f64::from(hi) {
+        // whole and within u32
+        Ok(value as u32)
+    } else {
+        Err(format!(
+            "{} is outside the allowed range [{lo}, {hi}]",
+            fmt_number(value)
+        ))
+    }
+}
+
+fn parse_points(text: &str) -> Result<u32, String> {
+    parse_count(text, 2, 100_001)
 }
 
 fn parse_alpha(text: &str) -> Result<f64, String> {
@@ -175,8 +214,17 @@ fn parse_duty(text: &str) -> Result<f64, String> {
     parse_in_range(text, 0.0, false, 1.0)
 }
 
+/// Lowest road speed of `curves --speed-kmh` (km/h). The curve changes little below it (on
+/// wet, mu(0.2) is 0.2007 at 0.1 km/h and 0.2024 in the limit of zero speed), while an open
+/// bound at 0 lets a subnormal speed through that underflows to 0 m/s and gives mu = 0
+/// everywhere. 0.1 km/h is also well below the smallest stop speed of a scenario (0.5 km/h).
+pub const SPEED_KMH_MIN: f64 = 0.1;
+
+/// Highest road speed of `curves --speed-kmh` (km/h), as for scenarios.
+pub const SPEED_KMH_MAX: f64 = 200.0;
+
 fn parse_speed_kmh(text: &str) -> Result<f64, String> {
-    parse_in_range(text, 0.0, true, 200.0)
+    parse_in_range(text, SPEED_KMH_MIN, false, SPEED_KMH_MAX)
 }
 
 #[cfg(test)]
@@ -192,6 +240,12 @@ mod tests {
         assert_eq!(parse_alpha("0.5"), Ok(0.5));
         assert!(parse_speed_kmh("-5").is_err());
         assert!(parse_speed_kmh("0").is_err());
+        assert!(parse_speed_kmh("5e-324").is_err());
+        assert_eq!(parse_speed_kmh("0.1"), Ok(0.1));
         assert_eq!(parse_speed_kmh("50"), Ok(50.0));
+        assert_eq!(parse_points("101"), Ok(101));
+        assert!(parse_points("-1").unwrap_err().contains("outside"));
+        assert!(parse_points("99999999999999999999999").is_err());
+        assert!(parse_points("2.5").unwrap_err().contains("whole"));
     }
 }

@@ -1,4 +1,6 @@
-//! Shared shape of JSON reports.
+//! Shared shape of JSON reports, and writing them.
+
+use std::io::{self, Write};
 
 use serde::Serialize;
 
@@ -42,10 +44,54 @@ impl Header {
     }
 }
 
-/// Print a report as one JSON object on stdout.
-pub fn print_json<T: Serialize>(report: &T) -> anyhow::Result<()> {
+/// A number in its shortest form for messages and text summaries: Rust's `{}` (the shortest
+/// decimal that reads back as the same `f64`) for ordinary magnitudes, and `{:e}` where
+/// the decimal would be long, for `|x| >= 1e16` and `0 < |x| < 1e-6` (`{}` prints `1e300` as
+/// 301 digits, `5e-324` as 326 characters). `fmt_number(1e300)` is `1e300`,
+/// `fmt_number(0.25)` is `0.25`, `fmt_number(1.5e-7)` is `1.5e-7`.
+pub fn fmt_number(x: f64) -> String {
+    let magnitude = x.abs();
+    if magnitude >= 1e16 && magnitude.is_finite() || magnitude > 0.0 && magnitude < 1e-6 {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
+}
+
+/// `x` with `decimals` digits after the point, as `{:.N}` prints it, or `n/a` for NaN (a
+/// figure without a value, `null` in the JSON).
+pub fn fmt_fixed(x: f64, decimals: usize) -> String {
+    if x.is_nan() {
+        "n/a".to_string()
+    } else {
+        format!("{x:.decimals$}")
+    }
+}
+
+/// Writing the program's output to stdout failed. Displayed as `stdout: <reason>`; the
+/// binary ends quietly with status 0 when the reason is a closed pipe
+/// ([`StdoutError::is_broken_pipe`]) and reports any other reason with status 1.
+#[derive(Debug, thiserror::Error)]
+#[error("stdout: {0}")]
+pub struct StdoutError(pub io::Error);
+
+impl StdoutError {
+    /// The reader of the pipe went away (`absrig ... | head`).
+    pub fn is_broken_pipe(&self) -> bool {
+        self.0.kind() == io::ErrorKind::BrokenPipe
+    }
+}
+
+impl From<io::Error> for StdoutError {
+    fn from(e: io::Error) -> Self {
+        Self(e)
+    }
+}
+
+/// Write a report as one JSON object on one line.
+pub fn print_json<T: Serialize>(out: &mut impl Write, report: &T) -> anyhow::Result<()> {
     let text = serde_json::to_string(report)?;
-    println!("{text}");
+    writeln!(out, "{text}").map_err(StdoutError)?;
     Ok(())
 }
 
@@ -57,3 +103,32 @@ pub struct NonFiniteFigures(pub Vec<&'static str>);
 
 /// Exit status of a run whose result is incomplete.
 pub const EXIT_INCOMPLETE: u8 = 3;
+
+#[cfg(test)]
+mod tests {
+    use super::{fmt_fixed, fmt_number};
+
+    #[test]
+    fn numbers_are_short() {
+        for (x, text) in [
+            (0.0, "0"),
+            (-0.0, "-0"),
+            (0.25, "0.25"),
+            (200.0, "200"),
+            (-1.5, "-1.5"),
+            (1e-6, "0.000001"),
+            (9.99e-7, "9.99e-7"),
+            (5e-324, "5e-324"),
+            (1e300, "1e300"),
+            (-1.5e200, "-1.5e200"),
+            (1e16, "1e16"),
+            (9999999999999998.0, "9999999999999998"),
+            (f64::INFINITY, "inf"),
+            (f64::NAN, "NaN"),
+        ] {
+            assert_eq!(fmt_number(x), text);
+        }
+        assert_eq!(fmt_fixed(0.00059, 4), "0.0006");
+        assert_eq!(fmt_fixed(f64::NAN, 4), "n/a");
+    }
+}

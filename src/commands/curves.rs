@@ -5,8 +5,10 @@
 //! `mu` (friction coefficient at each slip), `peak_lambda`, `peak_mu` (the maximum found by
 //! golden-section search, not restricted to the grid).
 
+use std::io::{self, Write};
+
 use crate::cli::CurvesArgs;
-use crate::report::Header;
+use crate::report::{Header, fmt_number};
 use lugre::{LugreParams, fill_curve, find_peak};
 use serde::Serialize;
 
@@ -43,8 +45,12 @@ pub fn run(args: &CurvesArgs) -> anyhow::Result<CurvesReport> {
     let lambda: Vec<f64> = (0..n).map(|i| i as f64 / (n - 1) as f64).collect();
     let mut mu = vec![0.0; n];
     fill_curve(&params, args.alpha, v, &lambda, &mut mu);
-    let peak = find_peak(&params, args.alpha, v)
-        .ok_or_else(|| anyhow::anyhow!("the curve is not finite at alpha = {}", args.alpha))?;
+    let peak = find_peak(&params, args.alpha, v).ok_or_else(|| {
+        anyhow::anyhow!(
+            "the curve is not finite at alpha = {}",
+            fmt_number(args.alpha)
+        )
+    })?;
     Ok(CurvesReport {
         header: Header::new("curves", SCHEMA_VERSION),
         alpha: args.alpha,
@@ -58,17 +64,21 @@ pub fn run(args: &CurvesArgs) -> anyhow::Result<CurvesReport> {
 }
 
 /// Human-readable table.
-pub fn print_text(report: &CurvesReport) {
-    println!(
+pub fn print_text(out: &mut impl Write, report: &CurvesReport) -> io::Result<()> {
+    writeln!(
+        out,
         "LuGre steady-state mu-lambda curve (rig parameter set), alpha = {}, road speed = {} km/h",
-        report.alpha, report.speed_kmh
-    );
-    println!("{:>8}  {:>8}", "lambda", "mu");
+        fmt_number(report.alpha),
+        fmt_number(report.speed_kmh)
+    )?;
+    writeln!(out, "{:>8}  {:>8}", "lambda", "mu")?;
     for (l, m) in report.lambda.iter().zip(&report.mu) {
-        println!("{l:>8.4}  {m:>8.5}");
+        writeln!(out, "{l:>8.4}  {m:>8.5}")?;
     }
-    println!(
+    writeln!(
+        out,
         "peak: mu = {:.5} at lambda = {:.5}",
         report.peak_mu, report.peak_lambda
-    );
+    )?;
+    Ok(())
 }

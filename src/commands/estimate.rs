@@ -21,6 +21,8 @@
 //! `alpha_hat_final`, `alpha_settle_s` (null if not settled at the stop),
 //! `mu_hat_abs_err_rms`, `mu_inst_abs_err_rms`, `slip_abs_err_max`, `degraded_ticks`.
 
+use std::io::{self, Write};
+
 use abs_rt::EstimatorParams;
 use abs_rt::road_estimator::MeasurementMode;
 use anyhow::Context;
@@ -34,7 +36,7 @@ use serde::Serialize;
 
 use crate::cli::{EstimateArgs, MeasureArg, ModelArg};
 use crate::commands::run::create_csv;
-use crate::report::Header;
+use crate::report::{Header, fmt_number};
 
 /// Schema version of the `estimate` report.
 pub const SCHEMA_VERSION: u32 = 1;
@@ -75,25 +77,33 @@ pub struct EstimateReport {
     pub degraded_ticks: u64,
 }
 
-fn estimator_params(args: &EstimateArgs) -> EstimatorParams {
-    EstimatorParams {
-        measurement: match args.measure {
+/// The estimator's parameters: the defaults configured for the scenario's rig, then the
+/// scenario's `[estimator]` table (`rig_loop::config::estimator_params`), then the flags
+/// given on the command line.
+fn estimator_params(args: &EstimateArgs, scenario: &Scenario) -> anyhow::Result<EstimatorParams> {
+    let mut params = rig_loop::config::estimator_params(EstimatorParams::DEFAULT, scenario)?;
+    if let Some(measure) = args.measure {
+        params.measurement = match measure {
             MeasureArg::Both => MeasurementMode::BothEncoders,
             MeasureArg::Upper => MeasurementMode::UpperEncoderOnly,
-        },
-        friction_model: match args.model {
+        };
+    }
+    if let Some(model) = args.model {
+        params.friction_model = match model {
             ModelArg::Lumped => DynamicModel::AverageLumped,
             ModelArg::PointContact => DynamicModel::PointContact,
-        },
-        initial_alpha: args.initial_alpha,
-        ..EstimatorParams::DEFAULT
+        };
     }
+    if let Some(alpha) = args.initial_alpha {
+        params.initial_alpha = alpha;
+    }
+    Ok(params)
 }
 
 /// Run the estimation for validated arguments; the trajectory is streamed to `--csv`.
 pub fn run(args: &EstimateArgs) -> anyhow::Result<EstimateReport> {
     let scenario = Scenario::resolve(&args.scenario)?;
-    let params = rig_loop::config::estimator_params(estimator_params(args), &scenario)?;
+    let params = estimator_params(args, &scenario)?;
     rig_loop::envelope::check_estimator_envelope(&scenario, &params)?;
     crate::commands::run::check_work(&scenario, rig_loop::envelope::ESTIMATOR_STEP_COST_S)?;
     let mut open_loop =
@@ -137,30 +147,46 @@ pub fn run(args: &EstimateArgs) -> anyhow::Result<EstimateReport> {
 }
 
 /// Human-readable summary.
-pub fn print_text(r: &EstimateReport) {
-    println!(
+pub fn print_text(out: &mut impl Write, r: &EstimateReport) -> io::Result<()> {
+    writeln!(
+        out,
         "road estimation, scenario '{}', open-loop duty {}, {} encoder(s), {} friction model, alpha_hat(0) = {}",
-        r.scenario, r.duty, r.measure, r.model, r.initial_alpha
-    );
-    println!(
+        r.scenario,
+        fmt_number(r.duty),
+        r.measure,
+        r.model,
+        fmt_number(r.initial_alpha)
+    )?;
+    writeln!(
+        out,
         "  stop after:          {:.3} s ({} ticks)",
         r.stop_time_s, r.steps
-    );
-    println!(
+    )?;
+    writeln!(
+        out,
         "  alpha true / hat:    {:.4} / {:.4} at the stop",
         r.alpha_true_final, r.alpha_hat_final
-    );
+    )?;
     match r.alpha_settle_s {
-        Some(t) => println!("  alpha_settle_s:      {t:.3} s (within 5% from then to the stop)"),
-        None => println!("  alpha_settle_s:      not settled (outside 5% at the stop)"),
-    }
-    println!(
+        Some(t) => writeln!(
+            out,
+            "  alpha_settle_s:      {t:.3} s (within 5% from then to the stop)"
+        ),
+        None => writeln!(
+            out,
+            "  alpha_settle_s:      not settled (outside 5% at the stop)"
+        ),
+    }?;
+    writeln!(
+        out,
         "  mu_hat error RMS:    {:.4} (scheduling mu at slip 0.2)",
         r.mu_hat_abs_err_rms
-    );
-    println!(
+    )?;
+    writeln!(
+        out,
         "  mu_inst error RMS:   {:.4} (instantaneous mu)",
         r.mu_inst_abs_err_rms
-    );
-    println!("  slip error max:      {:.4}", r.slip_abs_err_max);
+    )?;
+    writeln!(out, "  slip error max:      {:.4}", r.slip_abs_err_max)?;
+    Ok(())
 }

@@ -26,17 +26,18 @@
 //! the program exit with status 3, naming it.
 
 use std::fs::File;
-use std::io::BufWriter;
+use std::io::{self, BufWriter, Write};
 use std::path::Path;
 
 use anyhow::Context;
 use rig_loop::csv::CsvSink;
 use rig_loop::fields::Columns;
+use rig_loop::metrics::{CHANGE_EXCLUSION_S, SETTLE_WINDOW_S};
 use rig_loop::{ClosedLoop, Pacing, RunOptions, RunSummary};
 use rig_sim::Scenario;
 use serde::Serialize;
 
-use crate::report::{Header, NonFiniteFigures};
+use crate::report::{Header, NonFiniteFigures, fmt_fixed, fmt_number};
 
 /// Schema version of the `run` report.
 pub const SCHEMA_VERSION: u32 = 1;
@@ -93,7 +94,7 @@ pub fn run(request: &RunRequest<'_>) -> anyhow::Result<RunReport> {
     let mut engine = ClosedLoop::new(options)?;
     // a long run or a caveat is said before the wait, not after
     for warning in engine.warnings() {
-        eprintln!("warning: {warning}");
+        let _ = writeln!(io::stderr(), "warning: {warning}");
     }
     let warned_before_run = engine.warnings().len();
     let summary = match request.csv {
@@ -127,7 +128,7 @@ pub fn check_figures(report: &RunReport) -> Result<(), NonFiniteFigures> {
 pub fn check_work(scenario: &Scenario, per_tick_s: f64) -> anyhow::Result<()> {
     let stop = scenario.stop_conditions();
     if let Some(warning) = rig_loop::envelope::check_work(scenario, &stop, per_tick_s)? {
-        eprintln!("warning: {warning}");
+        let _ = writeln!(io::stderr(), "warning: {warning}");
     }
     Ok(())
 }
@@ -144,68 +145,124 @@ pub fn create_csv(path: &Path) -> anyhow::Result<BufWriter<File>> {
 
 fn setting(s: rig_loop::mismatch::Setting) -> String {
     match s {
-        rig_loop::mismatch::Setting::Number(x) => rig_loop::fmt::number(x),
+        rig_loop::mismatch::Setting::Number(x) => fmt_number(x),
         rig_loop::mismatch::Setting::Name(n) => n.to_string(),
     }
 }
 
-/// Human-readable summary.
-pub fn print_text(r: &RunReport, csv: Option<&Path>) {
+/// What the stop figures run to: `brake onset to 25 km/h`, or the limit that ended the run
+/// before the stop speed.
+fn stop_words(s: &RunSummary) -> String {
+    let speed = fmt_number(s.stop_speed_kmh);
+    match s.stop_reason {
+        "below-stop-speed" => format!("brake onset to {speed} km/h"),
+        "time-limit" => format!("brake onset to the time limit, still above {speed} km/h"),
+        "locked" => {
+            format!("brake onset to the lock limit (stop.locked_for_s), still above {speed} km/h")
+        }
+        other => format!("brake onset to the stop ({other}), stop speed {speed} km/h"),
+    }
+}
+
+/// Why the slip statistics have no value.
+fn empty_window_reason(s: &RunSummary) -> String {
+    if s.slip_window_ticks > 0 {
+        "not finite".to_string()
+    } else if s.stop_time_s < SETTLE_WINDOW_S {
+        format!("stop shorter than {} s", fmt_number(SETTLE_WINDOW_S))
+    } else {
+        format!(
+            "no tick in the window: {} s after onset and {} s after each road change are left out",
+            fmt_number(SETTLE_WINDOW_S),
+            fmt_number(CHANGE_EXCLUSION_S)
+        )
+    }
+}
+
+/// Human-readable summary. A figure without a value (NaN, `null` in the JSON) prints as
+/// `n/a`: the slip statistics of a stop shorter than the 0.3 s settling window say why.
+pub fn print_text(out: &mut impl Write, r: &RunReport, csv: Option<&Path>) -> io::Result<()> {
     let s = &r.summary;
-    println!(
+    let f = fmt_fixed;
+    writeln!(
+        out,
         "closed-loop ABS braking, scenario '{}', controller '{}'",
         s.scenario, s.controller
-    );
-    println!(
-        "  stop:              {:.3} m in {:.3} s (brake onset to 10 km/h)",
-        s.stop_distance_m, s.stop_time_s
-    );
-    println!(
-        "  slip:              RMSE {:.4} vs target {}, {:.1}% within +-0.02, max {:.3}, locked {:.3} s",
-        s.slip_rmse,
-        s.slip_target,
-        100.0 * s.slip_within_002,
-        s.max_slip,
-        s.wheel_lock_s
-    );
+    )?;
+    writeln!(
+        out,
+        "  stop:              {} m in {} s ({})",
+        f(s.stop_distance_m, 3),
+        f(s.stop_time_s, 3),
+        stop_words(s)
+    )?;
+    let empty_window = s.slip_window_ticks == 0;
+    let (rmse, within) = if empty_window || s.slip_rmse.is_nan() || s.slip_within_002.is_nan() {
+        (
+            format!("n/a ({})", empty_window_reason(s)),
+            "n/a".to_string(),
+        )
+    } else {
+        (
+            f(s.slip_rmse, 4),
+            format!("{}%", f(100.0 * s.slip_within_002, 1)),
+        )
+    };
+    writeln!(
+        out,
+        "  slip:              RMSE {rmse} vs target {}, {within} within +-0.02, max {}, locked {} s",
+        fmt_number(s.slip_target),
+        f(s.max_slip, 3),
+        f(s.wheel_lock_s, 3)
+    )?;
     if let Some(rec) = s.recovery_s {
-        println!("  recovery:          {rec:.3} s after the last road change");
+        writeln!(
+            out,
+            "  recovery:          {} s after the last road change",
+            f(rec, 3)
+        )?;
     }
-    match s.alpha_settle_s {
-        Some(t) => println!(
-            "  road estimate:     alpha_hat {:.3} (true {:.3}), settled after {t:.3} s",
-            s.alpha_hat_final, s.alpha_true_final
-        ),
-        None => println!(
-            "  road estimate:     alpha_hat {:.3} (true {:.3}), not settled",
-            s.alpha_hat_final, s.alpha_true_final
-        ),
-    }
-    println!("  mu_hat error RMS:  {:.4}", s.mu_hat_abs_err_rms);
+    let settled = match s.alpha_settle_s {
+        Some(t) => format!("settled after {} s", f(t, 3)),
+        None => "not settled".to_string(),
+    };
+    writeln!(
+        out,
+        "  road estimate:     alpha_hat {} (true {}), {settled}",
+        f(s.alpha_hat_final, 3),
+        f(s.alpha_true_final, 3)
+    )?;
+    writeln!(out, "  mu_hat error RMS:  {}", f(s.mu_hat_abs_err_rms, 4))?;
     for m in &s.mismatches {
-        println!(
+        writeln!(
+            out,
             "  controller model:  {} = {} (the rig has {})",
             m.key,
             setting(m.estimator),
             setting(m.plant)
-        );
+        )?;
     }
-    println!(
-        "  controller step:   p50 {} ns, p99 {} ns, max {} ns over {} steps; saturated {:.1}%; faults {}",
+    writeln!(
+        out,
+        "  controller step:   p50 {} ns, p99 {} ns, max {} ns over {} steps; saturated {}%; faults {}",
         s.step_ns_p50,
         s.step_ns_p99,
         s.step_ns_max,
         s.steps,
-        100.0 * s.saturated_frac,
+        f(100.0 * s.saturated_frac, 1),
         s.faults
-    );
+    )?;
     if let Some(rt) = s.realtime {
-        println!(
-            "  real time:         jitter p99 {:.1} us, max {:.1} us, {} deadline misses",
-            rt.jitter_us_p99, rt.jitter_us_max, rt.deadline_misses
-        );
+        writeln!(
+            out,
+            "  real time:         jitter p99 {} us, max {} us, {} deadline misses",
+            f(rt.jitter_us_p99, 1),
+            f(rt.jitter_us_max, 1),
+            rt.deadline_misses
+        )?;
     }
     if let Some(p) = csv {
-        println!("  trajectory:        {}", p.display());
+        writeln!(out, "  trajectory:        {}", p.display())?;
     }
+    Ok(())
 }
