@@ -44,18 +44,10 @@ impl Header {
     }
 }
 
-/// A number in its shortest form for messages and text summaries: Rust's `{}` (the shortest
-/// decimal that reads back as the same `f64`) for ordinary magnitudes, and `{:e}` where
-/// the decimal would be long, for `|x| >= 1e16` and `0 < |x| < 1e-6` (`{}` prints `1e300` as
-/// 301 digits, `5e-324` as 326 characters). `fmt_number(1e300)` is `1e300`,
-/// `fmt_number(0.25)` is `0.25`, `fmt_number(1.5e-7)` is `1.5e-7`.
+/// A number in its shortest form for messages and text summaries ([`rig_loop::fmt::number`],
+/// the one rule the engine's messages use too).
 pub fn fmt_number(x: f64) -> String {
-    let magnitude = x.abs();
-    if magnitude >= 1e16 && magnitude.is_finite() || magnitude > 0.0 && magnitude < 1e-6 {
-        format!("{x:e}")
-    } else {
-        format!("{x}")
-    }
+    rig_loop::fmt::number(x)
 }
 
 /// `x` with `decimals` digits after the point, as `{:.N}` prints it, or `n/a` for NaN (a

@@ -232,4 +232,10 @@ fn the_scorecard_of_a_short_stop_prints_n_a_not_nan() {
     assert!(text.contains("| short | gs |"), "{text}");
     assert!(text.contains(" n/a "), "{text}");
     assert!(!text.contains("NaN"), "{text}");
+    // without a slip window there is nothing to rank on
+    assert!(
+        text.contains("NOT RANKED short: not ranked: the stop ends before the slip window"),
+        "{text}"
+    );
+    assert!(!text.contains("FAIL short: gs has the smallest"), "{text}");
 }

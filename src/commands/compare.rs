@@ -221,6 +221,17 @@ fn ranking(s: &ScenarioScore) -> Check {
         .map(|k| get(s, *k).slip_rmse)
         .fold(f64::INFINITY, f64::min);
     let r = &s.reachability;
+    if gs.slip_window_ticks == 0 {
+        return Check::new(
+            format!("{name}: not ranked: the stop ends before the slip window begins"),
+            Status::NotRanked,
+            format!(
+                "slip_rmse counts from {} s after onset; gs stops after {} s",
+                rig_loop::metrics::SETTLE_WINDOW_S,
+                crate::report::fmt_number(gs.stop_time_s)
+            ),
+        );
+    }
     if r.reachable {
         return Check::holds(
             format!("{name}: gs has the smallest slip_rmse of the ABS controllers"),
