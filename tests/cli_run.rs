@@ -234,7 +234,7 @@ fn the_scorecard_of_a_short_stop_prints_n_a_not_nan() {
     assert!(!text.contains("NaN"), "{text}");
     // without a slip window there is nothing to rank on
     assert!(
-        text.contains("NOT RANKED short: not ranked: the stop ends before the slip window"),
+        text.contains("NOT RANKED short: the stop ends before the slip window"),
         "{text}"
     );
     assert!(!text.contains("FAIL short: gs has the smallest"), "{text}");

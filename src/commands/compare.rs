@@ -223,7 +223,7 @@ fn ranking(s: &ScenarioScore) -> Check {
     let r = &s.reachability;
     if gs.slip_window_ticks == 0 {
         return Check::new(
-            format!("{name}: not ranked: the stop ends before the slip window begins"),
+            format!("{name}: the stop ends before the slip window begins"),
             Status::NotRanked,
             format!(
                 "slip_rmse counts from {} s after onset; gs stops after {} s",
