@@ -10,7 +10,7 @@ impl Simulator {
     /// Put the wheels on the ideal-slip constraint `w1 = (1 - slip) r2 w2 / r1` now (`slip`
     /// clamped to `[0, 1]`), with the bristle at its steady state for the new relative speed:
     /// the state "holding `slip` exactly" already reached, as the ideal reference assumes
-    /// from brake onset ([`crate::run_ideal_slip`]). The upper wheel's kinetic energy lost is
+    /// from brake onset (`rig_loop::run_ideal_slip`). The upper wheel's kinetic energy lost is
     /// booked as brake dissipation (an impulse of the ideal brake); the bristle jump stores
     /// no kinetic energy. Returns false and changes nothing if the upper wheel is already
     /// slower than the constraint (the brake cannot speed it up) or `slip` is not finite.
