@@ -2,8 +2,9 @@
 //!
 //! Every field has a unit in its name or doc and a default equal to the documented Inteco rig
 //! (ERRATA, "The rig"; the vendor manual's tables 1-4 and the `abs_sim.mdl` mask). These are
-//! the plant's parameters only: estimators and controllers carry their own copies, so a
-//! scenario can make them differ (model mismatch).
+//! the plant's parameters only: estimators and controllers carry their own values, so a
+//! scenario can make them differ (model mismatch). The rig and actuator types, and their
+//! equations, are those of `rig_model`, shared with the estimator.
 //!
 //! In TOML every table accepts a subset of its keys (the rest keep their defaults) and rejects
 //! unknown keys.
@@ -13,163 +14,41 @@ use serde::{Deserialize, Serialize};
 
 use crate::ConfigError;
 
-/// Mechanical parameters of the rig (Eq. 5-8).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct RigParams {
-    /// r1, radius of the upper (car) wheel (m).
-    pub upper_radius_m: f64,
-    /// r2, radius of the lower (road) wheel (m).
-    pub lower_radius_m: f64,
-    /// J1, moment of inertia of the upper wheel (kg m^2).
-    pub upper_inertia_kg_m2: f64,
-    /// J2, moment of inertia of the lower wheel (kg m^2).
-    pub lower_inertia_kg_m2: f64,
-    /// d1, viscous bearing friction of the upper wheel (N m s/rad).
-    pub upper_viscous_nm_s: f64,
-    /// d2, viscous bearing friction of the lower wheel (N m s/rad).
-    pub lower_viscous_nm_s: f64,
-    /// M10, static (Coulomb) bearing friction torque of the upper wheel (N m).
-    pub upper_static_nm: f64,
-    /// M20, static (Coulomb) bearing friction torque of the lower wheel (N m).
-    pub lower_static_nm: f64,
-    /// Mg, gravity and shock-absorber torque on the balance lever (N m); the paper's tau_b.
-    pub lever_torque_nm: f64,
-    /// L, distance from the contact point to the lever axis (m); the lever length of Eq. 8, 13
-    /// (not the contact patch).
-    pub lever_length_m: f64,
-    /// phi, lever angle (degrees); the paper's theta in Eq. 8 and 13.
-    pub lever_angle_deg: f64,
+/// Mechanical parameters of the rig (Eq. 5-8): the shared [`rig_model::RigMechanics`]
+/// (bearing torques, lever `sin`/`cos`, static normal force, ... are its methods). Its TOML
+/// table is `[plant.rig]`, lever angle in degrees (`lever_angle_deg`).
+pub use rig_model::RigMechanics as RigParams;
+
+/// The disc brake actuator, `dM/dt = c31 (b(u) - M)`: the shared
+/// [`rig_model::BrakeActuator`] (`static_torque_nm` is `b(u)`). Its TOML table is
+/// `[plant.actuator]`.
+pub use rig_model::BrakeActuator as ActuatorParams;
+
+/// Range checks of the plant's rig mechanics.
+fn validate_rig(r: &RigParams) -> Result<(), ConfigError> {
+    let t = "rig";
+    positive(t, "upper_radius_m", r.upper_radius_m, 1.0)?;
+    positive(t, "lower_radius_m", r.lower_radius_m, 1.0)?;
+    positive(t, "upper_inertia_kg_m2", r.upper_inertia_kg_m2, 10.0)?;
+    positive(t, "lower_inertia_kg_m2", r.lower_inertia_kg_m2, 10.0)?;
+    non_negative(t, "upper_viscous_nm_s", r.upper_viscous_nm_s, 1.0)?;
+    non_negative(t, "lower_viscous_nm_s", r.lower_viscous_nm_s, 1.0)?;
+    non_negative(t, "upper_static_nm", r.upper_static_nm, 10.0)?;
+    non_negative(t, "lower_static_nm", r.lower_static_nm, 10.0)?;
+    positive(t, "lever_torque_nm", r.lever_torque_nm, 1000.0)?;
+    positive(t, "lever_length_m", r.lever_length_m, 10.0)?;
+    in_range(t, "lever_angle_deg", r.lever_angle_deg, 1.0, 89.0)?;
+    Ok(())
 }
 
-impl Default for RigParams {
-    fn default() -> Self {
-        Self {
-            upper_radius_m: 0.0995,
-            lower_radius_m: 0.099,
-            upper_inertia_kg_m2: 7.53e-3,
-            lower_inertia_kg_m2: 25.60e-3,
-            upper_viscous_nm_s: 1.1874e-4,
-            lower_viscous_nm_s: 2.1468e-4,
-            upper_static_nm: 0.0032,
-            lower_static_nm: 0.0925,
-            lever_torque_nm: 19.62,
-            lever_length_m: 0.370,
-            lever_angle_deg: 65.61,
-        }
-    }
-}
-
-impl RigParams {
-    /// `sin(phi)` and `cos(phi)` of the lever angle.
-    pub fn lever_sin_cos(&self) -> (f64, f64) {
-        let phi = self.lever_angle_deg.to_radians();
-        (libm::sin(phi), libm::cos(phi))
-    }
-
-    /// Static normal force at `mu = 0` and no brake, `Mg / (L sin phi)` (N): 58.2 N.
-    pub fn static_normal_force_n(&self) -> f64 {
-        self.lever_torque_nm / (self.lever_length_m * self.lever_sin_cos().0)
-    }
-
-    /// Bearing torque of the upper wheel, `d1 w1 + M10` while it turns forward (N m).
-    pub fn upper_bearing_nm(&self, w1_rad_s: f64) -> f64 {
-        self.upper_viscous_nm_s * w1_rad_s
-            + if w1_rad_s > 0.0 {
-                self.upper_static_nm
-            } else {
-                0.0
-            }
-    }
-
-    /// Bearing torque of the road wheel, `d2 w2 + M20` while it turns forward (N m).
-    pub fn lower_bearing_nm(&self, w2_rad_s: f64) -> f64 {
-        self.lower_viscous_nm_s * w2_rad_s
-            + if w2_rad_s > 0.0 {
-                self.lower_static_nm
-            } else {
-                0.0
-            }
-    }
-
-    /// Largest `mu` for which the lever denominator `sin phi - mu cos phi` of Eq. (8) stays
-    /// positive: `tan phi` (2.2 for the rig).
-    pub fn lever_mu_limit(&self) -> f64 {
-        let (s, c) = self.lever_sin_cos();
-        s / c
-    }
-
-    fn validate(&self) -> Result<(), ConfigError> {
-        let t = "rig";
-        positive(t, "upper_radius_m", self.upper_radius_m, 1.0)?;
-        positive(t, "lower_radius_m", self.lower_radius_m, 1.0)?;
-        positive(t, "upper_inertia_kg_m2", self.upper_inertia_kg_m2, 10.0)?;
-        positive(t, "lower_inertia_kg_m2", self.lower_inertia_kg_m2, 10.0)?;
-        non_negative(t, "upper_viscous_nm_s", self.upper_viscous_nm_s, 1.0)?;
-        non_negative(t, "lower_viscous_nm_s", self.lower_viscous_nm_s, 1.0)?;
-        non_negative(t, "upper_static_nm", self.upper_static_nm, 10.0)?;
-        non_negative(t, "lower_static_nm", self.lower_static_nm, 10.0)?;
-        positive(t, "lever_torque_nm", self.lever_torque_nm, 1000.0)?;
-        positive(t, "lever_length_m", self.lever_length_m, 10.0)?;
-        in_range(t, "lever_angle_deg", self.lever_angle_deg, 1.0, 89.0)?;
-        Ok(())
-    }
-}
-
-/// The disc brake actuator: `dM/dt = c31 (b(u) - M)`, `b(u) = gain u - offset` for
-/// `u >= threshold`, else 0 (ERRATA, rig table). `u` is the PWM duty in `[0, 1]`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct ActuatorParams {
-    /// c31, inverse time constant of the brake torque (1/s): 20.37, i.e. a 49 ms lag.
-    pub rate_per_s: f64,
-    /// Slope of the duty-to-torque map (N m per unit duty): 15.24.
-    pub gain_nm: f64,
-    /// Offset of the duty-to-torque map (N m): 6.21.
-    pub offset_nm: f64,
-    /// Duty below which the brake produces no torque (dead zone): 0.415.
-    pub threshold_duty: f64,
-}
-
-impl Default for ActuatorParams {
-    fn default() -> Self {
-        Self {
-            rate_per_s: 20.37,
-            gain_nm: 15.24,
-            offset_nm: 6.21,
-            threshold_duty: 0.415,
-        }
-    }
-}
-
-impl ActuatorParams {
-    /// Static map `b(u)` (N m), with `u` clamped to `[0, 1]`; NaN counts as 0.
-    pub fn static_torque_nm(&self, duty: f64) -> f64 {
-        let u = if duty.is_nan() {
-            0.0
-        } else {
-            duty.clamp(0.0, 1.0)
-        };
-        if u >= self.threshold_duty {
-            (self.gain_nm * u - self.offset_nm).max(0.0)
-        } else {
-            0.0
-        }
-    }
-
-    /// Largest brake torque, `b(1)` (N m): 9.03.
-    pub fn max_torque_nm(&self) -> f64 {
-        self.static_torque_nm(1.0)
-    }
-
-    fn validate(&self) -> Result<(), ConfigError> {
-        let t = "actuator";
-        positive(t, "rate_per_s", self.rate_per_s, 1e4)?;
-        positive(t, "gain_nm", self.gain_nm, 1e3)?;
-        non_negative(t, "offset_nm", self.offset_nm, 1e3)?;
-        in_range(t, "threshold_duty", self.threshold_duty, 0.0, 1.0)?;
-        Ok(())
-    }
+/// Range checks of the plant's brake actuator.
+fn validate_actuator(a: &ActuatorParams) -> Result<(), ConfigError> {
+    let t = "actuator";
+    positive(t, "rate_per_s", a.rate_per_s, 1e4)?;
+    positive(t, "gain_nm", a.gain_nm, 1e3)?;
+    non_negative(t, "offset_nm", a.offset_nm, 1e3)?;
+    in_range(t, "threshold_duty", a.threshold_duty, 0.0, 1.0)?;
+    Ok(())
 }
 
 /// Encoders and the drive motor.
@@ -275,8 +154,8 @@ impl PlantParams {
     /// Check every field; `smallest_alpha` is the grippiest road the run will see, used to
     /// check that the lever of Eq. (8) stays away from its singularity.
     pub fn validate(&self, smallest_alpha: f64) -> Result<(), ConfigError> {
-        self.rig.validate()?;
-        self.actuator.validate()?;
+        validate_rig(&self.rig)?;
+        validate_actuator(&self.actuator)?;
         if self.sensors.encoder_counts_per_rev == 0 || self.sensors.encoder_counts_per_rev > 1 << 24
         {
             return Err(ConfigError::OutOfRange {

@@ -126,7 +126,7 @@ impl Simulator {
         let rig = &self.p.rig;
         let (r1, r2) = (rig.upper_radius_m, rig.lower_radius_m);
         let (j1, j2) = (rig.upper_inertia_kg_m2, rig.lower_inertia_kg_m2);
-        let lever = self.lever_denominator(mu);
+        let lever = self.model.lever_denominator(mu);
         let mut guard = lever.guarded;
         let b1 = rig.upper_bearing_nm(w1);
         let b2 = rig.lower_bearing_nm(w2);
@@ -138,9 +138,9 @@ impl Simulator {
                 (r1, -b1 - j1 * c * accel, Some(accel))
             }
         };
-        let mut d = lever.value - mu * k;
-        if d.is_nan() || d < lever.floor {
-            d = lever.floor;
+        let mut d = lever.value_m - mu * k;
+        if d.is_nan() || d < lever.floor_m {
+            d = lever.floor_m;
             guard = true;
         }
         let normal_n = (rig.lever_torque_nm + t0) / d;

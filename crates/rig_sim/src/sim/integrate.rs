@@ -2,6 +2,8 @@
 //! actuator, the predictor-corrector interval of both modes and the commit of its result
 //! (see the `sim` module docs, "Brake stiction" and "Numerics").
 
+use rig_model::ActuatorLag;
+
 use super::Simulator;
 use super::loads::Loads;
 use super::records::Drive;
@@ -46,33 +48,34 @@ pub(super) enum Mode {
     },
 }
 
-/// The exact brake actuator over a sub-step of length `h`: `M(t) = b + (M0 - b) e^{-c t}`.
+/// The exact brake actuator over a sub-step of length `h` ([`ActuatorLag`]), kept with the
+/// sub-step length it is for.
 #[derive(Debug, Clone, Copy)]
 pub(super) struct ActuatorFactors {
     /// The sub-step length these factors are for (s); NaN: none computed yet.
     h: f64,
-    /// `e^{-c h}`: what is left of `M0 - b` at the end of the sub-step.
-    decay: f64,
-    /// `(1 - e^{-c h}) / (c h)`: the mean of `e^{-c t}` over the sub-step.
-    mean: f64,
+    /// The lag factors over `h`.
+    lag: ActuatorLag,
 }
 
 impl ActuatorFactors {
     /// No sub-step length yet: the first `Simulator::actuator_factors` computes them.
     pub(super) const NONE: Self = Self {
         h: f64::NAN,
-        decay: 1.0,
-        mean: 1.0,
+        lag: ActuatorLag {
+            decay: 1.0,
+            mean: 1.0,
+        },
     };
 
     /// Capacity at the end of the sub-step from `m0_nm` towards `target_nm`.
     pub(super) fn capacity_end(self, m0_nm: f64, target_nm: f64) -> f64 {
-        target_nm + (m0_nm - target_nm) * self.decay
+        self.lag.capacity_end(m0_nm, target_nm)
     }
 
     /// Mean capacity over the sub-step from `m0_nm` towards `target_nm`.
     fn capacity_mean(self, m0_nm: f64, target_nm: f64) -> f64 {
-        target_nm + (m0_nm - target_nm) * self.mean
+        self.lag.capacity_mean(m0_nm, target_nm)
     }
 }
 
@@ -119,11 +122,9 @@ impl Simulator {
     /// Brake actuator factors over `h` (kept for the next sub-step of the same length).
     pub(super) fn actuator_factors(&mut self, h: f64) -> ActuatorFactors {
         if h != self.actuator_cache.h {
-            let x = self.p.actuator.rate_per_s * h;
             self.actuator_cache = ActuatorFactors {
                 h,
-                decay: libm::exp(-x),
-                mean: if x > 1e-12 { -libm::expm1(-x) / x } else { 1.0 },
+                lag: self.p.actuator.lag(h),
             };
         }
         self.actuator_cache

@@ -20,35 +20,11 @@ pub(super) struct Loads {
     pub(super) guard: bool,
 }
 
-/// The lever denominator of Eq. (8) at a friction coefficient, `L (sin phi - mu cos phi)`.
-#[derive(Debug, Clone, Copy)]
-pub(super) struct LeverDenominator {
-    /// The denominator, or `floor` where it would fall below it (or be NaN).
-    pub(super) value: f64,
-    /// Its floor, `0.05 L sin phi`: Eq. (8) near its singularity.
-    pub(super) floor: f64,
-    /// `value` is the floor, not the denominator (`Truth::lever_guard`).
-    pub(super) guarded: bool,
-}
-
 impl Simulator {
     /// Road-wheel acceleration imposed by the drive motor's speed loop (rad/s^2).
     pub(super) fn motor_accel(&self, target_rad_s: f64, w2: f64) -> f64 {
         let a_max = self.p.sensors.motor_max_accel_rad_s2;
         ((target_rad_s - w2) / MOTOR_LOOP_TIME_CONSTANT_S).clamp(-a_max, a_max)
-    }
-
-    /// Lever denominator of Eq. (8), `L (sin phi - mu cos phi)`, guarded by its floor.
-    pub(super) fn lever_denominator(&self, mu: f64) -> LeverDenominator {
-        let lever = self.p.rig.lever_length_m;
-        let denom = lever * (self.sin_phi - mu * self.cos_phi);
-        let floor = 0.05 * lever * self.sin_phi;
-        let guarded = denom.is_nan() || denom < floor;
-        LeverDenominator {
-            value: if guarded { floor } else { denom },
-            floor,
-            guarded,
-        }
     }
 
     /// Wheel loads for a friction coefficient `mu` and brake capacity `cap_nm`.
@@ -63,17 +39,17 @@ impl Simulator {
     ) -> Loads {
         let rig = &self.p.rig;
         let (r1, r2) = (rig.upper_radius_m, rig.lower_radius_m);
-        let lever = self.lever_denominator(mu);
+        let lever = self.model.lever_denominator(mu);
         let mut guard = lever.guarded;
         let (normal_n, brake_nm, holds) = if locked {
             // Holding torque: Fn r1 mu - M10, and Fn from Eq. (8) loaded by it.
-            let free_fn = rig.lever_torque_nm / lever.value;
+            let free_fn = rig.lever_torque_nm / lever.value_m;
             if free_fn * r1 * mu <= rig.upper_static_nm {
                 (free_fn, 0.0, true)
             } else {
-                let mut d = lever.value - r1 * mu;
-                if d < lever.floor {
-                    d = lever.floor;
+                let mut d = lever.value_m - r1 * mu;
+                if d < lever.floor_m {
+                    d = lever.floor_m;
                     guard = true;
                 }
                 let fn_n = (rig.lever_torque_nm - rig.upper_static_nm) / d;
@@ -81,7 +57,7 @@ impl Simulator {
                 (fn_n, hold, hold <= cap_nm)
             }
         } else {
-            ((rig.lever_torque_nm + cap_nm) / lever.value, cap_nm, false)
+            (self.model.normal_force_n(&lever, cap_nm), cap_nm, false)
         };
         let w1_dot = if locked {
             0.0

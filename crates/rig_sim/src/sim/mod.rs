@@ -76,6 +76,7 @@ use crate::params::PlantParams;
 use crate::rng::SplitMix64;
 use crate::road::{RoadProfile, RoadState};
 use integrate::ActuatorFactors;
+use rig_model::RigModel;
 use sensors::EncoderCounts;
 
 /// The integrated state: bristle, wheel speeds and angles, brake capacity, lock, road
@@ -101,8 +102,8 @@ struct State {
 #[derive(Debug, Clone)]
 pub struct Simulator {
     p: PlantParams,
-    sin_phi: f64,
-    cos_phi: f64,
+    /// The plant's rig with its lever and reciprocal inertias precomputed.
+    model: RigModel,
     stop: StopConditions,
     road: RoadState,
     rng: SplitMix64,
@@ -129,11 +130,9 @@ impl Simulator {
         initial: InitialState,
         stop: StopConditions,
     ) -> Self {
-        let (sin_phi, cos_phi) = params.rig.lever_sin_cos();
         let mut sim = Self {
             p: params,
-            sin_phi,
-            cos_phi,
+            model: RigModel::new(&params.rig),
             stop,
             road: RoadState::new(road, params.friction.lugre.patch_length_m),
             rng: SplitMix64::new(params.noise.seed),
@@ -196,7 +195,9 @@ impl Simulator {
                 .friction
                 .model
                 .steady_state_mu(lugre, alpha, slip, road_speed_m_s);
-            let fn_n = r.lever_torque_nm / (r.lever_length_m * (self.sin_phi - mu * self.cos_phi));
+            let fn_n = self
+                .model
+                .normal_force_n(&self.model.lever_denominator(mu), 0.0);
             let w1 = (1.0 - slip) * road_speed_m_s / r.upper_radius_m;
             fn_n * r.upper_radius_m * mu - r.upper_bearing_nm(w1)
         };
