@@ -17,6 +17,7 @@
 //! `u = K x`.
 
 use nalgebra::{Matrix3, RowVector3};
+use rig_model::{Lever, SlipConstants};
 
 use crate::gain_table;
 
@@ -64,20 +65,32 @@ impl core::fmt::Display for ScheduleError {
 
 impl core::error::Error for ScheduleError {}
 
+/// The design's lever (Eq. 8, 13), as the gain table records it.
+pub const DESIGN_LEVER: Lever = Lever::from_sin_cos(
+    gain_table::LEVER_LENGTH_M,
+    gain_table::LEVER_SIN_COS[0],
+    gain_table::LEVER_SIN_COS[1],
+);
+
+/// The design's constants of Eq. (17) at lambda* (the gain table's `C1, C3, C4`).
+pub const DESIGN_SLIP_CONSTANTS: SlipConstants = SlipConstants {
+    c1: gain_table::SLIP_CONSTANTS[0],
+    c3: gain_table::SLIP_CONSTANTS[1],
+    c4: gain_table::SLIP_CONSTANTS[2],
+};
+
 /// Eq. (13): `S(mu) = mu / (L (sin phi - mu cos phi))` with the design's lever; `None` where
-/// the denominator is not positive or mu is not finite.
+/// the denominator is not positive or mu is not finite ([`Lever::s_of_mu`]).
 pub fn s_of_mu(mu: f64) -> Option<f64> {
-    let [sin_phi, cos_phi] = gain_table::LEVER_SIN_COS;
-    let d = gain_table::LEVER_LENGTH_M * (sin_phi - mu * cos_phi);
-    (mu.is_finite() && d > 0.0).then(|| mu / d)
+    DESIGN_LEVER.s_of_mu(mu)
 }
 
 /// Eq. (15) with the sign of ERRATA 5: the equilibrium brake torque (N m) that holds lambda*
-/// at friction `S`, written with the constants of Eq. (17): `tau* = -S Mg C3 / (C3 S + C4)`
-/// (`Mg` = `lever_torque_nm`, the paper's tau_b).
+/// at friction `S`, written with the design's constants of Eq. (17):
+/// `tau* = -S Mg C3 / (C3 S + C4)` (`Mg` = `lever_torque_nm`, the paper's tau_b;
+/// [`SlipConstants::equilibrium_torque_nm`]).
 pub fn equilibrium_torque_nm(s: f64, lever_torque_nm: f64) -> f64 {
-    let [_, c3, _] = gain_table::SLIP_CONSTANTS;
-    -s * lever_torque_nm * c3 / input_gain(s)
+    DESIGN_SLIP_CONSTANTS.equilibrium_torque_nm(s, lever_torque_nm)
 }
 
 /// `K = Y1 X11^-1` (1x3) by a Cholesky solve; `None` if `X11` is not positive definite or
@@ -88,10 +101,10 @@ pub fn gain_from_decision(x11: &Matrix3<f64>, y1: &RowVector3<f64>) -> Option<[f
     gain.iter().all(|g| g.is_finite()).then_some(gain)
 }
 
-/// `g*(S) = C3 S + C4` (Eq. 12 at lambda*), the input gain of Eq. (17) times omega2.
+/// `g*(S) = C3 S + C4` (Eq. 12 at lambda*), the input gain of Eq. (17) times omega2, with
+/// the design's constants ([`SlipConstants::input_gain`]).
 pub fn input_gain(s: f64) -> f64 {
-    let [_, c3, c4] = gain_table::SLIP_CONSTANTS;
-    c3 * s + c4
+    DESIGN_SLIP_CONSTANTS.input_gain(s)
 }
 
 /// The scheduling point for a road-wheel speed (rad/s), a friction coefficient, and the rates

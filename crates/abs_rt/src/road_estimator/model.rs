@@ -29,6 +29,7 @@
 
 use lugre::{BristleStep, DynamicModel};
 use nalgebra::{SMatrix, SVector};
+use rig_model::ActuatorLag;
 use ukf::{SigmaPoints, UkfModel};
 
 use super::params::{Discretization, EstimatorParams};
@@ -101,10 +102,8 @@ pub struct ProcessModel {
     p: EstimatorParams,
     sin_phi: f64,
     cos_phi: f64,
-    /// `exp(-c31 T)`.
-    act_decay: f64,
-    /// `(1 - exp(-c31 T)) / (c31 T)`: mean of the lag's step response over T.
-    act_mean: f64,
+    /// The actuator's exact lag factors over T.
+    act_lag: ActuatorLag,
     /// Smallest lever denominator `L (sin phi - mu cos phi)` accepted (guard, ERRATA 15).
     min_denom: f64,
     /// `1 / J1`: Eq. (5) multiplies by it instead of dividing by `J1` (off the critical path).
@@ -117,16 +116,12 @@ impl ProcessModel {
     /// Precomputes the constants. `params` should be validated.
     pub fn new(params: &EstimatorParams) -> Self {
         let phi = params.rig.lever_angle_rad;
-        let x = params.actuator.rate_per_s * params.period_s;
-        let act_decay = libm::exp(-x);
-        let act_mean = if x > 1e-12 { -libm::expm1(-x) / x } else { 1.0 };
         let sin_phi = libm::sin(phi);
         Self {
             p: *params,
             sin_phi,
             cos_phi: libm::cos(phi),
-            act_decay,
-            act_mean,
+            act_lag: params.actuator.lag(params.period_s),
             min_denom: 0.05 * params.rig.lever_length_m * sin_phi,
             inv_j1: 1.0 / params.rig.upper_inertia_kg_m2,
             inv_j2: 1.0 / params.rig.lower_inertia_kg_m2,
@@ -339,8 +334,8 @@ impl ProcessModel {
         // actuator, exact
         let target = p.actuator.static_torque_nm(duty);
         let m0 = x[IDX_TORQUE];
-        let m_end = target + (m0 - target) * self.act_decay;
-        let cap_mean = nonneg(target + (m0 - target) * self.act_mean);
+        let m_end = self.act_lag.capacity_end(m0, target);
+        let cap_mean = nonneg(self.act_lag.capacity_mean(m0, target));
 
         let mut w1_mid = w1_0;
         let mut w2_mid = w2_0;

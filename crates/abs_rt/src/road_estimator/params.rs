@@ -69,68 +69,10 @@ impl RigMechanics {
     };
 }
 
-/// The brake actuator: `dM/dt = c31 (b(u) - M)`, `b(u) = gain u - offset` for
-/// `u >= threshold`, else 0 (ERRATA 13 and rig table). `u` is the commanded PWM duty.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct BrakeActuator {
-    /// c31 (1/s): 20.37, a 49 ms lag.
-    pub rate_per_s: f64,
-    /// Slope of `b(u)` (N m per unit duty): 15.24.
-    pub gain_nm: f64,
-    /// Offset of `b(u)` (N m): 6.21.
-    pub offset_nm: f64,
-    /// Dead-zone duty: 0.415.
-    pub threshold_duty: f64,
-}
-
-impl BrakeActuator {
-    /// The documented rig actuator.
-    pub const INTECO: Self = Self {
-        rate_per_s: 20.37,
-        gain_nm: 15.24,
-        offset_nm: 6.21,
-        threshold_duty: 0.415,
-    };
-
-    /// Static map `b(u)` (N m), `u` clamped to `[0, 1]`, NaN treated as 0.
-    pub fn static_torque_nm(&self, duty: f64) -> f64 {
-        // NaN -> 0 (brake released); clamp is panic-free for finite bounds 0 <= 1
-        let u = if duty.is_nan() {
-            0.0
-        } else {
-            duty.clamp(0.0, 1.0)
-        };
-        if u >= self.threshold_duty {
-            let b = self.gain_nm * u - self.offset_nm;
-            if b > 0.0 { b } else { 0.0 }
-        } else {
-            0.0
-        }
-    }
-
-    /// Largest torque, `b(1)` (N m): 9.03.
-    pub fn max_torque_nm(&self) -> f64 {
-        self.static_torque_nm(1.0)
-    }
-
-    /// Inverse of the static map: the duty whose steady torque is `torque_nm`, clamped to
-    /// `[0, 1]`. Inside the dead zone (below `b(threshold)`) the command rounds to 0 or to
-    /// the threshold duty, whichever torque is nearer. NaN gives 0.
-    pub fn duty_for_torque(&self, torque_nm: f64) -> f64 {
-        if torque_nm.is_nan() || torque_nm <= 0.0 {
-            return 0.0;
-        }
-        let at_threshold = self.static_torque_nm(self.threshold_duty);
-        if torque_nm < at_threshold {
-            return if torque_nm >= 0.5 * at_threshold {
-                self.threshold_duty
-            } else {
-                0.0
-            };
-        }
-        ((torque_nm + self.offset_nm) / self.gain_nm).clamp(self.threshold_duty, 1.0)
-    }
-}
+/// The brake actuator as the estimator believes it, `dM/dt = c31 (b(u) - M)` (ERRATA 13
+/// and rig table; `u` is the commanded duty): the shared [`rig_model::BrakeActuator`]
+/// (`static_torque_nm` is `b(u)`, `duty_for_torque` its inverse).
+pub use rig_model::BrakeActuator;
 
 /// Which encoders the filter uses (the measurement vector).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
