@@ -54,7 +54,7 @@ impl Descriptor {
     /// Unscaled `A~`, `B~` at (theta2, theta3).
     pub fn unscaled(model: &DesignModel, theta2: f64, theta3: f64) -> (DMatrix<f64>, DMatrix<f64>) {
         let c = &model.constants;
-        let g = c.c3 * theta2 + c.c4;
+        let g = c.input_gain(theta2);
         let c31 = model.actuator_rate_per_s;
         let mut a = DMatrix::zeros(N_DESC, N_DESC);
         a[(0, 1)] = 1.0;
@@ -112,7 +112,7 @@ pub fn physical_model(
     d_extra: f64,
 ) -> (Matrix3<f64>, Vector3<f64>) {
     let c = &model.constants;
-    let g = c.c3 * s + c.c4;
+    let g = c.input_gain(s);
     let c31 = model.actuator_rate_per_s;
     let a = Matrix3::new(
         0.0,
@@ -144,7 +144,7 @@ mod tests {
     fn eliminating_the_algebraic_rows_gives_eq17() {
         let m = DesignConfig::default().model().unwrap();
         let (omega2, s) = (80.0, 1.2);
-        let g = m.constants.c3 * s + m.constants.c4;
+        let g = m.constants.input_gain(s);
         let (a, _) = Descriptor::unscaled(&m, s, omega2 * g);
         // x2 = 1, x_tau = 0.5: solve the two algebraic rows for x3, x4
         let (x2, xt) = (1.0, 0.5);

@@ -2,6 +2,7 @@
 //! with the constants of Eq. (17) derived from the rig (ERRATA 7), the parameter box of
 //! section 5.1 (ERRATA 6, 10) and the design weights.
 
+use rig_model::RigMechanics;
 use serde::{Deserialize, Serialize};
 
 use crate::SynthesisError;
@@ -143,17 +144,8 @@ impl Default for SolverOptions {
 
 /// Constants of the linearized slip dynamics (Eq. 17 corrected, ERRATA 7):
 /// `d(lambda dot)/d lambda = C1 S / (omega2 g*)`, `d(lambda dot)/d tau = g* / omega2`, with
-/// `g* = g(lambda*) = C3 S + C4` of Eq. (12) (`C2 = 0`, `C5 = C3`, `C6 = C4`: six constants,
-/// two of them zero or repeated, not eight).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct SlipConstants {
-    /// `C1 = tau_b r1 / (J1 J2)`.
-    pub c1: f64,
-    /// `C3 = -(r1^2 / (J1 r2) + r2 (1 - lambda*) / J2)`.
-    pub c3: f64,
-    /// `C4 = r1 / (J1 r2)`.
-    pub c4: f64,
-}
+/// `g* = g(lambda*) = C3 S + C4` of Eq. (12): the shared [`rig_model::SlipConstants`].
+pub use rig_model::SlipConstants;
 
 impl DesignRig {
     /// `(sin phi, cos phi)`.
@@ -176,15 +168,26 @@ impl DesignRig {
         s / (self.lever_length_m * (s - mu * c).powi(2))
     }
 
-    /// Constants of Eq. (17) at `target_slip`.
-    pub fn slip_constants(&self, target_slip: f64) -> SlipConstants {
-        let (r1, r2) = (self.upper_radius_m, self.lower_radius_m);
-        let (j1, j2) = (self.upper_inertia_kg_m2, self.lower_inertia_kg_m2);
-        SlipConstants {
-            c1: self.lever_torque_nm * r1 / (j1 * j2),
-            c3: -(r1 * r1 / (j1 * r2) + r2 * (1.0 - target_slip) / j2),
-            c4: r1 / (j1 * r2),
+    /// The design's rig as [`RigMechanics`], bearings neglected (as Eq. 10-17 do).
+    pub fn mechanics(&self) -> RigMechanics {
+        RigMechanics {
+            upper_radius_m: self.upper_radius_m,
+            lower_radius_m: self.lower_radius_m,
+            upper_inertia_kg_m2: self.upper_inertia_kg_m2,
+            lower_inertia_kg_m2: self.lower_inertia_kg_m2,
+            upper_viscous_nm_s: 0.0,
+            lower_viscous_nm_s: 0.0,
+            upper_static_nm: 0.0,
+            lower_static_nm: 0.0,
+            lever_torque_nm: self.lever_torque_nm,
+            lever_length_m: self.lever_length_m,
+            lever_angle_deg: self.lever_angle_deg,
         }
+    }
+
+    /// Constants of Eq. (17) at `target_slip` ([`RigMechanics::slip_constants`]).
+    pub fn slip_constants(&self, target_slip: f64) -> SlipConstants {
+        self.mechanics().slip_constants(target_slip)
     }
 
     /// Eq. (15) with the sign of ERRATA 5: the equilibrium brake torque (N m) that holds
@@ -347,7 +350,7 @@ impl DesignConfig {
             ));
         };
         let c = self.rig.slip_constants(slip);
-        let g_lo = c.c3 * s_hi + c.c4; // g* decreases with S (C3 < 0)
+        let g_lo = c.input_gain(s_hi); // g* decreases with S (C3 < 0)
         if g_lo <= 0.0 {
             return Err(SynthesisError::invalid2(
                 "polytope.mu",
@@ -391,7 +394,7 @@ impl DesignConfig {
         }
         let r2 = self.rig.lower_radius_m;
         let theta1 = [v_lo / 3.6 / r2, v_hi / 3.6 / r2];
-        let g_hi = c.c3 * s_lo + c.c4;
+        let g_hi = c.input_gain(s_lo);
         Ok(DesignModel {
             constants: c,
             bounds: ParameterBox {
@@ -438,7 +441,7 @@ mod tests {
                 let d_tau = (rig.slip_rate(0.2, omega2, tau + h, s)
                     - rig.slip_rate(0.2, omega2, tau - h, s))
                     / (2.0 * h);
-                let g = c.c3 * s + c.c4;
+                let g = c.input_gain(s);
                 assert!(
                     (d_slip - c.c1 * s / (omega2 * g)).abs() < 1e-6 * d_slip.abs().max(1.0),
                     "{mu} {omega2}"

@@ -236,12 +236,12 @@ impl GainTable {
             "LEVER_ANGLE_DEG",
             r.lever_angle_deg,
         );
-        let phi = r.lever_angle_deg.to_radians();
+        let (sin_phi, cos_phi) = r.mechanics().lever_sin_cos();
         write_f64_array_const(
             s,
             "`[sin phi, cos phi]` of the design's lever angle (libm, as on the target).",
             "LEVER_SIN_COS",
-            &[libm::sin(phi), libm::cos(phi)],
+            &[sin_phi, cos_phi],
         );
         write_f64_array_const(
             s,

@@ -177,7 +177,7 @@ impl FrozenLoopStats {
         s: f64,
     ) {
         let c = model.constants;
-        let theta3 = omega2 * (c.c3 * s + c.c4);
+        let theta3 = omega2 * c.input_gain(s);
         let (x11, y1) = physical_decision(synthesis, model, omega2, theta3);
         // one factorization for the gain (K = Y1 X11^-1, as `descriptor::gain`) and the
         // congruence of the decrease
@@ -272,7 +272,7 @@ fn full_linearization(
             let Some(s) = rig.s_of_mu(mu) else { continue };
             let tau = rig.equilibrium_torque_nm(s, slip);
             let extra = -(tau * c.c4 / (s * omega2)) * rig.ds_dmu(mu) * dmu;
-            let theta3 = omega2 * (c.c3 * s + c.c4);
+            let theta3 = omega2 * c.input_gain(s);
             let (x11, y1) = physical_decision(synthesis, model, omega2, theta3);
             let Some(k) = gain(&x11, &y1) else { continue };
             let (a, b) = physical_model(model, omega2, s, extra);

@@ -15,7 +15,7 @@ fn abs_rt_schedule_matches_the_solution() {
             + (model.bounds.theta1[1] - model.bounds.theta1[0]) * i as f64 / 10.0;
         for mu in [0.05, 0.09, 0.17, 0.33, 0.5, 0.7] {
             let sm = config.rig.s_of_mu(mu).unwrap();
-            let theta3 = omega2 * (c.c3 * sm + c.c4);
+            let theta3 = omega2 * c.input_gain(sm);
             let (x11, y1) = physical_decision(&s, &model, omega2, theta3);
             let k = x11.cholesky().unwrap().solve(&y1.transpose());
             let point = abs_rt::schedule::schedule_point(omega2, mu, -100.0, 0.0, 0.0).unwrap();
