@@ -59,6 +59,7 @@ use abs_rt::controller::{ControllerKind, ControllerParams};
 use lugre::DynamicModel;
 use rig_loop::metrics::recovery_time;
 use rig_loop::{ClosedLoop, Fault, FaultKind, OpenLoop, Recorder, RunOptions};
+use rig_model::RigModel;
 use rig_sim::{Command, RoadProfile, RoadTransition, Sample, Scenario};
 
 const TARGET: f64 = 0.2;
@@ -213,8 +214,7 @@ fn truth_zoh(s: &Scenario) -> Vec<Sample> {
     const RETURN_TIME_S: f64 = 0.003;
     let rig = s.plant.rig;
     let (r1, r2) = (rig.upper_radius_m, rig.lower_radius_m);
-    let (j1, j2) = (rig.upper_inertia_kg_m2, rig.lower_inertia_kg_m2);
-    let (sin_phi, cos_phi) = rig.lever_sin_cos();
+    let model = RigModel::new(&rig);
     let gain_nm = s.plant.actuator.gain_nm;
     let torque_law = move |_tick: u64, last: Option<&Sample>| {
         let Some(sample) = last else {
@@ -223,15 +223,18 @@ fn truth_zoh(s: &Scenario) -> Vec<Sample> {
         let t = sample.truth;
         let (w1, w2, mu) = (t.upper_omega_rad_s, t.lower_omega_rad_s, t.mu);
         // dw1/dt - (w1 / w2) dw2/dt = -(r2 w2 / r1) dslip/dt, with dslip/dt the wanted return;
-        // both accelerations are affine in the brake torque through Eq. (5), (6) and (8).
-        let d = rig.lever_length_m * (sin_phi - mu * cos_phi);
+        // both accelerations are affine in the brake torque tau through Eq. (5), (6) and (8):
+        // a + b tau, a at tau = 0, b from the normal force per unit tau, 1 / denominator
+        // (no bearing torque at w = 0)
+        let free = model.turning_loads(mu, w1, w2, 0.0);
+        let per_nm = 1.0 / model.lever_denominator(mu).value_m;
         let (a1, b1) = (
-            (rig.lever_torque_nm * r1 * mu / d - rig.upper_bearing_nm(w1)) / j1,
-            (r1 * mu / d - 1.0) / j1,
+            free.upper_accel_rad_s2,
+            model.upper_accel_rad_s2(per_nm, mu, 1.0, 0.0),
         );
         let (a2, b2) = (
-            -(rig.lever_torque_nm * r2 * mu / d + rig.lower_bearing_nm(w2)) / j2,
-            -(r2 * mu / d) / j2,
+            free.lower_accel_rad_s2,
+            model.lower_accel_rad_s2(per_nm, mu, 0.0),
         );
         let wanted = (r2 * w2 / r1) * (t.slip - TARGET) / RETURN_TIME_S;
         let ratio = w1 / w2;

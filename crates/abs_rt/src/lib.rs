@@ -12,7 +12,10 @@
 //! Sign convention: that of `lugre` (`v_rel = r2 omega2 - r1 omega1 >= 0` and `mu >= 0` in
 //! braking; ERRATA 4). Names avoid the paper's clashing symbols (ERRATA 14): `road_alpha` /
 //! `alpha` is the road parameter, the UKF's spread is `spread_alpha`, the lever angle is
-//! `lever_angle_rad`, the lever length `lever_length_m`, the patch length `patch_length_m`.
+//! `lever_angle_deg`, the lever length `lever_length_m`, the patch length `patch_length_m`.
+//!
+//! The rig's equations (Eq. 5, 6, 8, 13, 15, the actuator) are those of crate `rig_model`,
+//! shared with the plant; the estimator and the controller keep their own parameter values.
 #![no_std]
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]

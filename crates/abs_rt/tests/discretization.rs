@@ -38,8 +38,8 @@ fn operating_point(
         .relaxation_rate(&p.lugre, alpha, v_rel, (1.0 - slip) * v);
     let z = v_rel / rate;
     let mu = p.friction_model.steady_state_mu(&p.lugre, alpha, slip, v);
-    let fn_static = r.lever_torque_nm
-        / (r.lever_length_m * (r.lever_angle_rad.sin() - mu * r.lever_angle_rad.cos()));
+    let model = rig_model::RigModel::new(r);
+    let fn_static = model.normal_force_n(&model.lever_denominator(mu), 0.0);
     let torque = (fn_static * r.upper_radius_m * mu).min(p.actuator.static_torque_nm(1.0));
     let duty = ((torque + p.actuator.offset_nm) / p.actuator.gain_nm).clamp(0.0, 1.0);
     let mut x = StateVector::zeros();

@@ -2,7 +2,7 @@
 //! with the constants of Eq. (17) derived from the rig (ERRATA 7), the parameter box of
 //! section 5.1 (ERRATA 6, 10) and the design weights.
 
-use rig_model::RigMechanics;
+use rig_model::{Lever, RigMechanics};
 use serde::{Deserialize, Serialize};
 
 use crate::SynthesisError;
@@ -148,18 +148,27 @@ impl Default for SolverOptions {
 pub use rig_model::SlipConstants;
 
 impl DesignRig {
-    /// `(sin phi, cos phi)`.
-    pub fn lever_sin_cos(&self) -> (f64, f64) {
+    /// The design's lever (Eq. 8, 13): `sin phi`, `cos phi` (libm, as on the target) of
+    /// `phi = lever_angle_deg.to_radians()`. Not [`RigMechanics::lever_sin_cos`]
+    /// (`deg * pi / 180`, which differs in the last bit): the checked-in gain table was
+    /// solved with this angle, and the synthesis is that sensitive (the last bit of
+    /// `sin phi` moves Clarabel's optimum gamma by 4.6%, 0.0817 to 0.0855, both `Solved`).
+    /// The table's `LEVER_SIN_COS` is this lever's, and abs_rt's schedule uses it.
+    pub fn lever(&self) -> Lever {
         let phi = self.lever_angle_deg.to_radians();
-        (phi.sin(), phi.cos())
+        Lever::from_sin_cos(self.lever_length_m, libm::sin(phi), libm::cos(phi))
+    }
+
+    /// `(sin phi, cos phi)` of [`DesignRig::lever`].
+    pub fn lever_sin_cos(&self) -> (f64, f64) {
+        let lever = self.lever();
+        (lever.sin_phi(), lever.cos_phi())
     }
 
     /// Eq. (13): `S(mu) = mu / (L (sin phi - mu cos phi))`; `None` where the denominator is
-    /// not positive (the lever's singularity).
+    /// not positive (the lever's singularity) ([`Lever::s_of_mu`]).
     pub fn s_of_mu(&self, mu: f64) -> Option<f64> {
-        let (s, c) = self.lever_sin_cos();
-        let d = self.lever_length_m * (s - mu * c);
-        (d > 0.0 && mu.is_finite()).then(|| mu / d)
+        self.lever().s_of_mu(mu)
     }
 
     /// `dS/dmu = sin phi / (L (sin phi - mu cos phi)^2)`.
@@ -168,7 +177,8 @@ impl DesignRig {
         s / (self.lever_length_m * (s - mu * c).powi(2))
     }
 
-    /// The design's rig as [`RigMechanics`], bearings neglected (as Eq. 10-17 do).
+    /// The design's rig as [`RigMechanics`], bearings neglected (as Eq. 10-17 do); for its
+    /// lever use [`DesignRig::lever`].
     pub fn mechanics(&self) -> RigMechanics {
         RigMechanics {
             upper_radius_m: self.upper_radius_m,
@@ -191,25 +201,17 @@ impl DesignRig {
     }
 
     /// Eq. (15) with the sign of ERRATA 5: the equilibrium brake torque (N m) that holds
-    /// `target_slip` at friction `S`.
+    /// `target_slip` at friction `S` ([`SlipConstants::equilibrium_torque_nm`]).
     pub fn equilibrium_torque_nm(&self, s: f64, target_slip: f64) -> f64 {
-        let (r1, r2) = (self.upper_radius_m, self.lower_radius_m);
-        let (j1, j2) = (self.upper_inertia_kg_m2, self.lower_inertia_kg_m2);
-        let tb = self.lever_torque_nm;
-        let num = j2 * r1 * r1 * s * tb + j1 * r2 * r2 * (1.0 - target_slip) * s * tb;
-        let den = j2 * r1 - j2 * r1 * r1 * s - j1 * r2 * r2 * (1.0 - target_slip) * s;
-        num / den
+        self.slip_constants(target_slip)
+            .equilibrium_torque_nm(s, self.lever_torque_nm)
     }
 
     /// Eq. (10) with bearings neglected: `lambda dot` (1/s) at slip, omega2, torque and a
-    /// friction `S` held fixed.
+    /// friction `S` held fixed ([`SlipConstants::slip_rate`]).
     pub fn slip_rate(&self, slip: f64, omega2: f64, torque_nm: f64, s: f64) -> f64 {
-        let (r1, r2) = (self.upper_radius_m, self.lower_radius_m);
-        let (j1, j2) = (self.upper_inertia_kg_m2, self.lower_inertia_kg_m2);
-        let f = -r1 * r1 * s * self.lever_torque_nm / (j1 * r2)
-            - r2 * (1.0 - slip) * s * self.lever_torque_nm / j2;
-        let g = -r1 * r1 * s / (j1 * r2) - r2 * (1.0 - slip) * s / j2 + r1 / (j1 * r2);
-        (f + g * torque_nm) / omega2
+        self.slip_constants(slip)
+            .slip_rate(omega2, torque_nm, s, self.lever_torque_nm)
     }
 
     pub(crate) fn validate(&self) -> Result<(), SynthesisError> {

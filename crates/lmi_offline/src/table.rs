@@ -236,7 +236,7 @@ impl GainTable {
             "LEVER_ANGLE_DEG",
             r.lever_angle_deg,
         );
-        let (sin_phi, cos_phi) = r.mechanics().lever_sin_cos();
+        let (sin_phi, cos_phi) = r.lever_sin_cos();
         write_f64_array_const(
             s,
             "`[sin phi, cos phi]` of the design's lever angle (libm, as on the target).",

@@ -6,8 +6,9 @@
 //! `"upper"`), `model` (`"average-lumped"` or `"point-contact"`), and a table `[estimator.rig]`
 //! with any of `upper_radius_m`, `lower_radius_m`, `upper_inertia_kg_m2`,
 //! `lower_inertia_kg_m2`, `upper_viscous_nm_s`, `lower_viscous_nm_s`, `upper_static_nm`,
-//! `lower_static_nm`, `lever_torque_nm`, `lever_length_m`, `lever_angle_deg` (the units of
-//! `rig_sim::RigParams`). Unknown keys and wrong types are errors naming the key.
+//! `lower_static_nm`, `lever_torque_nm`, `lever_length_m`, `lever_angle_deg` (the fields of
+//! `rig_model::RigMechanics`, the plant's and the estimator's type). Unknown keys and wrong
+//! types are errors naming the key.
 
 use abs_rt::EstimatorParams;
 use abs_rt::controller::{ControllerKind, ControllerParams};
@@ -150,10 +151,7 @@ fn apply_rig_overrides(
             "lower_static_nm" => &mut r.lower_static_nm,
             "lever_torque_nm" => &mut r.lever_torque_nm,
             "lever_length_m" => &mut r.lever_length_m,
-            "lever_angle_deg" => {
-                r.lever_angle_rad = number(&full, v)?.to_radians();
-                continue;
-            }
+            "lever_angle_deg" => &mut r.lever_angle_deg,
             _ => {
                 return Err(ConfigError::EstimatorKey {
                     key: full,

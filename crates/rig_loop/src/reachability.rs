@@ -32,24 +32,17 @@ pub struct Reachability {
 }
 
 /// Eq. (15) with ERRATA 5's sign: the brake torque (N m) that holds slip `target_slip` at
-/// friction `mu` on the rig `rig`,
-/// `tau* = (J2 r1^2 S Mg + J1 r2^2 (1 - lambda*) S Mg) / (J2 r1 - J2 r1^2 S - J1 r2^2 (1 - lambda*) S)`
-/// with `S = S(mu)` of Eq. (13). Infinite where the denominator is not positive (no brake
-/// torque holds that slip) or the lever of Eq. (8) is singular.
+/// friction `mu` on the rig `rig` ([`rig_model::SlipConstants::equilibrium_torque_nm`] at
+/// `S = S(mu)` of Eq. 13, [`rig_model::Lever::s_of_mu`]). Infinite where no brake torque holds
+/// that slip (the input function `g(lambda*)` of Eq. 12 is not positive) or the lever of
+/// Eq. (8) is singular.
 pub fn equilibrium_torque_nm(rig: &RigParams, target_slip: f64, mu: f64) -> f64 {
-    let (sin_phi, cos_phi) = rig.lever_sin_cos();
-    let lever = rig.lever_length_m * (sin_phi - mu * cos_phi);
-    // NaN (a non-finite mu) counts as singular
-    if lever.is_nan() || lever <= 0.0 {
+    let Some(s) = rig.lever().s_of_mu(mu) else {
         return f64::INFINITY;
-    }
-    let s = mu / lever;
-    let (r1, r2) = (rig.upper_radius_m, rig.lower_radius_m);
-    let (j1, j2) = (rig.upper_inertia_kg_m2, rig.lower_inertia_kg_m2);
-    let a = j2 * r1 * r1 * s + j1 * r2 * r2 * (1.0 - target_slip) * s;
-    let denominator = j2 * r1 - a;
-    if denominator > 0.0 {
-        a * rig.lever_torque_nm / denominator
+    };
+    let c = rig.slip_constants(target_slip);
+    if c.input_gain(s) > 0.0 {
+        c.equilibrium_torque_nm(s, rig.lever_torque_nm)
     } else {
         f64::INFINITY
     }

@@ -54,28 +54,21 @@ impl RigMechanics {
     /// Bearing torque of the upper wheel in Eq. (5), `d1 w1 + M10` while it turns forward
     /// (N m); `d1 w1` alone at rest.
     pub fn upper_bearing_nm(&self, w1_rad_s: f64) -> f64 {
-        self.upper_viscous_nm_s * w1_rad_s
-            + if w1_rad_s > 0.0 {
-                self.upper_static_nm
-            } else {
-                0.0
-            }
+        bearing_nm(self.upper_viscous_nm_s, self.upper_static_nm, w1_rad_s)
     }
 
     /// Bearing torque of the road wheel in Eq. (6), `d2 w2 + M20` while it turns forward
     /// (N m); `d2 w2` alone at rest.
     pub fn lower_bearing_nm(&self, w2_rad_s: f64) -> f64 {
-        self.lower_viscous_nm_s * w2_rad_s
-            + if w2_rad_s > 0.0 {
-                self.lower_static_nm
-            } else {
-                0.0
-            }
+        bearing_nm(self.lower_viscous_nm_s, self.lower_static_nm, w2_rad_s)
     }
 
-    /// `(sin phi, cos phi)` of the lever angle (libm).
+    /// `(sin phi, cos phi)` of the lever angle (libm), with `phi = deg * pi / 180` in that
+    /// order: the estimator's radians have always been computed so, and `f64::to_radians`
+    /// (`deg * (pi / 180)`) differs in the last bit, which the closed loop would amplify
+    /// through the estimator and the controller to about 1e-10.
     pub fn lever_sin_cos(&self) -> (f64, f64) {
-        let phi = self.lever_angle_deg.to_radians();
+        let phi = self.lever_angle_deg * core::f64::consts::PI / 180.0;
         (libm::sin(phi), libm::cos(phi))
     }
 
@@ -96,6 +89,11 @@ impl RigMechanics {
     pub fn lever_mu_limit(&self) -> f64 {
         self.lever().mu_limit()
     }
+}
+
+/// A bearing's torque, `d w + M0` while the wheel turns forward, `d w` alone at rest (N m).
+fn bearing_nm(viscous_nm_s: f64, static_nm: f64, w_rad_s: f64) -> f64 {
+    viscous_nm_s * w_rad_s + if w_rad_s > 0.0 { static_nm } else { 0.0 }
 }
 
 impl Default for RigMechanics {

@@ -67,11 +67,12 @@ mod settle;
 pub use encoder_gate::MAX_REJECTED_IN_ROW;
 pub use model::{
     H_BOTH_ENCODERS, H_UPPER_ENCODER, IDX_ALPHA, IDX_TH1, IDX_TH2, IDX_TORQUE, IDX_W1, IDX_W2,
-    IDX_Z, ProcessModel, STATE_DIM, StateMatrix, StateVector, WheelLoads,
+    IDX_Z, ProcessModel, STATE_DIM, StateMatrix, StateVector,
 };
 pub use params::{
     BrakeActuator, Discretization, EstimatorParams, MeasurementMode, NoiseTuning, RigMechanics,
 };
+pub use rig_model::WheelLoads;
 pub use settle::AlphaSettle;
 
 use encoder_gate::{CountSteps, Counts, EncoderGate, GateDecision};

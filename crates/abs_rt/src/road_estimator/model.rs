@@ -29,7 +29,7 @@
 
 use lugre::{BristleStep, DynamicModel};
 use nalgebra::{SMatrix, SVector};
-use rig_model::ActuatorLag;
+use rig_model::{ActuatorLag, RigModel, WheelLoads};
 use ukf::{SigmaPoints, UkfModel};
 
 use super::params::{Discretization, EstimatorParams};
@@ -83,54 +83,36 @@ pub const H_UPPER_ENCODER: SMatrix<f64, 1, STATE_DIM> =
         [0.0],
     ]));
 
-/// Normal force, transmitted brake torque and wheel accelerations for one friction value.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct WheelLoads {
-    /// Fn from Eq. (8) (N).
-    pub normal_force_n: f64,
-    /// Brake torque transmitted, tau_1 (N m).
-    pub brake_torque_nm: f64,
-    /// d omega1 / dt (rad/s^2).
-    pub upper_accel_rad_s2: f64,
-    /// d omega2 / dt (rad/s^2).
-    pub lower_accel_rad_s2: f64,
-}
-
 /// The discrete-time process model at period T, with precomputed constants. `Copy`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ProcessModel {
     p: EstimatorParams,
-    sin_phi: f64,
-    cos_phi: f64,
+    /// The estimator's rig with its lever (`sin phi`, `cos phi`, the guard of Eq. 8,
+    /// ERRATA 15) and reciprocal inertias precomputed: Eq. (5), (6), (8).
+    rig: RigModel,
     /// The actuator's exact lag factors over T.
     act_lag: ActuatorLag,
-    /// Smallest lever denominator `L (sin phi - mu cos phi)` accepted (guard, ERRATA 15).
-    min_denom: f64,
-    /// `1 / J1`: Eq. (5) multiplies by it instead of dividing by `J1` (off the critical path).
-    inv_j1: f64,
-    /// `1 / J2`, likewise for Eq. (6).
-    inv_j2: f64,
 }
 
 impl ProcessModel {
     /// Precomputes the constants. `params` should be validated.
     pub fn new(params: &EstimatorParams) -> Self {
-        let phi = params.rig.lever_angle_rad;
-        let sin_phi = libm::sin(phi);
         Self {
             p: *params,
-            sin_phi,
-            cos_phi: libm::cos(phi),
+            rig: RigModel::new(&params.rig),
             act_lag: params.actuator.lag(params.period_s),
-            min_denom: 0.05 * params.rig.lever_length_m * sin_phi,
-            inv_j1: 1.0 / params.rig.upper_inertia_kg_m2,
-            inv_j2: 1.0 / params.rig.lower_inertia_kg_m2,
         }
     }
 
     /// The parameters.
     pub fn params(&self) -> &EstimatorParams {
         &self.p
+    }
+
+    /// The rig equations with the estimator's rig: turning and locked loads (ERRATA 12),
+    /// wheel accelerations.
+    pub fn rig(&self) -> &RigModel {
+        &self.rig
     }
 
     /// The road parameter used in the friction law: the state clamped into the box bounds
@@ -143,61 +125,6 @@ impl ProcessModel {
         } else {
             alpha
         }
-    }
-
-    fn lever_denominator(&self, mu: f64) -> f64 {
-        let d = self.p.rig.lever_length_m * (self.sin_phi - mu * self.cos_phi);
-        if d.is_nan() || d < self.min_denom {
-            self.min_denom
-        } else {
-            d
-        }
-    }
-
-    /// Loads while the upper wheel turns: the brake transmits its capacity `cap_nm`.
-    pub fn turning_loads(&self, mu: f64, w1: f64, w2: f64, cap_nm: f64) -> WheelLoads {
-        let r = &self.p.rig;
-        let fn_n = (r.lever_torque_nm + cap_nm) / self.lever_denominator(mu);
-        let b1 = r.upper_bearing_nm(w1);
-        WheelLoads {
-            normal_force_n: fn_n,
-            brake_torque_nm: cap_nm,
-            upper_accel_rad_s2: (fn_n * r.upper_radius_m * mu - cap_nm - b1) * self.inv_j1,
-            lower_accel_rad_s2: self.lower_accel(fn_n, mu, w2),
-        }
-    }
-
-    /// Loads while the brake holds the upper wheel still (ERRATA 12): the brake transmits the
-    /// holding torque `Fn r1 mu - M10`, and that loads the lever of Eq. (8):
-    /// `Fn (L (sin phi - mu cos phi) - r1 mu) = Mg - M10`. Returns `None` if the holding
-    /// torque exceeds the capacity (the brake slips).
-    pub fn locked_loads(&self, mu: f64, w2: f64, cap_nm: f64) -> Option<WheelLoads> {
-        let r = &self.p.rig;
-        let denom = self.lever_denominator(mu);
-        let free_fn = r.lever_torque_nm / denom;
-        let (fn_n, hold) = if free_fn * r.upper_radius_m * mu <= r.upper_static_nm {
-            (free_fn, 0.0)
-        } else {
-            let mut d = denom - r.upper_radius_m * mu;
-            if d < self.min_denom {
-                d = self.min_denom;
-            }
-            let fn_n = (r.lever_torque_nm - r.upper_static_nm) / d;
-            (fn_n, fn_n * r.upper_radius_m * mu - r.upper_static_nm)
-        };
-        (hold <= cap_nm).then(|| WheelLoads {
-            normal_force_n: fn_n,
-            brake_torque_nm: hold,
-            upper_accel_rad_s2: 0.0,
-            lower_accel_rad_s2: self.lower_accel(fn_n, mu, w2),
-        })
-    }
-
-    /// Road-wheel acceleration of Eq. (6) with its bearing (rad/s^2), for a normal force
-    /// (N), a friction coefficient and the road-wheel speed (rad/s).
-    pub fn lower_accel(&self, fn_n: f64, mu: f64, w2: f64) -> f64 {
-        let r = &self.p.rig;
-        -(fn_n * r.lower_radius_m * mu + r.lower_bearing_nm(w2)) * self.inv_j2
     }
 
     /// Instantaneous friction of Eq. (2) at a state (`mu = sigma0 z + sigma1 z' + sigma2 v_r`).
@@ -226,11 +153,11 @@ impl ProcessModel {
         let w2 = nonneg(x[IDX_W2]);
         let cap = nonneg(x[IDX_TORQUE]);
         if w1 == 0.0
-            && let Some(l) = self.locked_loads(mu, w2, cap)
+            && let Some(l) = self.rig.locked_loads(mu, w2, cap)
         {
             return l;
         }
-        self.turning_loads(mu, w1, w2, cap)
+        self.rig.turning_loads(mu, w1, w2, cap)
     }
 
     /// One step of T with the commanded duty held over it.
@@ -368,18 +295,18 @@ impl ProcessModel {
             }
             let mu = bristle.mu_mean;
             let held = if w1_0 == 0.0 {
-                self.locked_loads(mu, w2_mid, cap_mean)
+                self.rig.locked_loads(mu, w2_mid, cap_mean)
             } else {
                 None
             };
             let (w1n, loads) = match held {
                 Some(l) => (0.0, l),
                 None => {
-                    let l = self.turning_loads(mu, w1_mid, w2_mid, cap_mean);
+                    let l = self.rig.turning_loads(mu, w1_mid, w2_mid, cap_mean);
                     let w1n = w1_0 + dt * l.upper_accel_rad_s2;
                     if w1n < 0.0 {
                         // stiction: the wheel stops within the step and the brake holds it
-                        let l2 = self.locked_loads(mu, w2_mid, cap_mean).unwrap_or(l);
+                        let l2 = self.rig.locked_loads(mu, w2_mid, cap_mean).unwrap_or(l);
                         (0.0, l2)
                     } else {
                         (w1n, l)
@@ -423,7 +350,7 @@ impl ProcessModel {
             .z_dot(&p.lugre, alpha, z, v_rel, r.upper_radius_m * w1);
         let mu = lugre::friction_mu(&p.lugre, z, z_dot, v_rel);
         let cap = nonneg(x[IDX_TORQUE]);
-        let loads = self.turning_loads(mu, w1, w2, cap);
+        let loads = self.rig.turning_loads(mu, w1, w2, cap);
         let target = p.actuator.static_torque_nm(duty);
         let mut out = *x;
         out[IDX_Z] = z + dt * z_dot;

@@ -5,69 +5,10 @@ use ukf::MerweParams;
 
 use super::EstimatorError;
 
-/// Rig mechanics as the estimator believes them (Eq. 5, 6, 8; ERRATA rig table).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RigMechanics {
-    /// r1, upper (car) wheel radius (m).
-    pub upper_radius_m: f64,
-    /// r2, lower (road) wheel radius (m).
-    pub lower_radius_m: f64,
-    /// J1, upper wheel moment of inertia (kg m^2).
-    pub upper_inertia_kg_m2: f64,
-    /// J2, lower wheel moment of inertia (kg m^2).
-    pub lower_inertia_kg_m2: f64,
-    /// d1, upper wheel viscous bearing friction (N m s/rad).
-    pub upper_viscous_nm_s: f64,
-    /// d2, lower wheel viscous bearing friction (N m s/rad).
-    pub lower_viscous_nm_s: f64,
-    /// M10, upper wheel static bearing friction torque (N m).
-    pub upper_static_nm: f64,
-    /// M20, lower wheel static bearing friction torque (N m).
-    pub lower_static_nm: f64,
-    /// Mg, gravity and shock-absorber torque on the lever (N m); the paper's tau_b of Eq. (8).
-    pub lever_torque_nm: f64,
-    /// L, contact point to lever axis (m): the lever length of Eq. (8), not the patch length.
-    pub lever_length_m: f64,
-    /// phi, lever angle (rad): the paper's theta of Eq. (8) (ERRATA 14).
-    pub lever_angle_rad: f64,
-}
-
-impl RigMechanics {
-    /// Bearing torque of the upper wheel, `d1 w1 + M10` while it turns forward (N m).
-    pub fn upper_bearing_nm(&self, w1_rad_s: f64) -> f64 {
-        self.upper_viscous_nm_s * w1_rad_s
-            + if w1_rad_s > 0.0 {
-                self.upper_static_nm
-            } else {
-                0.0
-            }
-    }
-
-    /// Bearing torque of the road wheel, `d2 w2 + M20` while it turns forward (N m).
-    pub fn lower_bearing_nm(&self, w2_rad_s: f64) -> f64 {
-        self.lower_viscous_nm_s * w2_rad_s
-            + if w2_rad_s > 0.0 {
-                self.lower_static_nm
-            } else {
-                0.0
-            }
-    }
-
-    /// The documented Inteco rig (ERRATA, rig table).
-    pub const INTECO: Self = Self {
-        upper_radius_m: 0.0995,
-        lower_radius_m: 0.099,
-        upper_inertia_kg_m2: 7.53e-3,
-        lower_inertia_kg_m2: 25.60e-3,
-        upper_viscous_nm_s: 1.1874e-4,
-        lower_viscous_nm_s: 2.1468e-4,
-        upper_static_nm: 0.0032,
-        lower_static_nm: 0.0925,
-        lever_torque_nm: 19.62,
-        lever_length_m: 0.370,
-        lever_angle_rad: 65.61 * core::f64::consts::PI / 180.0,
-    };
-}
+/// Rig mechanics as the estimator believes them (Eq. 5, 6, 8; ERRATA rig table): the
+/// shared [`rig_model::RigMechanics`] (the plant's type too; lever angle in degrees,
+/// `lever_angle_deg`). The estimator keeps its own values ([`EstimatorParams::rig`]).
+pub use rig_model::RigMechanics;
 
 /// The brake actuator as the estimator believes it, `dM/dt = c31 (b(u) - M)` (ERRATA 13
 /// and rig table; `u` is the commanded duty): the shared [`rig_model::BrakeActuator`]
@@ -225,7 +166,7 @@ impl EstimatorParams {
             ("rig.lower_inertia_kg_m2", r.lower_inertia_kg_m2),
             ("rig.lever_torque_nm", r.lever_torque_nm),
             ("rig.lever_length_m", r.lever_length_m),
-            ("rig.lever_angle_rad", r.lever_angle_rad),
+            ("rig.lever_angle_deg", r.lever_angle_deg),
             ("actuator.rate_per_s", self.actuator.rate_per_s),
             ("actuator.gain_nm", self.actuator.gain_nm),
             ("period_s", self.period_s),
@@ -262,10 +203,10 @@ impl EstimatorParams {
                 return Err(EstimatorError::InvalidParameter { field, value });
             }
         }
-        if r.lever_angle_rad >= core::f64::consts::FRAC_PI_2 {
+        if r.lever_angle_deg >= 90.0 {
             return Err(EstimatorError::InvalidParameter {
-                field: "rig.lever_angle_rad",
-                value: r.lever_angle_rad,
+                field: "rig.lever_angle_deg",
+                value: r.lever_angle_deg,
             });
         }
         if self.encoder_counts_per_rev == 0 {

@@ -3,35 +3,16 @@
 //! `rig_loop`.
 #![allow(dead_code)]
 
-use abs_rt::road_estimator::{BrakeActuator, RigMechanics};
 use abs_rt::{AlphaSettle, EstimatorParams};
 use rig_loop::{Constant, Observer, OpenLoop, TickRecord};
 use rig_sim::{Command, PlantParams, Scenario};
 
 /// The estimator's parameters equal to a plant's (no mismatch).
 pub fn params_from_plant(plant: &PlantParams) -> EstimatorParams {
-    let r = &plant.rig;
-    let a = &plant.actuator;
+    // the plant's rig and actuator are the estimator's types (rig_model's)
     EstimatorParams {
-        rig: RigMechanics {
-            upper_radius_m: r.upper_radius_m,
-            lower_radius_m: r.lower_radius_m,
-            upper_inertia_kg_m2: r.upper_inertia_kg_m2,
-            lower_inertia_kg_m2: r.lower_inertia_kg_m2,
-            upper_viscous_nm_s: r.upper_viscous_nm_s,
-            lower_viscous_nm_s: r.lower_viscous_nm_s,
-            upper_static_nm: r.upper_static_nm,
-            lower_static_nm: r.lower_static_nm,
-            lever_torque_nm: r.lever_torque_nm,
-            lever_length_m: r.lever_length_m,
-            lever_angle_rad: r.lever_angle_deg.to_radians(),
-        },
-        actuator: BrakeActuator {
-            rate_per_s: a.rate_per_s,
-            gain_nm: a.gain_nm,
-            offset_nm: a.offset_nm,
-            threshold_duty: a.threshold_duty,
-        },
+        rig: plant.rig,
+        actuator: plant.actuator,
         lugre: plant.friction.lugre,
         friction_model: plant.friction.model,
         encoder_counts_per_rev: plant.sensors.encoder_counts_per_rev,

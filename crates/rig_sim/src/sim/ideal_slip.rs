@@ -144,10 +144,12 @@ impl Simulator {
             guard = true;
         }
         let normal_n = (rig.lever_torque_nm + t0) / d;
-        let road_load = normal_n * r2 * mu + b2;
         let (w2_dot, motor_nm) = match motor_accel {
-            None => (-road_load / j2, 0.0),
-            Some(accel) => (accel, j2 * accel + road_load),
+            None => (self.model.lower_accel_rad_s2(normal_n, mu, w2), 0.0),
+            Some(accel) => (
+                accel,
+                j2 * accel + self.model.road_load_nm(normal_n, mu, w2),
+            ),
         };
         let w1_dot = c * w2_dot;
         let tau = normal_n * r1 * mu - b1 - j1 * w1_dot;

@@ -196,13 +196,12 @@ impl Simulator {
             .advance(&lugre, alpha, s0.z, v_rel, r1 * w1_mid, h);
         let loads = match mode {
             Mode::Free { cap_nm, locked } => {
-                self.loads(bristle.mu_mean, w1_mid, w2_mid, cap_nm, locked, drive)
+                self.loads(bristle.mu_mean, w1_mid, w2_mid, cap_nm, locked, drive)?
             }
             Mode::Ideal { c } => self.ideal_loads(bristle.mu_mean, w1_mid, w2_mid, c, drive),
         };
         let w2_new = (s0.w2 + h * loads.w2_dot).max(0.0);
         let w1_new = match mode {
-            Mode::Free { locked: true, .. } if !loads.holds => return None,
             Mode::Free { locked: true, .. } => 0.0,
             Mode::Free { locked: false, .. } => s0.w1 + h * loads.w1_dot,
             Mode::Ideal { c } => c * w2_new,

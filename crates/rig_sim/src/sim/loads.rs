@@ -1,5 +1,7 @@
-//! Wheel loads: Eq. (5), (6) and (8) for a given friction coefficient, with the brake
-//! turning or locked, and the drive motor's speed loop.
+//! Wheel loads: Eq. (5), (6) and (8) for a given friction coefficient (`rig_model`), with the
+//! brake turning or locked, and the drive motor's speed loop.
+
+use rig_model::WheelLoads;
 
 use super::Simulator;
 use super::records::Drive;
@@ -15,7 +17,7 @@ pub(super) struct Loads {
     pub(super) motor_nm: f64,
     pub(super) w1_dot: f64,
     pub(super) w2_dot: f64,
-    /// Locked mode: the brake can hold the wheel. Ideal-slip mode: `tau >= 0`.
+    /// Ordinary mode: the brake holds the wheel locked. Ideal-slip mode: `tau >= 0`.
     pub(super) holds: bool,
     pub(super) guard: bool,
 }
@@ -27,7 +29,10 @@ impl Simulator {
         ((target_rad_s - w2) / MOTOR_LOOP_TIME_CONSTANT_S).clamp(-a_max, a_max)
     }
 
-    /// Wheel loads for a friction coefficient `mu` and brake capacity `cap_nm`.
+    /// Wheel loads for a friction coefficient `mu` and brake capacity `cap_nm`: Eq. (5), (6),
+    /// (8) of [`rig_model::RigModel`], the brake turning (it transmits `cap_nm`) or, if
+    /// `locked`, holding the wheel still (the holding torque, ERRATA 12); then the drive
+    /// motor. `None` if locked and the brake cannot hold the wheel.
     pub(super) fn loads(
         &self,
         mu: f64,
@@ -36,50 +41,42 @@ impl Simulator {
         cap_nm: f64,
         locked: bool,
         drive: Drive,
+    ) -> Option<Loads> {
+        let wheels = if locked {
+            self.model.locked_loads(mu, w2, cap_nm)?
+        } else {
+            self.model.turning_loads(mu, w1, w2, cap_nm)
+        };
+        Some(self.driven(wheels, mu, w2, locked, drive))
+    }
+
+    /// [`Loads`] from the wheel loads of `rig_model` (`locked`: the brake holds the wheel)
+    /// with the drive motor: released, the road wheel follows Eq. (6); holding its speed, the
+    /// motor sets the acceleration and supplies the torque for it.
+    pub(super) fn driven(
+        &self,
+        wheels: WheelLoads,
+        mu: f64,
+        w2: f64,
+        locked: bool,
+        drive: Drive,
     ) -> Loads {
-        let rig = &self.p.rig;
-        let (r1, r2) = (rig.upper_radius_m, rig.lower_radius_m);
-        let lever = self.model.lever_denominator(mu);
-        let mut guard = lever.guarded;
-        let (normal_n, brake_nm, holds) = if locked {
-            // Holding torque: Fn r1 mu - M10, and Fn from Eq. (8) loaded by it.
-            let free_fn = rig.lever_torque_nm / lever.value_m;
-            if free_fn * r1 * mu <= rig.upper_static_nm {
-                (free_fn, 0.0, true)
-            } else {
-                let mut d = lever.value_m - r1 * mu;
-                if d < lever.floor_m {
-                    d = lever.floor_m;
-                    guard = true;
-                }
-                let fn_n = (rig.lever_torque_nm - rig.upper_static_nm) / d;
-                let hold = fn_n * r1 * mu - rig.upper_static_nm;
-                (fn_n, hold, hold <= cap_nm)
-            }
-        } else {
-            (self.model.normal_force_n(&lever, cap_nm), cap_nm, false)
-        };
-        let w1_dot = if locked {
-            0.0
-        } else {
-            (normal_n * r1 * mu - brake_nm - rig.upper_bearing_nm(w1)) / rig.upper_inertia_kg_m2
-        };
-        let road_load = normal_n * r2 * mu + rig.lower_bearing_nm(w2);
         let (w2_dot, motor_nm) = match drive {
-            Drive::Released => (-road_load / rig.lower_inertia_kg_m2, 0.0),
+            Drive::Released => (wheels.lower_accel_rad_s2, 0.0),
             Drive::HoldSpeed { target_rad_s } => {
                 let accel = self.motor_accel(target_rad_s, w2);
-                (accel, rig.lower_inertia_kg_m2 * accel + road_load)
+                let road_load = self.model.road_load_nm(wheels.normal_force_n, mu, w2);
+                (accel, self.p.rig.lower_inertia_kg_m2 * accel + road_load)
             }
         };
         Loads {
-            normal_n,
-            brake_nm,
+            normal_n: wheels.normal_force_n,
+            brake_nm: wheels.brake_torque_nm,
             motor_nm,
-            w1_dot,
+            w1_dot: wheels.upper_accel_rad_s2,
             w2_dot,
-            holds,
-            guard,
+            holds: locked,
+            guard: wheels.lever_guarded,
         }
     }
 }

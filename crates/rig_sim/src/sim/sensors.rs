@@ -47,11 +47,17 @@ impl Simulator {
         } else {
             (s.brake_m + self.brake_noise_nm).max(0.0)
         };
-        let l = self.loads(mu, s.w1, s.w2, cap, s.locked, drive);
-        if s.locked && !l.holds {
-            self.loads(mu, s.w1, s.w2, cap, false, drive)
+        let held = if s.locked {
+            self.model.locked_loads(mu, s.w2, cap)
         } else {
-            l
+            None
+        };
+        match held {
+            Some(wheels) => self.driven(wheels, mu, s.w2, true, drive),
+            None => {
+                let wheels = self.model.turning_loads(mu, s.w1, s.w2, cap);
+                self.driven(wheels, mu, s.w2, false, drive)
+            }
         }
     }
 
