@@ -78,7 +78,15 @@ impl BrakeActuator {
                 0.0
             };
         }
-        ((torque_nm + self.offset_nm) / self.gain_nm).clamp(self.threshold_duty, 1.0)
+        let u = (torque_nm + self.offset_nm) / self.gain_nm;
+        // f64::clamp by hand (the same operations): `clamp` panics where threshold_duty > 1
+        // or is NaN, and this runs on the controller's step path
+        let u = if u < self.threshold_duty {
+            self.threshold_duty
+        } else {
+            u
+        };
+        if u > 1.0 { 1.0 } else { u }
     }
 
     /// The exact lag factors over a step of `h_s` seconds ([`ActuatorLag`]).
@@ -150,6 +158,17 @@ mod tests {
         assert_eq!(A.duty_for_torque(f64::NAN), 0.0);
         assert_eq!(A.duty_for_torque(-3.0), 0.0);
         assert_eq!(A.duty_for_torque(100.0), 1.0);
+        // never panics, even for a threshold no validation would let through
+        let odd = BrakeActuator {
+            threshold_duty: 1.5,
+            ..A
+        };
+        assert_eq!(odd.duty_for_torque(5.0), 1.0);
+        let nan = BrakeActuator {
+            threshold_duty: f64::NAN,
+            ..A
+        };
+        assert!(nan.duty_for_torque(5.0).is_finite());
     }
 
     #[test]
