@@ -88,7 +88,7 @@ pub fn mismatches(plant: &PlantParams, est: &EstimatorParams) -> Vec<Mismatch> {
         (
             "rig.lever_angle_deg",
             pr.lever_angle_deg,
-            er.lever_angle_rad.to_degrees(),
+            er.lever_angle_deg,
         ),
         ("actuator.rate_per_s", pa.rate_per_s, ea.rate_per_s),
         ("actuator.gain_nm", pa.gain_nm, ea.gain_nm),

@@ -10,7 +10,7 @@ impl Simulator {
     /// Put the wheels on the ideal-slip constraint `w1 = (1 - slip) r2 w2 / r1` now (`slip`
     /// clamped to `[0, 1]`), with the bristle at its steady state for the new relative speed:
     /// the state "holding `slip` exactly" already reached, as the ideal reference assumes
-    /// from brake onset ([`crate::run_ideal_slip`]). The upper wheel's kinetic energy lost is
+    /// from brake onset (`rig_loop::run_ideal_slip`). The upper wheel's kinetic energy lost is
     /// booked as brake dissipation (an impulse of the ideal brake); the bristle jump stores
     /// no kinetic energy. Returns false and changes nothing if the upper wheel is already
     /// slower than the constraint (the brake cannot speed it up) or `slip` is not finite.
@@ -126,7 +126,7 @@ impl Simulator {
         let rig = &self.p.rig;
         let (r1, r2) = (rig.upper_radius_m, rig.lower_radius_m);
         let (j1, j2) = (rig.upper_inertia_kg_m2, rig.lower_inertia_kg_m2);
-        let lever = self.lever_denominator(mu);
+        let lever = self.model.lever_denominator(mu);
         let mut guard = lever.guarded;
         let b1 = rig.upper_bearing_nm(w1);
         let b2 = rig.lower_bearing_nm(w2);
@@ -138,16 +138,18 @@ impl Simulator {
                 (r1, -b1 - j1 * c * accel, Some(accel))
             }
         };
-        let mut d = lever.value - mu * k;
-        if d.is_nan() || d < lever.floor {
-            d = lever.floor;
+        let mut d = lever.value_m - mu * k;
+        if d.is_nan() || d < lever.floor_m {
+            d = lever.floor_m;
             guard = true;
         }
         let normal_n = (rig.lever_torque_nm + t0) / d;
-        let road_load = normal_n * r2 * mu + b2;
         let (w2_dot, motor_nm) = match motor_accel {
-            None => (-road_load / j2, 0.0),
-            Some(accel) => (accel, j2 * accel + road_load),
+            None => (self.model.lower_accel_rad_s2(normal_n, mu, w2), 0.0),
+            Some(accel) => (
+                accel,
+                j2 * accel + self.model.road_load_nm(normal_n, mu, w2),
+            ),
         };
         let w1_dot = c * w2_dot;
         let tau = normal_n * r1 * mu - b1 - j1 * w1_dot;
