@@ -35,7 +35,7 @@ pub enum SetupError {
         message: String,
     },
     /// The estimator's parameters after the overrides are invalid.
-    #[error("estimator parameters from the scenario: {0}")]
+    #[error(transparent)]
     EstimatorParams(#[from] abs_rt::EstimatorError),
     /// The run starts outside what the controller can handle.
     #[error("{0}")]
@@ -47,6 +47,6 @@ pub enum SetupError {
     #[error("stop conditions: {0}")]
     StopConditions(String),
     /// The controller's parameters are invalid.
-    #[error("controller parameters: {0}")]
+    #[error(transparent)]
     Controller(#[from] abs_rt::controller::ControllerError),
 }
