@@ -7,6 +7,8 @@
 //! the metrics, the timing and the caller's observer. The clock policy may wait before the
 //! controller's step; nothing else depends on it.
 
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 use abs_rt::controller::{Controller, Flags, Inputs, Outputs, Phase};
@@ -35,7 +37,12 @@ pub struct ClosedLoop<L = Direct> {
     link: L,
     /// Found before the run (see [`crate::envelope`]).
     warnings: Vec<String>,
+    /// Set from outside (a Ctrl-C handler) to end the run after the current tick.
+    interrupt: Option<Arc<AtomicBool>>,
 }
+
+/// `RunSummary::stop_reason` of a run ended by [`ClosedLoop::with_interrupt`]'s flag.
+pub const INTERRUPTED: &str = "interrupted";
 
 impl ClosedLoop<Direct> {
     /// A run of `options`, with nothing between the rig and the controller. Refused outside
@@ -58,6 +65,7 @@ impl ClosedLoop<Direct> {
             controller,
             link: Direct,
             warnings,
+            interrupt: None,
         })
     }
 }
@@ -71,7 +79,16 @@ impl<L: Link> ClosedLoop<L> {
             controller: self.controller,
             link,
             warnings: self.warnings,
+            interrupt: self.interrupt,
         }
+    }
+
+    /// The run ends after the tick during which `flag` is set (a Ctrl-C handler sets it):
+    /// the observers get the last record and `on_finish` as at a stop, and the summary's
+    /// `stop_reason` is [`INTERRUPTED`].
+    pub fn with_interrupt(mut self, flag: Arc<AtomicBool>) -> Self {
+        self.interrupt = Some(flag);
+        self
     }
 
     /// The run's options.
@@ -179,13 +196,21 @@ impl<L: Link> ClosedLoop<L> {
             observer.on_tick(&record);
             // the simulator's time limit ends every run; the cap guards against a simulator
             // that would not (a stop it reported before, on a repeated call)
+            let interrupted = self
+                .interrupt
+                .as_ref()
+                .is_some_and(|flag| flag.load(Ordering::Relaxed));
             let stop_reason = sample
                 .stop
-                .or((tick >= last_tick).then_some(rig_sim::StopReason::TimeLimit));
+                .or(((tick >= last_tick) || interrupted).then_some(rig_sim::StopReason::TimeLimit));
             if let Some(reason) = stop_reason {
-                let summary = metrics.summary(timing.times(), clock.map(|c| c.report()));
+                let mut summary = metrics.summary(timing.times(), clock.map(|c| c.report()));
+                if interrupted && sample.stop.is_none() {
+                    summary.stop_reason = INTERRUPTED;
+                }
                 observer.on_finish(&RunFinish {
                     reason,
+                    interrupted: summary.stop_reason == INTERRUPTED,
                     last: &record,
                     summary: Some(&summary),
                 });

@@ -34,8 +34,10 @@ pub struct RunStart<'a> {
 /// How a run ended, given to [`Observer::on_finish`].
 #[derive(Debug, Clone, Copy)]
 pub struct RunFinish<'a> {
-    /// The stop condition that ended it.
+    /// The stop condition that ended it (`TimeLimit` when interrupted).
     pub reason: StopReason,
+    /// The run was interrupted from outside (`ClosedLoop::with_interrupt`), not stopped.
+    pub interrupted: bool,
     /// The last record.
     pub last: &'a TickRecord,
     /// The closed-loop summary (closed loop only).

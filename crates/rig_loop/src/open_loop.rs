@@ -106,6 +106,7 @@ impl<S: CommandSource> OpenLoop<S> {
             if let Some(reason) = record.sample.stop {
                 observer.on_finish(&RunFinish {
                     reason,
+                    interrupted: false,
                     last: &record,
                     summary: None,
                 });

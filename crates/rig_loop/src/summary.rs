@@ -20,7 +20,8 @@ pub struct RunSummary {
     pub stop_distance_m: f64,
     /// Brake onset to the stop (s).
     pub stop_time_s: f64,
-    /// Which stop condition ended the run: `below-stop-speed`, `locked` or `time-limit`.
+    /// Which stop condition ended the run: `below-stop-speed`, `locked` or `time-limit`; or
+    /// `interrupted` (by the caller, e.g. Ctrl-C).
     pub stop_reason: &'static str,
     /// The stop speed of the road surface (km/h).
     pub stop_speed_kmh: f64,

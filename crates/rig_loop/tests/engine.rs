@@ -128,3 +128,39 @@ fn options_resolve_the_scenario_like_the_command_line() {
     let explicit = RunOptions::with_controller(s, abs_rt::controller::ControllerParams::DEFAULT);
     assert_eq!(explicit.controller.kind.name(), "gs");
 }
+
+/// An interrupt ends the run after the tick in which it is set, with a summary and
+/// `on_finish`, as a Ctrl-C handler needs it.
+#[test]
+fn an_interrupt_ends_the_run_with_a_summary() {
+    use std::sync::Arc;
+    use std::sync::atomic::{AtomicBool, Ordering};
+    struct PressAt {
+        tick: u64,
+        flag: Arc<AtomicBool>,
+        finished: Option<(u64, bool)>,
+    }
+    impl rig_loop::Observer for PressAt {
+        fn on_tick(&mut self, r: &rig_loop::TickRecord) {
+            if r.tick == self.tick {
+                self.flag.store(true, Ordering::Relaxed);
+            }
+        }
+        fn on_finish(&mut self, f: &rig_loop::RunFinish<'_>) {
+            self.finished = Some((f.last.tick, f.interrupted));
+        }
+    }
+    let flag = Arc::new(AtomicBool::new(false));
+    let mut press = PressAt {
+        tick: 500,
+        flag: flag.clone(),
+        finished: None,
+    };
+    let summary = ClosedLoop::new(RunOptions::new(wet()).unwrap())
+        .unwrap()
+        .with_interrupt(flag)
+        .run(&mut press);
+    assert_eq!(summary.stop_reason, rig_loop::closed_loop::INTERRUPTED);
+    assert_eq!(summary.steps, 500);
+    assert_eq!(press.finished, Some((500, true)));
+}
