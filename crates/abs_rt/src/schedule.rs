@@ -24,6 +24,19 @@ use crate::gain_table;
 /// Number of vertices of the parameter box.
 pub const VERTICES: usize = 64;
 
+/// The generated table's intervals are ordered and finite: `clamp` on the step path would
+/// panic on an inverted or NaN interval, so a bad table fails the build instead.
+const _: () = {
+    let mut i = 0;
+    while i < 6 {
+        let [lo, hi] = gain_table::BOUNDS[i];
+        assert!(lo.is_finite() && hi.is_finite() && lo <= hi);
+        i += 1;
+    }
+    let [lo, hi] = gain_table::MU_BOUNDS;
+    assert!(lo.is_finite() && hi.is_finite() && lo <= hi);
+};
+
 /// A scheduling point: theta1..theta6 of section 5.1 (theta3 = omega2 g*(S), ERRATA 7).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct SchedulePoint {

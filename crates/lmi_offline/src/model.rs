@@ -150,9 +150,9 @@ pub use rig_model::SlipConstants;
 impl DesignRig {
     /// The design's lever (Eq. 8, 13): `sin phi`, `cos phi` (libm, as on the target) of
     /// `phi = lever_angle_deg.to_radians()`. Not [`RigMechanics::lever_sin_cos`]
-    /// (`deg * pi / 180`, which differs in the last bit): the checked-in gain table was
-    /// solved with this angle, and the synthesis is that sensitive (the last bit of
-    /// `sin phi` moves Clarabel's optimum gamma by 4.6%, 0.0817 to 0.0855, both `Solved`).
+    /// (`deg * pi / 180`, which can differ in the last bit): the checked-in gain table was
+    /// solved with this angle, and the synthesis is sensitive to the last bit of `sin phi`
+    /// (see the CHANGELOG and the open issue on reproducible synthesis).
     /// The table's `LEVER_SIN_COS` is this lever's, and abs_rt's schedule uses it.
     pub fn lever(&self) -> Lever {
         let phi = self.lever_angle_deg.to_radians();

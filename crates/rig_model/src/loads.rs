@@ -112,7 +112,7 @@ impl RigModel {
             (free_fn, 0.0)
         } else {
             let mut d = lever.value_m - r.upper_radius_m * mu;
-            if d < lever.floor_m {
+            if d.is_nan() || d < lever.floor_m {
                 d = lever.floor_m;
                 guarded = true;
             }

@@ -63,10 +63,9 @@ impl RigMechanics {
         bearing_nm(self.lower_viscous_nm_s, self.lower_static_nm, w2_rad_s)
     }
 
-    /// `(sin phi, cos phi)` of the lever angle (libm), with `phi = deg * pi / 180` in that
-    /// order: the estimator's radians have always been computed so, and `f64::to_radians`
-    /// (`deg * (pi / 180)`) differs in the last bit, which the closed loop would amplify
-    /// through the estimator and the controller to about 1e-10.
+    /// `(sin phi, cos phi)` of the lever angle (libm), with `phi = deg * pi / 180` evaluated
+    /// in that order (not `f64::to_radians`, `deg * (pi / 180)`, which can differ in the last
+    /// bit: the estimator's angle is defined by this expression, see the CHANGELOG).
     pub fn lever_sin_cos(&self) -> (f64, f64) {
         let phi = self.lever_angle_deg * core::f64::consts::PI / 180.0;
         (libm::sin(phi), libm::cos(phi))

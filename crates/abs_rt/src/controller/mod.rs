@@ -39,8 +39,8 @@
 //!    brake-torque state. Anti-windup: `x1` is not integrated while the command is saturated
 //!    in the direction the error pushes. `Oracle` and `LqrFixed` share this law with another
 //!    friction or a fixed gain; `Pi`, `BangBang` and `None` have their own.
-//! 8. **Actuator inverse** (`laws`). The duty is `b^-1(tau_cmd) = (tau + 6.21) / 15.24`,
-//!    clamped to [0, 1]. Commands inside the dead zone round to 0 or to the threshold duty.
+//! 8. **Actuator inverse** (`laws`). The duty is `b^-1(tau_cmd) = (tau + offset) / gain` of
+//!    the estimator's actuator model, clamped to [0, 1]. Commands inside the dead zone round to 0 or to the threshold duty.
 //!
 //! Outputs are always finite, and the duty is always in [0, 1]: a non-finite result becomes
 //! 0 (brake released) and is flagged `non_finite`.

@@ -176,3 +176,6 @@ impl core::fmt::Display for ControllerError {
 }
 
 impl core::error::Error for ControllerError {}
+
+// The message of `ControllerError::Invalid("lqr_vertex ...")` names the vertex count.
+const _: () = assert!(crate::schedule::VERTICES == 64);

@@ -203,6 +203,12 @@ impl EstimatorParams {
                 return Err(EstimatorError::InvalidParameter { field, value });
             }
         }
+        if self.actuator.threshold_duty > 1.0 {
+            return Err(EstimatorError::InvalidParameter {
+                field: "actuator.threshold_duty",
+                value: self.actuator.threshold_duty,
+            });
+        }
         if r.lever_angle_deg >= 90.0 {
             return Err(EstimatorError::InvalidParameter {
                 field: "rig.lever_angle_deg",

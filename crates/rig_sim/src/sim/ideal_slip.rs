@@ -17,8 +17,8 @@ impl Simulator {
     ///
     /// Engaging `Command::ideal_slip` from a very different slip without this call also
     /// snaps the wheel, but keeps the bristle: the LuGre damping term `sigma1 dz/dt` then
-    /// gives a friction transient over a few bristle time constants (about 0.6 ms at slip 0.2
-    /// and 50 km/h) that may exceed the lever's Eq. (8) limit (`Truth::lever_guard`), and
+    /// gives a friction transient over a few bristle time constants that may exceed the
+    /// lever's Eq. (8) limit (`Truth::lever_guard`), and
     /// whose effect on the road wheel depends on the sub-step.
     pub fn engage_ideal_slip(&mut self, slip: f64) -> bool {
         if !slip.is_finite() {

@@ -73,8 +73,8 @@ impl Simulator {
             tick: self.tick,
             upper_counts: c1,
             lower_counts: c2,
-            upper_speed_rad_s: (c1 - self.last_counts.upper) as f64 * per_count,
-            lower_speed_rad_s: (c2 - self.last_counts.lower) as f64 * per_count,
+            upper_speed_rad_s: c1.wrapping_sub(self.last_counts.upper) as f64 * per_count,
+            lower_speed_rad_s: c2.wrapping_sub(self.last_counts.lower) as f64 * per_count,
         };
         self.last_counts = EncoderCounts {
             upper: c1,
