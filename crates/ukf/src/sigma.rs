@@ -10,6 +10,8 @@ use crate::linalg::{cholesky_lower, positive_finite};
 ///
 /// The names avoid the bare `alpha`, which in absrig is the road parameter.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct MerweParams {
     /// Spread of the sigma points around the mean (filterpy `alpha`), `> 0`, typically
     /// `1e-3 ..= 1`.

@@ -6,9 +6,12 @@ use crate::{EstimatorError, gain_table};
 
 /// Which controller runs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
 pub enum ControllerKind {
     /// The paper's gain-scheduled LQ controller on the estimated friction (default).
     #[default]
+    #[cfg_attr(feature = "serde", serde(rename = "gs"))]
     GainScheduled,
     /// `GainScheduled`, scheduled on the true friction given in `Inputs::true_mu`.
     Oracle,
@@ -55,6 +58,8 @@ impl ControllerKind {
 /// PI gains, scheduled with speed: `K(omega2) = K_ref omega2 / omega_ref` (the plant's input
 /// gain `g* / omega2` falls with speed).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct PiParams {
     /// Proportional gain at `reference_omega_rad_s` (N m per unit slip).
     pub kp_nm: f64,
@@ -66,6 +71,8 @@ pub struct PiParams {
 
 /// Parameters of the controller (its own copy of everything it models).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct ControllerParams {
     /// Which controller.
     pub kind: ControllerKind,

@@ -17,6 +17,8 @@ pub use rig_model::BrakeActuator;
 
 /// Which encoders the filter uses (the measurement vector).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
 pub enum MeasurementMode {
     /// Both wheel angles from the two encoders (default): `y = [theta1, theta2]`.
     #[default]
@@ -28,6 +30,8 @@ pub enum MeasurementMode {
 
 /// How the process model `f` is discretized at the period T.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
 pub enum Discretization {
     /// Default: exact exponential bristle update for frozen speeds
     /// ([`DynamicModel::advance`]), explicit midpoint (predictor-corrector) on the wheels
@@ -45,6 +49,8 @@ pub enum Discretization {
 /// `Q = diag(sd^2)` for the state `[z, omega1, omega2, alpha, M, theta1, theta2]`;
 /// `R = diag(sd^2)` for the measured angles.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct NoiseTuning {
     /// Bristle deflection z (m per step).
     pub bristle_z_m: f64,
@@ -88,6 +94,8 @@ impl Default for NoiseTuning {
 
 /// Everything the road estimator needs. `Copy`; validated by [`EstimatorParams::validate`].
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct EstimatorParams {
     /// Rig mechanics.
     pub rig: RigMechanics,
