@@ -145,7 +145,12 @@ pub fn group_schema(group: Group) -> Value {
     if !reals.is_empty() {
         let bits: Map<String, Value> = reals
             .iter()
-            .map(|&n| (n.to_string(), json!({"type": "string", "pattern": BITS_PATTERN})))
+            .map(|&n| {
+                (
+                    n.to_string(),
+                    json!({"type": "string", "pattern": BITS_PATTERN}),
+                )
+            })
             .collect();
         schema["properties"][NONFINITE_KEY] = json!({
             "type": "object",
@@ -206,7 +211,10 @@ mod tests {
         // Foxglove reads every property's type as one string
         for c in &specs {
             for (name, p) in c.schema["properties"].as_object().unwrap() {
-                assert!(p.get("type").is_some_and(Value::is_string) || p.get("oneOf").is_some(), "{name}");
+                assert!(
+                    p.get("type").is_some_and(Value::is_string) || p.get("oneOf").is_some(),
+                    "{name}"
+                );
             }
         }
     }

@@ -88,6 +88,9 @@ mod tests {
         let e = d.write(b"h").unwrap_err();
         assert_eq!(e.kind(), io::ErrorKind::StorageFull);
         assert!(d.write(b"").is_err() && d.flush().is_err());
-        assert_eq!((d.inner.as_slice(), bytes.load(Ordering::Relaxed)), (&b"abcde"[..], 5));
+        assert_eq!(
+            (d.inner.as_slice(), bytes.load(Ordering::Relaxed)),
+            (&b"abcde"[..], 5)
+        );
     }
 }

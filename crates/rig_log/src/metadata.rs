@@ -157,7 +157,11 @@ pub fn start_metadata(start: &RunStart<'_>, info: &RunInfo) -> Result<StartMetad
     let mut run: BTreeMap<String, String> = BTreeMap::new();
     run.insert(keys::PROGRAM_VERSION.into(), info.program_version.clone());
     insert_some(&mut run, keys::GIT_DESCRIBE, info.git_describe.as_ref());
-    insert_some(&mut run, keys::SCENARIO_ORIGIN, info.scenario_origin.as_ref());
+    insert_some(
+        &mut run,
+        keys::SCENARIO_ORIGIN,
+        info.scenario_origin.as_ref(),
+    );
     if let Some(s) = start.scenario {
         run.insert(keys::SCENARIO_NAME.into(), s.name.clone());
     }
@@ -196,7 +200,10 @@ pub fn start_metadata(start: &RunStart<'_>, info: &RunInfo) -> Result<StartMetad
         let params = json("the controller parameters", c)?;
         records.push(record(
             names::CONTROLLER,
-            [(keys::NAME, c.kind.name().to_string()), (keys::PARAMS_JSON, params)],
+            [
+                (keys::NAME, c.kind.name().to_string()),
+                (keys::PARAMS_JSON, params),
+            ],
         ));
     }
     if let Some(e) = start.estimator {
@@ -223,10 +230,7 @@ pub fn finish_metadata(finish: &RunFinish<'_>) -> Result<Metadata, LogError> {
     Ok(record(names::SUMMARY, map))
 }
 
-fn record<K: Into<String>>(
-    name: &str,
-    entries: impl IntoIterator<Item = (K, String)>,
-) -> Metadata {
+fn record<K: Into<String>>(name: &str, entries: impl IntoIterator<Item = (K, String)>) -> Metadata {
     Metadata {
         name: name.into(),
         metadata: entries.into_iter().map(|(k, v)| (k.into(), v)).collect(),

@@ -213,12 +213,11 @@ pub fn read_log_bytes(bytes: &[u8]) -> Result<Log, LogError> {
                     break;
                 };
                 let channel = &mut log.channels[i];
-                let value =
-                    serde_json::from_slice(&data).map_err(|source| LogError::Decode {
-                        topic: channel.topic.clone(),
-                        sequence: header.sequence,
-                        source,
-                    })?;
+                let value = serde_json::from_slice(&data).map_err(|source| LogError::Decode {
+                    topic: channel.topic.clone(),
+                    sequence: header.sequence,
+                    source,
+                })?;
                 channel.messages.push(LoggedMessage {
                     log_time_ns: header.log_time,
                     publish_time_ns: header.publish_time,

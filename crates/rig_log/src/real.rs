@@ -8,7 +8,9 @@
 //!   the field's name to its IEEE-754 bits as `"0x"` and 16 lowercase hex digits:
 //!
 //!   ```json
-//!   {"tick": 7, "time_s": 0.007, "duty": 0.31, "nonfinite": {"in_true_mu": "0x7ff8000000000000"}}
+//!   {"tick": 301, "time_s": 0.301, "delivered": true, "in_tick": 301, "in_upper_counts": 21488,
+//!    "in_lower_counts": 26137, "in_brake_request": true,
+//!    "nonfinite": {"in_true_mu": "0x7ff8000000000000"}}
 //!   ```
 //!
 //!   The object is present only when at least one real of the message is not finite. Each
@@ -70,9 +72,9 @@ impl core::fmt::Display for BitsDisplay {
 pub fn decode_real(message: &serde_json::Value, field: &str) -> Result<f64, FieldError> {
     let object = message.as_object().ok_or(FieldError::NotAnObject)?;
     match object.get(field) {
-        Some(serde_json::Value::Number(n)) => {
-            n.as_f64().ok_or_else(|| FieldError::NotANumber(field.into()))
-        }
+        Some(serde_json::Value::Number(n)) => n
+            .as_f64()
+            .ok_or_else(|| FieldError::NotANumber(field.into())),
         Some(serde_json::Value::Null) | None => {
             let entry = object
                 .get(NONFINITE_KEY)
@@ -107,15 +109,15 @@ mod tests {
         let m = json!({"a": 0.1, "b": -0.0, "nonfinite": {"c": "0x7ff8000000000001"}});
         assert_eq!(decode_real(&m, "a").unwrap().to_bits(), 0.1f64.to_bits());
         assert_eq!(decode_real(&m, "b").unwrap().to_bits(), (-0.0f64).to_bits());
-        assert_eq!(decode_real(&m, "c").unwrap().to_bits(), 0x7ff8_0000_0000_0001);
+        assert_eq!(
+            decode_real(&m, "c").unwrap().to_bits(),
+            0x7ff8_0000_0000_0001
+        );
         assert_eq!(
             bits_string(f64::NEG_INFINITY).to_string(),
             "0xfff0000000000000"
         );
-        assert_eq!(
-            decode_real(&m, "d"),
-            Err(FieldError::Missing("d".into()))
-        );
+        assert_eq!(decode_real(&m, "d"), Err(FieldError::Missing("d".into())));
         let bad = json!({"nonfinite": {"x": "0x7FF8000000000000"}, "y": true});
         assert!(matches!(
             decode_real(&bad, "x"),

@@ -84,15 +84,20 @@ impl fmt::Display for LogReport {
             .path
             .as_ref()
             .map_or_else(|| "(stream)".into(), |p| p.display().to_string());
-        let written =
-            |total: u64, dropped: u64, lost: u64| total.saturating_sub(dropped).saturating_sub(lost);
+        let written = |total: u64, dropped: u64, lost: u64| {
+            total.saturating_sub(dropped).saturating_sub(lost)
+        };
         write!(
             f,
             "log {path}: {} records and {} events, {} bytes, {}; dropped {}, lost {}",
             written(self.pushed.records, self.dropped.records, self.lost.records),
             written(self.pushed.events, self.dropped.events, self.lost.events),
             self.bytes,
-            if self.finalized { "finalized" } else { "not finalized" },
+            if self.finalized {
+                "finalized"
+            } else {
+                "not finalized"
+            },
             self.dropped.total(),
             self.lost.total(),
         )?;

@@ -67,8 +67,7 @@ impl McapSink {
             source,
         })?;
         let hooks = options.test_hooks;
-        let writer =
-            LogWriter::with_failure_after(file, &options.writer, hooks.fail_after_bytes)?;
+        let writer = LogWriter::with_failure_after(file, &options.writer, hooks.fail_after_bytes)?;
         let (producer, consumer) = RingBuffer::new(options.capacity.max(1));
         let (control, control_rx) = mpsc::channel();
         let thread = WriterThread {

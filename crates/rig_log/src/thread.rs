@@ -23,6 +23,9 @@ use crate::report::LogReport;
 use crate::writer::LogWriter;
 
 /// What goes through the queue: plain `Copy` data, so pushing never allocates.
+// Boxing the record would allocate on the loop's thread, which is what the queue avoids; its
+// slots are preallocated at the size of the largest variant anyway.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, Copy)]
 pub(crate) enum Item {
     /// One tick.

@@ -146,7 +146,12 @@ impl<W: Write> LogWriter<W> {
                 .add_schema(&spec.schema_name, SCHEMA_ENCODING, &schema)
                 .map_err(LogError::Write)?;
             *id = mcap
-                .add_channel(schema_id, &spec.topic, MESSAGE_ENCODING, &Default::default())
+                .add_channel(
+                    schema_id,
+                    &spec.topic,
+                    MESSAGE_ENCODING,
+                    &Default::default(),
+                )
                 .map_err(LogError::Write)?;
         }
         Ok(Self {

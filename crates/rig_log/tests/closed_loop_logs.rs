@@ -7,8 +7,8 @@ mod common;
 
 use abs_rt::controller::{ControllerKind, ControllerParams, Inputs};
 use common::{
-    Logged, assert_events_match, assert_log_matches_records, count_with_message_stream,
-    run_info, run_logged, scratch, validate_every_message,
+    Logged, assert_events_match, assert_log_matches_records, count_with_message_stream, run_info,
+    run_logged, scratch, validate_every_message,
 };
 use rig_log::metadata::{self, keys, names};
 use rig_log::{SinkOptions, read_log};
@@ -63,20 +63,31 @@ fn check_log(name: &str, logged: &Logged, path: &std::path::Path) -> rig_log::Lo
 fn every_builtin_scenario_logs_every_tick_exactly() {
     for name in BUILTIN_SCENARIOS {
         let path = scratch(&format!("gs-{name}.mcap"));
-        let options = RunOptions::from_scenario(Scenario::builtin(name).unwrap(), Some("gs"))
-            .unwrap();
+        let options =
+            RunOptions::from_scenario(Scenario::builtin(name).unwrap(), Some("gs")).unwrap();
         let logged = run_logged(options, Direct, SinkOptions::new(&path, run_info(name)));
         let log = check_log(name, &logged, &path);
 
         // the first and last events are the brake request and the stop
         let events = &log.channel("/events").unwrap().messages;
-        assert!(events[0].value["message"].as_str().unwrap().starts_with("brake request"));
-        assert!(events.last().unwrap().value["message"].as_str().unwrap().starts_with("stop"));
+        assert!(
+            events[0].value["message"]
+                .as_str()
+                .unwrap()
+                .starts_with("brake request")
+        );
+        assert!(
+            events.last().unwrap().value["message"]
+                .as_str()
+                .unwrap()
+                .starts_with("stop")
+        );
         if name.contains("-to-") {
             assert!(
-                events
-                    .iter()
-                    .any(|m| m.value["message"].as_str().unwrap().starts_with("road change")),
+                events.iter().any(|m| m.value["message"]
+                    .as_str()
+                    .unwrap()
+                    .starts_with("road change")),
                 "{name}"
             );
         }
@@ -113,7 +124,11 @@ fn non_finite_and_subnormal_inputs_round_trip_bit_for_bit() {
     let path = scratch("oracle-faults.mcap");
     let scenario = Scenario::builtin("wet-to-frozen").unwrap();
     let options = RunOptions::from_scenario(scenario, Some("oracle")).unwrap();
-    let logged = run_logged(options, MuFaults, SinkOptions::new(&path, run_info("wet-to-frozen")));
+    let logged = run_logged(
+        options,
+        MuFaults,
+        SinkOptions::new(&path, run_info("wet-to-frozen")),
+    );
     // the faults did reach the controller (which schedules on its estimate where the value
     // is not finite)
     let delivered: Vec<u64> = logged
@@ -164,28 +179,44 @@ fn metadata_rebuilds_the_run() {
     assert_eq!(run(keys::PACING), "AsFastAsPossible");
 
     // the scenario, as written and resolved
-    assert_eq!(log.metadata_value(names::SCENARIO, keys::AS_WRITTEN), Some(text.as_str()));
-    let resolved = log.metadata_value(names::SCENARIO, keys::RESOLVED_TOML).unwrap();
-    assert_eq!(Scenario::from_toml_str(resolved, "log", true).unwrap(), scenario);
+    assert_eq!(
+        log.metadata_value(names::SCENARIO, keys::AS_WRITTEN),
+        Some(text.as_str())
+    );
+    let resolved = log
+        .metadata_value(names::SCENARIO, keys::RESOLVED_TOML)
+        .unwrap();
+    assert_eq!(
+        Scenario::from_toml_str(resolved, "log", true).unwrap(),
+        scenario
+    );
     // the parameters deserialize back to the same values
     let plant: PlantParams =
-        serde_json::from_str(log.metadata_value(names::PLANT, keys::PARAMS_JSON).unwrap())
-            .unwrap();
+        serde_json::from_str(log.metadata_value(names::PLANT, keys::PARAMS_JSON).unwrap()).unwrap();
     assert_eq!(plant, scenario.plant);
-    let params: ControllerParams =
-        serde_json::from_str(log.metadata_value(names::CONTROLLER, keys::PARAMS_JSON).unwrap())
-            .unwrap();
+    let params: ControllerParams = serde_json::from_str(
+        log.metadata_value(names::CONTROLLER, keys::PARAMS_JSON)
+            .unwrap(),
+    )
+    .unwrap();
     assert_eq!(params, controller);
     assert_eq!(params.kind, ControllerKind::Pi);
-    assert_eq!(log.metadata_value(names::CONTROLLER, keys::NAME), Some("pi"));
-    let estimator: abs_rt::EstimatorParams =
-        serde_json::from_str(log.metadata_value(names::ESTIMATOR, keys::PARAMS_JSON).unwrap())
-            .unwrap();
+    assert_eq!(
+        log.metadata_value(names::CONTROLLER, keys::NAME),
+        Some("pi")
+    );
+    let estimator: abs_rt::EstimatorParams = serde_json::from_str(
+        log.metadata_value(names::ESTIMATOR, keys::PARAMS_JSON)
+            .unwrap(),
+    )
+    .unwrap();
     assert_eq!(estimator, controller.estimator);
     // the summary written at the end
-    let summary: serde_json::Value =
-        serde_json::from_str(log.metadata_value(names::SUMMARY, keys::SUMMARY_JSON).unwrap())
-            .unwrap();
+    let summary: serde_json::Value = serde_json::from_str(
+        log.metadata_value(names::SUMMARY, keys::SUMMARY_JSON)
+            .unwrap(),
+    )
+    .unwrap();
     assert_eq!(summary["steps"].as_u64(), Some(logged.summary.steps));
     assert_eq!(
         log.metadata_value(names::SUMMARY, keys::STOP_REASON),

@@ -119,9 +119,15 @@ fn a_writer_that_fails_midway_loses_the_rest_and_leaves_a_readable_file() {
     assert_eq!(report.pushed, full.report.pushed);
     assert_eq!(report.dropped.total(), 0);
     // the error, once, and the count lost
-    let error = report.error.as_ref().expect("the injected failure is reported");
+    let error = report
+        .error
+        .as_ref()
+        .expect("the injected failure is reported");
     assert!(matches!(error, LogError::Write(_)), "{error}");
-    assert!(error.to_string().contains("injected write failure"), "{error}");
+    assert!(
+        error.to_string().contains("injected write failure"),
+        "{error}"
+    );
     assert!(!report.finalized);
     assert_eq!(report.bytes, budget);
     assert!(report.lost.records > 0 && report.lost.records < report.pushed.records);
@@ -149,7 +155,11 @@ fn a_writer_that_fails_midway_loses_the_rest_and_leaves_a_readable_file() {
     for channel in &log.channels {
         let n = channel.messages.len() as u64;
         assert_eq!(counts[&channel.topic] as u64, n, "{}", channel.topic);
-        assert!(n >= report.messages(&channel.topic).unwrap(), "{}", channel.topic);
+        assert!(
+            n >= report.messages(&channel.topic).unwrap(),
+            "{}",
+            channel.topic
+        );
     }
     let recovered = log.channel("/abs/control").unwrap().messages.len() as u64;
     assert!(recovered < report.pushed.records);

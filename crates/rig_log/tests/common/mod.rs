@@ -175,17 +175,16 @@ pub fn assert_events_prefix_match(log: &Log, events: &[Event], period_ns: u64) {
     for (m, e) in channel.messages.iter().zip(events) {
         let ns = e.tick * period_ns;
         assert_eq!(m.log_time_ns, ns);
-        assert_eq!(m.value["timestamp"]["sec"].as_u64(), Some(ns / 1_000_000_000));
+        assert_eq!(
+            m.value["timestamp"]["sec"].as_u64(),
+            Some(ns / 1_000_000_000)
+        );
         assert_eq!(
             m.value["timestamp"]["nsec"].as_u64(),
             Some(ns % 1_000_000_000)
         );
         assert_eq!(m.value["name"], "absrig");
         let text = m.value["message"].as_str().unwrap();
-        assert!(
-            text.starts_with(e.kind.label()),
-            "{text} for {:?}",
-            e.kind
-        );
+        assert!(text.starts_with(e.kind.label()), "{text} for {:?}", e.kind);
     }
 }
