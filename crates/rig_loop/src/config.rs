@@ -39,7 +39,7 @@ pub fn controller_kind(
     };
     ControllerKind::from_name(name).ok_or_else(|| SetupError::UnknownController {
         origin,
-        name: name.to_string(),
+        name: shown_key(name),
         allowed: controller_names().join(", "),
     })
 }
@@ -108,10 +108,24 @@ fn number(key: &str, v: &toml::Value) -> Result<f64, SetupError> {
 
 fn invalid(key: &str, value: &toml::Value, message: &str) -> SetupError {
     SetupError::EstimatorValue {
-        key: key.to_string(),
-        value: value.to_string(),
+        key: shown_key(key),
+        value: shown(value),
         message: message.to_string(),
     }
+}
+
+/// A value as the user wrote it, for a message: numbers in their shortest form, anything
+/// else cut to [`rig_sim::fmt::ECHO_MAX_CHARS`].
+fn shown(value: &toml::Value) -> String {
+    match value {
+        toml::Value::Float(x) => crate::fmt::number(*x),
+        other => rig_sim::fmt::cut(&other.to_string(), rig_sim::fmt::ECHO_MAX_CHARS).into_owned(),
+    }
+}
+
+/// A key as the user wrote it, cut to [`rig_sim::fmt::ECHO_MAX_CHARS`].
+fn shown_key(key: &str) -> String {
+    rig_sim::fmt::cut(key, rig_sim::fmt::ECHO_MAX_CHARS).into_owned()
 }
 
 /// Apply a scenario's `[estimator]` table to the estimator's parameters, then validate them.
@@ -175,7 +189,7 @@ pub fn apply_estimator_overrides(
             "rig" => apply_rig_overrides(params, value)?,
             _ => {
                 return Err(SetupError::EstimatorKey {
-                    key: key.clone(),
+                    key: shown_key(key),
                     message: "unknown key (allowed: initial_alpha, measurement, model, rig)".into(),
                 });
             }
@@ -209,7 +223,7 @@ fn apply_rig_overrides(
             "lever_angle_deg" => &mut r.lever_angle_deg,
             _ => {
                 return Err(SetupError::EstimatorKey {
-                    key: full,
+                    key: shown_key(&full),
                     message: "unknown key".into(),
                 });
             }
@@ -277,7 +291,7 @@ mod tests {
             msg("encoder_counts_per_rev = 0\n").contains("estimator.encoder_counts_per_rev = 0")
         );
         assert!(msg("encoder_counts_per_rev = 1.5\n").contains("integer"));
-        assert!(msg("period_s = 1.0\n").contains("estimator.period_s = 1.0"));
+        assert!(msg("period_s = 1.0\n").contains("estimator.period_s = 1:"));
     }
 
     #[test]

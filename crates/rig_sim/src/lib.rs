@@ -30,6 +30,7 @@
 //! same run on every machine, which the replay tests rely on.
 #![deny(missing_docs)]
 
+pub mod fmt;
 mod params;
 mod rng;
 mod road;
@@ -52,7 +53,7 @@ pub use sim::{
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ConfigError {
     /// A number outside its allowed range (NaN and infinities included).
-    #[error("{key} = {value}: outside the allowed range {allowed}")]
+    #[error("{key} = {}: outside the allowed range {allowed}", fmt::number(*.value))]
     OutOfRange {
         /// Dotted key, e.g. `rig.upper_inertia_kg_m2`.
         key: String,
@@ -91,7 +92,7 @@ pub enum ConfigError {
     Toml {
         /// File name (or `<string>`).
         path: String,
-        /// The parser's message (names the key and the line).
+        /// The parser's message (names the key and the line), bounded ([`fmt::toml_error`]).
         message: String,
     },
     /// The file could not be read.
@@ -103,7 +104,7 @@ pub enum ConfigError {
         message: String,
     },
     /// Unknown built-in scenario name.
-    #[error("unknown scenario '{name}': use a built-in name ({}) or a .toml file", BUILTIN_SCENARIOS.join(", "))]
+    #[error("unknown scenario '{}': use a built-in name ({}) or a .toml file", fmt::cut(.name, fmt::ECHO_MAX_CHARS), BUILTIN_SCENARIOS.join(", "))]
     UnknownScenario {
         /// The name given.
         name: String,

@@ -13,6 +13,7 @@ use lugre::{DynamicModel, LugreParams};
 use serde::{Deserialize, Serialize};
 
 use crate::ConfigError;
+use crate::fmt::number;
 
 /// Mechanical parameters of the rig (Eq. 5-8): the shared [`rig_model::RigMechanics`]
 /// (bearing torques, lever `sin`/`cos`, static normal force, ... are its methods). Its TOML
@@ -220,7 +221,7 @@ fn positive(table: &str, field: &str, value: f64, max: f64) -> Result<(), Config
         Err(ConfigError::OutOfRange {
             key: key(table, field),
             value,
-            allowed: format!("(0, {max}]"),
+            allowed: format!("(0, {}]", number(max)),
         })
     }
 }
@@ -232,7 +233,7 @@ fn non_negative(table: &str, field: &str, value: f64, max: f64) -> Result<(), Co
         Err(ConfigError::OutOfRange {
             key: key(table, field),
             value,
-            allowed: format!("[0, {max}]"),
+            allowed: format!("[0, {}]", number(max)),
         })
     }
 }
@@ -250,7 +251,7 @@ pub(crate) fn in_range(
         Err(ConfigError::OutOfRange {
             key: key(table, field),
             value,
-            allowed: format!("[{lo}, {hi}]"),
+            allowed: format!("[{}, {}]", number(lo), number(hi)),
         })
     }
 }

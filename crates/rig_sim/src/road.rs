@@ -17,6 +17,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::ConfigError;
+use crate::fmt::number;
 
 /// One change of road surface.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -105,7 +106,10 @@ impl RoadProfile {
                         return Err(ConfigError::OutOfRange {
                             key: format!("{k}.at_time_s"),
                             value: t,
-                            allowed: format!("finite and >= {last_time} (changes in time order)"),
+                            allowed: format!(
+                                "finite and >= {} (changes in time order)",
+                                number(last_time)
+                            ),
                         });
                     }
                     last_time = t;
@@ -115,7 +119,10 @@ impl RoadProfile {
                         return Err(ConfigError::OutOfRange {
                             key: format!("{k}.at_distance_m"),
                             value: d,
-                            allowed: format!("finite and >= {last_distance} (changes in order)"),
+                            allowed: format!(
+                                "finite and >= {} (changes in order)",
+                                number(last_distance)
+                            ),
                         });
                     }
                     last_distance = d;
@@ -138,7 +145,11 @@ fn check_alpha(key: &str, alpha: f64) -> Result<(), ConfigError> {
         .map_err(|_| ConfigError::OutOfRange {
             key: key.to_string(),
             value: alpha,
-            allowed: format!("[{}, {}]", lugre::ALPHA_MIN, lugre::ALPHA_MAX),
+            allowed: format!(
+                "[{}, {}]",
+                number(lugre::ALPHA_MIN),
+                number(lugre::ALPHA_MAX)
+            ),
         })
 }
 

@@ -55,6 +55,7 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 
 use crate::ConfigError;
+use crate::fmt::toml_error;
 use crate::params::{PlantParams, in_range};
 use crate::road::RoadProfile;
 use crate::sim::{InitialState, Simulator, StopConditions};
@@ -175,7 +176,7 @@ impl Scenario {
             let rig_text = read(&rig_path)?;
             s.plant = toml::from_str(&rig_text).map_err(|e| ConfigError::Toml {
                 path: rig_path.display().to_string(),
-                message: e.to_string(),
+                message: toml_error(&rig_text, &e),
             })?;
         }
         if s.name.is_empty() {
@@ -191,7 +192,7 @@ impl Scenario {
     pub fn from_toml_str(text: &str, origin: &str, validate: bool) -> Result<Self, ConfigError> {
         let value: toml::Table = toml::from_str(text).map_err(|e| ConfigError::Toml {
             path: origin.to_string(),
-            message: e.to_string(),
+            message: toml_error(text, &e),
         })?;
         if value.contains_key("rig_file") && value.contains_key("plant") {
             return Err(ConfigError::Invalid {
@@ -201,7 +202,7 @@ impl Scenario {
         }
         let s: Self = toml::from_str(text).map_err(|e| ConfigError::Toml {
             path: origin.to_string(),
-            message: e.to_string(),
+            message: toml_error(text, &e),
         })?;
         if validate {
             s.validate()?;
@@ -220,7 +221,10 @@ impl Scenario {
             return Err(ConfigError::OutOfRange {
                 key: "initial_speed_kmh".into(),
                 value: self.initial_speed_kmh,
-                allowed: format!("({}, 200] (above stop.speed_kmh)", self.stop.speed_kmh),
+                allowed: format!(
+                    "({}, 200] (above stop.speed_kmh)",
+                    crate::fmt::number(self.stop.speed_kmh)
+                ),
             });
         }
         if !(self.stop.time_limit_s.is_finite()

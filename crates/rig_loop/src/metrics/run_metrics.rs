@@ -198,13 +198,15 @@ impl RunMetrics {
         for (i, c) in self.scenario.road.changes.iter().enumerate() {
             if let Some(at) = c.at_time_s.filter(|at| *at >= last.time_s) {
                 out.push(format!(
-                    "road.changes[{i}].at_time_s = {at}: after the stop at {:.3} s, the change never happened",
+                    "road.changes[{i}].at_time_s = {}: after the stop at {:.3} s, the change never happened",
+                    crate::fmt::number(at),
                     last.time_s
                 ));
             }
             if let Some(at) = c.at_distance_m.filter(|at| *at >= last.road_distance_m) {
                 out.push(format!(
-                    "road.changes[{i}].at_distance_m = {at}: beyond the stop at {:.3} m, the change never happened",
+                    "road.changes[{i}].at_distance_m = {}: beyond the stop at {:.3} m, the change never happened",
+                    crate::fmt::number(at),
                     last.road_distance_m
                 ));
             }
