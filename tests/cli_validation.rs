@@ -37,6 +37,75 @@ fn assert_refused(dir: &Scratch, toml: &str, needles: &[&str]) -> String {
     err
 }
 
+/// Finite but absurd parameters gave `null` (NaN) figures with exit 0 (or 3): each is now
+/// refused, naming the key as written, the value in its shortest form and the allowed range.
+#[test]
+fn absurd_parameters_are_refused_with_key_value_and_range() {
+    let dir = Scratch::new("val-absurd");
+    let cases = [
+        (
+            "[plant.friction.lugre]\nsigma2_s_per_m = 1e300\n",
+            "plant.friction.lugre.sigma2_s_per_m = 1e300: outside the allowed range [0, 0.1]",
+        ),
+        (
+            "[plant.friction.lugre]\nsigma1_s_per_m = 1e300\n",
+            "plant.friction.lugre.sigma1_s_per_m = 1e300: outside the allowed range [0, 50]",
+        ),
+        (
+            "[plant.rig]\nlever_length_m = 5e-324\n",
+            "plant.rig.lever_length_m = 5e-324: outside the allowed range [0.05, 2]",
+        ),
+        (
+            "[plant.rig]\nlower_inertia_kg_m2 = 5e-324\n",
+            "plant.rig.lower_inertia_kg_m2 = 5e-324: outside the allowed range [0.0001, 1]",
+        ),
+        (
+            "[plant.rig]\nlower_radius_m = 5e-324\n",
+            "plant.rig.lower_radius_m = 5e-324: outside the allowed range [0.01, 1]",
+        ),
+        (
+            "[plant.actuator]\nrate_per_s = 1e300\n",
+            "plant.actuator.rate_per_s = 1e300: outside the allowed range [1, 10000]",
+        ),
+        (
+            "[plant.friction.lugre]\nstribeck_exponent = 1e-300\n",
+            "plant.friction.lugre.stribeck_exponent = 1e-300: outside the allowed range [0.1, 5]",
+        ),
+        (
+            "[[road.changes]]\nat_time_s = 1e300\nalpha = 1.0\n",
+            "road.changes[0].at_time_s = 1e300: outside the allowed range [0, 600]",
+        ),
+    ];
+    for (table, message) in cases {
+        let toml = format!("[road]\ninitial_alpha = 0.5\n{table}");
+        let err = assert_refused(&dir, &toml, &[message]);
+        assert!(err.len() < 300, "{err}");
+    }
+}
+
+/// `[estimator.rig]` goes through the plant's range checks and names the key as written
+/// (`lever_angle_deg = 95` was `estimator parameter rig.lever_angle_deg = 95 is out of range`;
+/// a subnormal radius was accepted).
+#[test]
+fn estimator_rig_keys_are_checked_like_the_plants() {
+    let dir = Scratch::new("val-estimator");
+    assert_refused(
+        &dir,
+        "[road]\ninitial_alpha = 0.5\n[estimator.rig]\nlever_angle_deg = 95\n",
+        &["estimator.rig.lever_angle_deg = 95: outside the allowed range [1, 89]"],
+    );
+    assert_refused(
+        &dir,
+        "[road]\ninitial_alpha = 0.5\n[estimator.rig]\nlower_radius_m = 5e-324\n",
+        &["estimator.rig.lower_radius_m = 5e-324: outside the allowed range [0.01, 1]"],
+    );
+    assert_refused(
+        &dir,
+        "[road]\ninitial_alpha = 0.5\n[estimator]\nperiod_s = 1e300\n",
+        &["estimator.period_s = 1e300: outside the allowed range"],
+    );
+}
+
 /// Very large or tiny numbers were printed as 300-880-digit decimals, and a 5 MB one-line
 /// file echoed 10 MB to stderr: numbers print in their shortest form, echoed input is cut.
 #[test]

@@ -10,19 +10,22 @@
 //! mismatch (`mismatches`).
 //!
 //! `[estimator]` keys: `initial_alpha` (in [0.05, 2]), `measurement` (`"both"` or
-//! `"upper"`), `model` (`"average-lumped"` or `"point-contact"`), `period_s` (in [1e-5, 0.1]),
-//! `encoder_counts_per_rev` (an integer in [1, 16777216]), and a table `[estimator.rig]`
-//! with any of `upper_radius_m`, `lower_radius_m`, `upper_inertia_kg_m2`,
-//! `lower_inertia_kg_m2`, `upper_viscous_nm_s`, `lower_viscous_nm_s`, `upper_static_nm`,
-//! `lower_static_nm`, `lever_torque_nm`, `lever_length_m`, `lever_angle_deg` (the fields of
-//! `rig_model::RigMechanics`, the plant's and the estimator's type). Unknown keys and wrong
-//! types are errors naming the key.
+//! `"upper"`), `model` (`"average-lumped"` or `"point-contact"`), `period_s` and
+//! `encoder_counts_per_rev` (the ranges of the plant's keys: [1e-5, 0.01] s, an integer in
+//! [256, 1048576]), and a table `[estimator.rig]` with any of `upper_radius_m`,
+//! `lower_radius_m`, `upper_inertia_kg_m2`, `lower_inertia_kg_m2`, `upper_viscous_nm_s`,
+//! `lower_viscous_nm_s`, `upper_static_nm`, `lower_static_nm`, `lever_torque_nm`,
+//! `lever_length_m`, `lever_angle_deg` (the fields of `rig_model::RigMechanics`, the plant's
+//! and the estimator's type), checked against the same ranges as `[plant.rig]`
+//! (`rig_sim::validate_rig`). Unknown keys and wrong types are errors naming the key; values
+//! outside their range name the key as written (`estimator.rig.lever_angle_deg = 95:
+//! outside the allowed range [1, 89]`).
 
 use abs_rt::EstimatorParams;
 use abs_rt::controller::{ControllerKind, ControllerParams};
 use abs_rt::road_estimator::MeasurementMode;
 use lugre::DynamicModel;
-use rig_sim::Scenario;
+use rig_sim::{Scenario, ranges};
 
 use crate::error::SetupError;
 
@@ -95,14 +98,17 @@ pub fn quantization_std_rad(counts_per_rev: u32) -> f64 {
 }
 
 fn number(key: &str, v: &toml::Value) -> Result<f64, SetupError> {
-    let x = match v {
-        toml::Value::Float(f) => *f,
-        toml::Value::Integer(i) => *i as f64,
-        other => return Err(invalid(key, other, "expected a number")),
-    };
-    if !x.is_finite() {
-        return Err(invalid(key, v, "must be finite"));
+    match v {
+        toml::Value::Float(f) => Ok(*f),
+        toml::Value::Integer(i) => Ok(*i as f64),
+        other => Err(invalid(key, other, "expected a number")),
     }
+}
+
+/// A number inside `range`, else an error naming `estimator.<key>`, the value and the range.
+fn number_in(key: &str, v: &toml::Value, range: rig_sim::Range) -> Result<f64, SetupError> {
+    let x = number(key, v)?;
+    range.check(&format!("estimator.{}", shown_key(key)), x)?;
     Ok(x)
 }
 
@@ -136,21 +142,7 @@ pub fn apply_estimator_overrides(
     let Some(table) = table else { return Ok(()) };
     for (key, value) in table {
         match key.as_str() {
-            "initial_alpha" => {
-                let a = number(key, value)?;
-                if !(lugre::ALPHA_MIN..=lugre::ALPHA_MAX).contains(&a) {
-                    return Err(invalid(
-                        key,
-                        value,
-                        &format!(
-                            "outside the allowed range [{}, {}]",
-                            lugre::ALPHA_MIN,
-                            lugre::ALPHA_MAX
-                        ),
-                    ));
-                }
-                params.initial_alpha = a;
-            }
+            "initial_alpha" => params.initial_alpha = number_in(key, value, ranges::ALPHA)?,
             "measurement" => {
                 params.measurement = match value.as_str() {
                     Some("both") => MeasurementMode::BothEncoders,
@@ -171,26 +163,27 @@ pub fn apply_estimator_overrides(
                     }
                 }
             }
-            "period_s" => {
-                let t = number(key, value)?;
-                if !(1e-5..=0.1).contains(&t) {
-                    return Err(invalid(key, value, "outside the allowed range [1e-5, 0.1]"));
-                }
-                params.period_s = t;
-            }
+            "period_s" => params.period_s = number_in(key, value, ranges::PERIOD_S)?,
             "encoder_counts_per_rev" => {
-                let counts = value
-                    .as_integer()
-                    .and_then(|c| u32::try_from(c).ok())
-                    .filter(|c| (1..=1 << 24).contains(c))
-                    .ok_or_else(|| invalid(key, value, "expected an integer in [1, 16777216]"))?;
-                set_encoder(params, counts);
+                let range = ranges::ENCODER_COUNTS_PER_REV;
+                let Some(counts) = value.as_integer() else {
+                    let message = format!("expected an integer in {range}");
+                    return Err(invalid(key, value, &message));
+                };
+                range.check("estimator.encoder_counts_per_rev", counts as f64)?;
+                // inside the range, so a u32
+                set_encoder(params, counts as u32);
             }
-            "rig" => apply_rig_overrides(params, value)?,
+            "rig" => {
+                apply_rig_overrides(params, value)?;
+                rig_sim::validate_rig(&params.rig, "estimator.rig")?;
+            }
             _ => {
                 return Err(SetupError::EstimatorKey {
                     key: shown_key(key),
-                    message: "unknown key (allowed: initial_alpha, measurement, model, rig)".into(),
+                    message: "unknown key (allowed: initial_alpha, measurement, model, period_s, \
+                              encoder_counts_per_rev, rig)"
+                        .into(),
                 });
             }
         }

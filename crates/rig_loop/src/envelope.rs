@@ -116,13 +116,21 @@ pub fn check_estimator_envelope(
 ) -> Result<(), SetupError> {
     let envelope = envelope_speed_m_s(scenario, est);
     if scenario.initial_speed_m_s() > envelope {
+        let rig = &scenario.plant.rig;
+        let (radius_key, radius) = if rig.upper_radius_m <= rig.lower_radius_m {
+            ("upper_radius_m", rig.upper_radius_m)
+        } else {
+            ("lower_radius_m", rig.lower_radius_m)
+        };
         return Err(SetupError::OutsideEnvelope(format!(
             "initial_speed_kmh = {}: above the controller's envelope of {} km/h (its road \
-             estimator accepts wheel speeds up to max_wheel_speed_rad_s = {} rad/s; faster, \
-             every encoder sample would be rejected and the controller would never brake)",
+             estimator accepts wheel speeds up to max_wheel_speed_rad_s = {} rad/s, on the \
+             wheel of plant.rig.{radius_key} = {} m; faster, every encoder sample would be \
+             rejected and the controller would never brake)",
             crate::fmt::number(scenario.initial_speed_kmh),
             kmh(envelope),
-            crate::fmt::number(est.max_wheel_speed_rad_s)
+            crate::fmt::number(est.max_wheel_speed_rad_s),
+            crate::fmt::number(radius)
         )));
     }
     Ok(())

@@ -39,7 +39,7 @@ mod sim;
 
 pub use params::{
     ActuatorParams, DEFAULT_PERIOD_S, DEFAULT_SUBSTEPS, FrictionParams, NoiseParams, PlantParams,
-    RigParams, SensorParams,
+    Range, RigParams, SensorParams, plant_ranges, ranges, validate_rig,
 };
 pub use rng::SplitMix64;
 pub use road::{RoadChange, RoadProfile, RoadTransition};
@@ -86,6 +86,14 @@ pub enum ConfigError {
         angle_deg: f64,
         /// Largest friction coefficient on the scenario's roads.
         mu_max: f64,
+    },
+    /// A value of the plant parameter file that a scenario names (`rig_file`) is invalid.
+    #[error("{path}: {error}")]
+    RigFile {
+        /// The file, as the scenario names it.
+        path: String,
+        /// What is wrong (keys as written in that file).
+        error: Box<ConfigError>,
     },
     /// The TOML text could not be parsed (unknown key, wrong type, syntax).
     #[error("{path}: {message}")]

@@ -17,7 +17,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::ConfigError;
-use crate::fmt::number;
+use crate::params::{Range, ranges};
 
 /// One change of road surface.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -92,39 +92,24 @@ impl RoadProfile {
             .fold(self.initial_alpha, f64::min)
     }
 
-    /// Check alphas and triggers; `table` prefixes key names in messages.
+    /// Check alphas and triggers against their ranges ([`crate::ranges`]); `table`
+    /// prefixes key names in messages. Changes of one trigger kind come in the order they
+    /// occur; time- and distance-triggered changes may be mixed.
     pub fn validate(&self, table: &str) -> Result<(), ConfigError> {
-        check_alpha(&format!("{table}.initial_alpha"), self.initial_alpha)?;
+        ranges::ALPHA.check(&format!("{table}.initial_alpha"), self.initial_alpha)?;
         let mut last_time = 0.0f64;
         let mut last_distance = 0.0f64;
         for (i, c) in self.changes.iter().enumerate() {
             let k = format!("{table}.changes[{i}]");
-            check_alpha(&format!("{k}.alpha"), c.alpha)?;
+            ranges::ALPHA.check(&format!("{k}.alpha"), c.alpha)?;
             match (c.at_time_s, c.at_distance_m) {
                 (Some(t), None) => {
-                    if !t.is_finite() || t < last_time {
-                        return Err(ConfigError::OutOfRange {
-                            key: format!("{k}.at_time_s"),
-                            value: t,
-                            allowed: format!(
-                                "finite and >= {} (changes in time order)",
-                                number(last_time)
-                            ),
-                        });
-                    }
+                    in_order(&format!("{k}.at_time_s"), t, ranges::AT_TIME_S, last_time)?;
                     last_time = t;
                 }
                 (None, Some(d)) => {
-                    if !d.is_finite() || d < last_distance {
-                        return Err(ConfigError::OutOfRange {
-                            key: format!("{k}.at_distance_m"),
-                            value: d,
-                            allowed: format!(
-                                "finite and >= {} (changes in order)",
-                                number(last_distance)
-                            ),
-                        });
-                    }
+                    let key = format!("{k}.at_distance_m");
+                    in_order(&key, d, ranges::AT_DISTANCE_M, last_distance)?;
                     last_distance = d;
                 }
                 _ => {
@@ -139,18 +124,20 @@ impl RoadProfile {
     }
 }
 
-fn check_alpha(key: &str, alpha: f64) -> Result<(), ConfigError> {
-    lugre::LugreParams::check_alpha(alpha)
-        .map(|_| ())
-        .map_err(|_| ConfigError::OutOfRange {
+/// A trigger inside its range and not before the previous one of its kind.
+fn in_order(key: &str, value: f64, range: Range, last: f64) -> Result<(), ConfigError> {
+    range.check(key, value)?;
+    if value < last {
+        return Err(ConfigError::OutOfRange {
             key: key.to_string(),
-            value: alpha,
+            value,
             allowed: format!(
-                "[{}, {}]",
-                number(lugre::ALPHA_MIN),
-                number(lugre::ALPHA_MAX)
+                "{} (changes of one trigger kind in the order they occur)",
+                Range::closed(last, range.hi)
             ),
-        })
+        });
+    }
+    Ok(())
 }
 
 /// Run-time state of a profile: where each boundary entered the patch.

@@ -2,11 +2,16 @@
 //!
 //! ## TOML schema (every key optional unless marked; unknown keys are rejected)
 //!
+//! Each number has an allowed range, checked by [`Scenario::validate`] (errors name the key
+//! as written, the value and the range); the ranges are plausible for a rig like the
+//! documented Inteco one (ERRATA, "The rig"), most a factor of about 10 around its figures
+//! (the reasons below, and in [`crate::ranges`]). The values shown are the defaults.
+//!
 //! ```toml
 //! name = "my-run"                 # label for reports (default: the file stem)
-//! initial_speed_kmh = 50.0        # road speed at brake onset (km/h), (stop speed, 200]
-//! rig_file = "my_rig.toml"        # optional plant parameter file (PlantParams schema),
-//!                                 # relative to this file; excludes [plant]
+//! initial_speed_kmh = 50.0        # road speed at brake onset (km/h), (stop.speed_kmh, 200]
+//! rig_file = "my_rig.toml"        # optional plant parameter file (the [plant] keys below,
+//!                                 # without "plant."), relative to this file; excludes [plant]
 //! controller = "gs"               # optional, for the application: the controller to run:
 //!                                 # "gs" (gain-scheduled LPV), "oracle", "lqr-fixed", "pi",
 //!                                 # "bang-bang" or "none"; the simulator does not read it
@@ -15,34 +20,102 @@
 //! initial_alpha = 0.5             # required, [0.05, 2]
 //! transition = "blend"            # optional: "blend" (default, alpha blends while the
 //!                                 # boundary crosses the patch, ERRATA 15) or "step"
-//! [[road.changes]]                # zero or more, in order
-//! at_time_s = 0.5                 # after brake onset (s) ... or at_distance_m (m)
-//! alpha = 1.0
+//! [[road.changes]]                # zero or more; each at its own trigger, applied in the
+//!                                 # order they occur (time and distance triggers may mix;
+//!                                 # changes of one kind in order)
+//! at_time_s = 0.5                 # after brake onset (s), [0, 600] ... or
+//!                                 # at_distance_m (m of road surface), [0, 40000]
+//! alpha = 1.0                     # [0.05, 2]
 //!
 //! [stop]
-//! speed_kmh = 10.0                # stop when r2 w2 falls below (km/h), [0.5, initial)
+//! speed_kmh = 10.0                # stop when r2 w2 falls below (km/h), [0.5, 200]
+//!                                 # (and below initial_speed_kmh)
 //! time_limit_s = 10.0             # (0, 600]
-//! locked_for_s = 0.5              # optional: stop after this long locked (s)
+//! locked_for_s = 0.5              # optional: stop after this long locked (s), [0, 600]
 //!
-//! [plant]                         # overrides of the documented rig (see PlantParams):
-//! period_s = 0.001                # tables rig, actuator, sensors, friction, noise
-//! substeps = 2
+//! [plant]                         # overrides of the documented rig (see PlantParams)
+//! period_s = 0.001                # control period T (s), [0.00001, 0.01]
+//! substeps = 2                    # integration sub-steps per tick, [1, 1000]
 //! [plant.rig]
-//! upper_inertia_kg_m2 = 7.53e-3
+//! upper_radius_m = 0.0995         # r1 (m), [0.01, 1]
+//! lower_radius_m = 0.099          # r2 (m), [0.01, 1]
+//! upper_inertia_kg_m2 = 7.53e-3   # J1 (kg m^2), [0.0001, 1]
+//! lower_inertia_kg_m2 = 25.60e-3  # J2 (kg m^2), [0.0001, 1]
+//! upper_viscous_nm_s = 1.1874e-4  # d1 (N m s), [0, 0.01]
+//! lower_viscous_nm_s = 2.1468e-4  # d2 (N m s), [0, 0.01]
+//! upper_static_nm = 0.0032        # M10 (N m), [0, 1]
+//! lower_static_nm = 0.0925        # M20 (N m), [0, 1]
+//! lever_torque_nm = 19.62         # Mg (N m), [2, 200]
+//! lever_length_m = 0.370          # L of Eq. (8) (m), [0.05, 2]
+//! lever_angle_deg = 65.61         # phi of Eq. (8) (degrees), [1, 89]
+//! [plant.actuator]
+//! rate_per_s = 20.37              # c31 (1/s), [1, 10000]
+//! gain_nm = 15.24                 # b(u) = gain u - offset (N m), [1.5, 150]
+//! offset_nm = 6.21                # (N m), [0, 60], and below gain_nm
+//! threshold_duty = 0.415          # dead zone, [0, 1]
+//! [plant.sensors]
+//! encoder_counts_per_rev = 4096   # [256, 1048576]
+//! motor_max_accel_rad_s2 = 100.0  # (rad/s^2), [1, 10000]
+//! [plant.friction]
+//! model = "average-lumped"        # or "point-contact"
+//! [plant.friction.lugre]
+//! sigma0_per_m = 56.2             # (1/m), [1, 10000]
+//! sigma1_s_per_m = 0.59285426     # (s/m), [0, 50]
+//! sigma2_s_per_m = 0.00021564     # (s/m), [0, 0.1]
+//! mu_coulomb = 0.0599             # [0.01, 2]
+//! mu_static = 0.10782             # [0.01, 2], and >= mu_coulomb
+//! stribeck_speed_m_s = 12.5       # (m/s), [0.01, 100]
+//! stribeck_exponent = 0.5         # [0.1, 5]
+//! patch_length_m = 0.25           # contact patch of Eq. (4) (m), [0.01, 1]
 //! [plant.noise]
-//! seed = 1
-//! brake_torque_std_nm = 0.0
+//! seed = 1                        # any integer in [0, 2^63)
+//! brake_torque_std_nm = 0.0       # (N m), [0, 1]
 //!
 //! [estimator]                     # optional, for the application: overrides of the road
 //! initial_alpha = 0.3             # estimator's parameters, kept as an opaque table (the
 //! measurement = "both"            # simulator does not read it; the application validates
-//! model = "average-lumped"        # the keys). Expected: initial_alpha, measurement =
-//! [estimator.rig]                 # "both" | "upper", model = "average-lumped" |
-//! upper_inertia_kg_m2 = 7.53e-3   # "point-contact", and [estimator.rig] (the estimator's
-//! lower_inertia_kg_m2 = 25.60e-3  # own rig model: upper_inertia_kg_m2, lower_inertia_kg_m2,
-//!                                 # radii, bearing terms, ...) so that the estimator's model
-//!                                 # can differ from the plant's [plant.rig]
+//! model = "average-lumped"        # the keys). Expected: initial_alpha ([0.05, 2]),
+//! period_s = 0.001                # measurement = "both" | "upper", model =
+//! encoder_counts_per_rev = 4096   # "average-lumped" | "point-contact", period_s and
+//! [estimator.rig]                 # encoder_counts_per_rev (the ranges of [plant]'s), and
+//! upper_inertia_kg_m2 = 7.53e-3   # [estimator.rig]: the estimator's own rig model, the
+//! lower_inertia_kg_m2 = 25.60e-3  # keys and ranges of [plant.rig], so that the
+//!                                 # estimator's model can differ from the plant's
 //! ```
+//!
+//! Why these ranges (the documented rig's figure, then the range):
+//!
+//! | key | rig | range | reason |
+//! |---|---|---|---|
+//! | `period_s` | 0.001 | [1e-5, 0.01] | the vendor's 1 ms loop, 100x finer (the run's work budget bounds the cost) to 10x coarser |
+//! | `substeps` | 2 | [1, 1000] | the accuracy knob (2 is converged to 1e-5); the work budget bounds the cost |
+//! | `rig.*_radius_m` | 0.0995, 0.099 | [0.01, 1] | a factor 10 either side |
+//! | `rig.*_inertia_kg_m2` | 7.53e-3, 25.6e-3 | [1e-4, 1] | a factor 40 to 130 either side |
+//! | `rig.*_viscous_nm_s` | 1.2e-4, 2.1e-4 | [0, 0.01] | frictionless to 50x (1.4 N m at 50 km/h, a sixth of the brake) |
+//! | `rig.*_static_nm` | 0.0032, 0.0925 | [0, 1] | frictionless to 10x M20 (a ninth of the brake) |
+//! | `rig.lever_torque_nm` | 19.62 | [2, 200] | a factor 10 either side (static normal force 5.8 to 580 N) |
+//! | `rig.lever_length_m` | 0.37 | [0.05, 2] | a factor 7 below, 5 above |
+//! | `rig.lever_angle_deg` | 65.61 | [1, 89] | Eq. (8) degenerates at 0 and 90 degrees; coupled with the grippiest road (below) |
+//! | `actuator.rate_per_s` | 20.37 | [1, 10000] | brake lags from 0.1 ms (an instantaneous brake, as `examples/road_change_study.rs` uses) to 1 s (the rig's is 49 ms) |
+//! | `actuator.gain_nm` | 15.24 | [1.5, 150] | a factor 10 either side |
+//! | `actuator.offset_nm` | 6.21 | [0, 60] | none to 10x; below `gain_nm`, or the brake never brakes |
+//! | `actuator.threshold_duty` | 0.415 | [0, 1] | a PWM duty |
+//! | `sensors.encoder_counts_per_rev` | 4096 | [256, 1048576] | 16x coarser to 256x finer |
+//! | `sensors.motor_max_accel_rad_s2` | 100 | [1, 10000] | a factor 100 either side |
+//! | `friction.lugre.sigma0_per_m` | 56.2 (published 40) | [1, 10000] | small-slip slope `sigma0 L / 2` from 0.125 to 1250 |
+//! | `friction.lugre.sigma1_s_per_m` | 0.593 (published 4.95) | [0, 50] | no damping to 10x the published set |
+//! | `friction.lugre.sigma2_s_per_m` | 2.2e-4 (published 0.0018) | [0, 0.1] | none to 50x the published set (1.4 more mu sliding at 50 km/h) |
+//! | `friction.lugre.mu_coulomb`, `mu_static` | 0.06, 0.108 (published 0.5, 0.9) | [0.01, 2] | friction levels from a sixth of the rig's to twice the published set's |
+//! | `friction.lugre.stribeck_speed_m_s` | 12.5 | [0.01, 100] | |
+//! | `friction.lugre.stribeck_exponent` | 0.5 | [0.1, 5] | a factor 5 below, 10 above |
+//! | `friction.lugre.patch_length_m` | 0.25 | [0.01, 1] | 1 cm to 1 m (the wheel's circumference is 0.62 m) |
+//! | `noise.brake_torque_std_nm` | 0 | [0, 1] | up to a ninth of the brake's 9.03 N m |
+//! | `initial_speed_kmh` | 50 | (stop.speed_kmh, 200] | the rig runs to 64 km/h; the controller's envelope refuses above 143 |
+//! | `stop.speed_kmh` | 10 | [0.5, 200] | walking pace up, below the initial speed |
+//! | `stop.time_limit_s`, `stop.locked_for_s` | 10, none | (0, 600], [0, 600] | up to 10 minutes |
+//! | `road.*alpha` | 0.11 / 0.5 / 1.0 | [0.05, 2] | `lugre`'s range: very grippy to twice frozen |
+//! | `road.changes[].at_time_s` | 0.5 | [0, 600] | within the longest time limit |
+//! | `road.changes[].at_distance_m` | | [0, 40000] | within the longest run (600 s at 200 km/h is 33.3 km) |
 //!
 //! `controller` and `estimator` are carried through parsing and serialization unchanged
 //! (omitted when absent); everything else is validated by [`Scenario::validate`].
@@ -56,7 +129,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::ConfigError;
 use crate::fmt::toml_error;
-use crate::params::{PlantParams, in_range};
+use crate::params::{PlantParams, Range, ranges};
 use crate::road::RoadProfile;
 use crate::sim::{InitialState, Simulator, StopConditions};
 
@@ -210,51 +283,38 @@ impl Scenario {
         Ok(s)
     }
 
-    /// Check every value.
+    /// Check every value against its range ([`crate::ranges`]), naming the key as written:
+    /// `plant.rig.lever_length_m` in a scenario's `[plant]` table, `rig.lever_length_m` with
+    /// the file's name for a `rig_file`.
     pub fn validate(&self) -> Result<(), ConfigError> {
         self.road.validate("road")?;
-        in_range("stop", "speed_kmh", self.stop.speed_kmh, 0.5, 200.0)?;
-        if !(self.initial_speed_kmh.is_finite()
-            && self.initial_speed_kmh > self.stop.speed_kmh
-            && self.initial_speed_kmh <= 200.0)
-        {
-            return Err(ConfigError::OutOfRange {
-                key: "initial_speed_kmh".into(),
-                value: self.initial_speed_kmh,
-                allowed: format!(
-                    "({}, 200] (above stop.speed_kmh)",
-                    crate::fmt::number(self.stop.speed_kmh)
-                ),
-            });
-        }
-        if !(self.stop.time_limit_s.is_finite()
-            && self.stop.time_limit_s > 0.0
-            && self.stop.time_limit_s <= 600.0)
-        {
-            return Err(ConfigError::OutOfRange {
-                key: "stop.time_limit_s".into(),
-                value: self.stop.time_limit_s,
-                allowed: "(0, 600]".into(),
-            });
-        }
+        ranges::STOP_SPEED_KMH.check("stop.speed_kmh", self.stop.speed_kmh)?;
+        Range::above(self.stop.speed_kmh, ranges::INITIAL_SPEED_KMH_MAX)
+            .check("initial_speed_kmh", self.initial_speed_kmh)
+            .map_err(|e| match e {
+                ConfigError::OutOfRange {
+                    key,
+                    value,
+                    allowed,
+                } => ConfigError::OutOfRange {
+                    key,
+                    value,
+                    allowed: format!("{allowed} (above stop.speed_kmh)"),
+                },
+                other => other,
+            })?;
+        ranges::TIME_LIMIT_S.check("stop.time_limit_s", self.stop.time_limit_s)?;
         if let Some(t) = self.stop.locked_for_s {
-            in_range("stop", "locked_for_s", t, 0.0, 600.0)?;
+            ranges::LOCKED_FOR_S.check("stop.locked_for_s", t)?;
         }
-        let prefix = |e: ConfigError| match e {
-            ConfigError::OutOfRange {
-                key,
-                value,
-                allowed,
-            } => ConfigError::OutOfRange {
-                key: format!("plant.{key}"),
-                value,
-                allowed,
-            },
-            other => other,
-        };
-        self.plant
-            .validate(self.road.smallest_alpha())
-            .map_err(prefix)
+        match &self.rig_file {
+            Some(file) => self.plant.validate("").map_err(|e| ConfigError::RigFile {
+                path: file.clone(),
+                error: Box::new(e),
+            })?,
+            None => self.plant.validate("plant")?,
+        }
+        self.plant.check_lever(self.road.smallest_alpha())
     }
 
     /// Road speed at brake onset (m/s).

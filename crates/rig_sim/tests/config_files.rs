@@ -1,7 +1,7 @@
 //! Scenario and rig TOML files: the shipped examples parse to the built-ins; invalid files are
 //! rejected with the key, the value and the allowed range.
 
-use rig_sim::{PlantParams, RoadTransition, Scenario};
+use rig_sim::{PlantParams, RoadTransition, Scenario, plant_ranges};
 use std::path::Path;
 
 fn repo_file(name: &str) -> std::path::PathBuf {
@@ -112,11 +112,11 @@ fn invalid_files_name_the_key_value_and_range() {
         ),
         (
             "[road]\ninitial_alpha = 0.5\n[plant.rig]\nupper_inertia_kg_m2 = -0.01\n",
-            &["plant.rig.upper_inertia_kg_m2", "-0.01", "(0, 10]"],
+            &["plant.rig.upper_inertia_kg_m2", "-0.01", "[0.0001, 1]"],
         ),
         (
             "[road]\ninitial_alpha = 0.5\n[plant.rig]\nlower_radius_m = 0.0\n",
-            &["plant.rig.lower_radius_m", "0", "(0, 1]"],
+            &["plant.rig.lower_radius_m", "0", "[0.01, 1]"],
         ),
         (
             "[road]\ninitial_alpha = 0.11\n[plant.rig]\nlever_angle_deg = 20.0\n",
@@ -182,4 +182,142 @@ fn config_error_is_a_std_error() {
         "{e}"
     );
     assert!(e.source().is_none());
+}
+
+/// `key = value  # ... range` lines of a TOML text (or of a `//! ` doc block), with their
+/// dotted keys: the table headers seen so far, then the key.
+fn documented_keys(text: &str, strip: &str) -> Vec<(String, String)> {
+    let mut table = String::new();
+    let mut out = Vec::new();
+    for line in text.lines() {
+        let Some(line) = line.strip_prefix(strip) else {
+            continue;
+        };
+        let line = line.trim();
+        if let Some(header) = line.strip_prefix('[') {
+            table = header
+                .trim_matches(|c| c == '[' || c == ']')
+                .split(']')
+                .next()
+                .unwrap()
+                .to_string();
+            continue;
+        }
+        if let Some((key, rest)) = line.split_once(" = ") {
+            let dotted = if table.is_empty() {
+                key.trim().to_string()
+            } else {
+                format!("{table}.{}", key.trim())
+            };
+            out.push((dotted, rest.to_string()));
+        }
+    }
+    out
+}
+
+/// Every range of the code is the one documented, in `rig-default.toml` (which lists every
+/// key of a plant file) and in the schema comment of `scenario.rs` (every key of a scenario).
+#[test]
+fn the_documented_ranges_are_the_checked_ones() {
+    let rig = std::fs::read_to_string(repo_file("rig-default.toml")).unwrap();
+    let rig_doc = documented_keys(&rig, "");
+    let schema =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("src/scenario.rs"))
+            .unwrap();
+    let schema_doc = documented_keys(&schema, "//! ");
+    for (key, range) in plant_ranges() {
+        let range = range.to_string();
+        for (doc, name, prefix) in [
+            (&rig_doc, "rig-default.toml", ""),
+            (&schema_doc, "scenario.rs", "plant."),
+        ] {
+            let full = format!("{prefix}{key}");
+            let (_, comment) = doc
+                .iter()
+                .find(|(k, _)| *k == full)
+                .unwrap_or_else(|| panic!("{full} is not in {name}"));
+            assert!(
+                comment.contains(&range),
+                "{name}: {full}: {range} not in '{comment}'"
+            );
+        }
+    }
+    // and the scenario's own keys
+    for (key, range) in [
+        ("road.initial_alpha", rig_sim::ranges::ALPHA),
+        ("road.changes.alpha", rig_sim::ranges::ALPHA),
+        ("road.changes.at_time_s", rig_sim::ranges::AT_TIME_S),
+        ("stop.speed_kmh", rig_sim::ranges::STOP_SPEED_KMH),
+        ("stop.time_limit_s", rig_sim::ranges::TIME_LIMIT_S),
+        ("stop.locked_for_s", rig_sim::ranges::LOCKED_FOR_S),
+    ] {
+        let (_, comment) = schema_doc.iter().find(|(k, _)| k == key).unwrap();
+        assert!(
+            comment.contains(&range.to_string()),
+            "{key}: {range} not in '{comment}'"
+        );
+    }
+    assert!(schema.contains(&format!(
+        "at_distance_m (m of road surface), {}",
+        rig_sim::ranges::AT_DISTANCE_M
+    )));
+}
+
+/// Scenario keys outside their ranges name the key as written, the value and the range.
+#[test]
+fn scenario_keys_outside_their_ranges_are_named() {
+    let cases: &[(&str, &str)] = &[
+        (
+            "initial_speed_kmh = 1e300\n[road]\ninitial_alpha = 0.5\n",
+            "initial_speed_kmh = 1e300: outside the allowed range (10, 200] (above stop.speed_kmh)",
+        ),
+        (
+            "[road]\ninitial_alpha = 0.5\n[stop]\nlocked_for_s = -1\n",
+            "stop.locked_for_s = -1: outside the allowed range [0, 600]",
+        ),
+        (
+            "[road]\ninitial_alpha = 0.5\n[[road.changes]]\nat_distance_m = 5e-324\nalpha = 1\n[[road.changes]]\nat_distance_m = 1e9\nalpha = 0.5\n",
+            "road.changes[1].at_distance_m = 1000000000: outside the allowed range [0, 40000]",
+        ),
+        (
+            "[road]\ninitial_alpha = 0.5\n[[road.changes]]\nat_time_s = 2\nalpha = 1\n[[road.changes]]\nat_time_s = 1\nalpha = 0.5\n",
+            "road.changes[1].at_time_s = 1: outside the allowed range [2, 600] (changes of one trigger kind in the order they occur)",
+        ),
+        (
+            "[road]\ninitial_alpha = 0.5\n[plant]\nperiod_s = 0.1\n",
+            "plant.period_s = 0.1: outside the allowed range [0.00001, 0.01]",
+        ),
+        (
+            "[road]\ninitial_alpha = 0.5\n[plant.sensors]\nencoder_counts_per_rev = 1\n",
+            "plant.sensors.encoder_counts_per_rev = 1: outside the allowed range [256, 1048576]",
+        ),
+        (
+            "[road]\ninitial_alpha = 0.5\n[plant.noise]\nbrake_torque_std_nm = 5e-324\n",
+            "",
+        ),
+    ];
+    for (text, message) in cases {
+        if message.is_empty() {
+            Scenario::from_toml_str(text, "test.toml", true).unwrap();
+            continue;
+        }
+        assert_eq!(&rejected(text), message, "for: {text}");
+    }
+    // a rig file's keys are named as written there, with the file's name
+    let dir = std::env::temp_dir().join(format!("absrig-rigrange-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("rig.toml"), "[rig]\nlever_length_m = 5e-324\n").unwrap();
+    std::fs::write(
+        dir.join("s.toml"),
+        "rig_file = \"rig.toml\"\n[road]\ninitial_alpha = 0.5\n",
+    )
+    .unwrap();
+    let e = Scenario::from_file(&dir.join("s.toml"))
+        .unwrap_err()
+        .to_string();
+    std::fs::remove_dir_all(&dir).unwrap();
+    assert_eq!(
+        e,
+        "rig.toml: rig.lever_length_m = 5e-324: outside the allowed range [0.05, 2]"
+    );
 }
