@@ -106,6 +106,39 @@ fn estimator_rig_keys_are_checked_like_the_plants() {
     );
 }
 
+/// `road.initial_alpha = 0.05`, the documented minimum, was refused by an error about
+/// `rig.lever_angle_deg = 65.61`: the message now starts from the road and explains the
+/// coupling with the lever, with the smallest alpha this rig accepts.
+#[test]
+fn the_grippiest_road_names_the_road_and_the_lever() {
+    let dir = Scratch::new("val-alpha");
+    let err = assert_refused(
+        &dir,
+        "[road]\ninitial_alpha = 0.05\n",
+        &[
+            "road.initial_alpha = 0.05",
+            "plant.rig.lever_angle_deg = 65.61",
+            "Eq. (8)",
+            "use alpha >= 0.0545",
+        ],
+    );
+    assert!(!err.contains("rig.lever_angle_deg = 65.61:"), "{err}");
+    // a change is named by its key
+    assert_refused(
+        &dir,
+        "[road]\ninitial_alpha = 0.5\n[[road.changes]]\nat_distance_m = 3.0\nalpha = 0.05\n",
+        &["road.changes[0].alpha = 0.05", "use alpha >= 0.0545"],
+    );
+    // the smallest alpha it proposes is accepted
+    let (code, _, err) = run_file(
+        &dir,
+        "ok.toml",
+        "[road]\ninitial_alpha = 0.0545\n[stop]\ntime_limit_s = 0.3\n",
+        &[],
+    );
+    assert_eq!(code, Some(0), "{err}");
+}
+
 /// Very large or tiny numbers were printed as 300-880-digit decimals, and a 5 MB one-line
 /// file echoed 10 MB to stderr: numbers print in their shortest form, echoed input is cut.
 #[test]

@@ -29,9 +29,8 @@ fn runs_or_names(text: &str, key: &str) -> bool {
     let refused = |e: &dyn std::fmt::Display| {
         let msg = e.to_string();
         let field = key.rsplit('.').next().unwrap();
-        // the lever's check names the lever angle, whatever made the road too grippy
         assert!(
-            msg.contains(field) || msg.contains("lever_angle_deg"),
+            msg.contains(field),
             "{text}: refused without naming {key}: {msg}"
         );
         false

@@ -76,16 +76,38 @@ pub enum ConfigError {
         /// The LuGre crate's message (names the field).
         message: String,
     },
-    /// The lever angle makes Eq. (8) singular on the scenario's roads.
+    /// The grippiest road of the scenario needs more friction than the lever of Eq. (8)
+    /// takes: `mu_static / alpha + sigma2 v0` (the sliding friction at the initial speed
+    /// `v0`) must stay within `0.9 tan(phi)`, where `sin phi - mu cos phi` keeps 10% of
+    /// `sin phi` (the lever turns singular at `mu = tan phi`).
     #[error(
-        "rig.lever_angle_deg = {angle_deg}: sin(phi) - mu cos(phi) must stay above 0.1 sin(phi) up to mu = {mu_max:.3} (the sliding friction of the grippiest road); allowed: tan(phi) >= {:.3}",
-        mu_max / 0.9
+        "{road_key} = {}: this road needs friction up to mu = {} (mu_static / alpha + sigma2 v \
+         at the initial speed), but the lever of Eq. (8) at {lever_key} = {} turns singular at \
+         mu = tan(phi) = {} and takes mu up to 0.9 tan(phi) = {}: {}",
+        fmt::number(*.alpha),
+        fmt::number(round_sig(*.mu_needed, 3, f64::round)),
+        fmt::number(*.angle_deg),
+        fmt::number(round_sig(.angle_deg.to_radians().tan(), 3, f64::round)),
+        fmt::number(round_sig(0.9 * .angle_deg.to_radians().tan(), 3, f64::round)),
+        lever_remedy(*.alpha_min, *.angle_min_deg, .lever_key, .mu_static_key)
     )]
     LeverSingular {
-        /// Lever angle given (degrees).
+        /// The grippiest road's key (`road.initial_alpha`, `road.changes[i].alpha`).
+        road_key: String,
+        /// Its alpha.
+        alpha: f64,
+        /// The friction it needs.
+        mu_needed: f64,
+        /// The lever angle's key, as written (`plant.rig.lever_angle_deg`).
+        lever_key: String,
+        /// The lever angle (degrees).
         angle_deg: f64,
-        /// Largest friction coefficient on the scenario's roads.
-        mu_max: f64,
+        /// `mu_static`'s key, as written.
+        mu_static_key: String,
+        /// The smallest alpha this rig takes (infinite if none).
+        alpha_min: f64,
+        /// The smallest lever angle that takes this road (degrees; NaN if none).
+        angle_min_deg: f64,
     },
     /// A value of the plant parameter file that a scenario names (`rig_file`) is invalid.
     #[error("{path}: {error}")]
@@ -117,4 +139,38 @@ pub enum ConfigError {
         /// The name given.
         name: String,
     },
+}
+
+/// `x` rounded to `digits` significant digits by `round` (`f64::ceil` for a bound that must
+/// pass, `f64::round` for a figure in a message).
+pub(crate) fn round_sig(x: f64, digits: i32, round: fn(f64) -> f64) -> f64 {
+    if !x.is_finite() || x == 0.0 {
+        return x;
+    }
+    let scale = 10f64.powi(digits - 1 - x.abs().log10().floor() as i32);
+    round(x * scale) / scale
+}
+
+/// What to change when the lever does not take the grippiest road.
+fn lever_remedy(
+    alpha_min: f64,
+    angle_min_deg: f64,
+    lever_key: &str,
+    mu_static_key: &str,
+) -> String {
+    let alpha = if alpha_min <= lugre::ALPHA_MAX {
+        format!("use alpha >= {} on this rig", fmt::number(alpha_min))
+    } else {
+        format!(
+            "no alpha in [{}, {}] is possible on this rig",
+            fmt::number(lugre::ALPHA_MIN),
+            fmt::number(lugre::ALPHA_MAX)
+        )
+    };
+    let angle = if angle_min_deg <= ranges::LEVER_ANGLE_DEG.hi {
+        format!(", or {lever_key} >= {}", fmt::number(angle_min_deg))
+    } else {
+        String::new()
+    };
+    format!("{alpha}{angle}, or a lower {mu_static_key}")
 }

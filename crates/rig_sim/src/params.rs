@@ -451,26 +451,9 @@ impl PlantParams {
             message: e.to_string(),
         })
     }
-
-    /// The lever of Eq. (8) away from its singularity on the grippiest road of the run
-    /// (`smallest_alpha`).
-    pub(crate) fn check_lever(&self, smallest_alpha: f64) -> Result<(), ConfigError> {
-        // Eq. (8): F_n L (sin phi - mu cos phi) = Mg + tau. The largest steady friction on the
-        // grippiest road is the sliding limit mu_s / alpha (plus the tiny viscous term);
-        // require the denominator to keep at least 10% of sin phi there.
-        let mu_max = self.friction.lugre.mu_static / smallest_alpha;
-        let (s, c) = self.rig.lever_sin_cos();
-        if s - mu_max * c < 0.1 * s {
-            return Err(ConfigError::LeverSingular {
-                angle_deg: self.rig.lever_angle_deg,
-                mu_max,
-            });
-        }
-        Ok(())
-    }
 }
 
-fn key(table: &str, field: &str) -> String {
+pub(crate) fn key(table: &str, field: &str) -> String {
     if table.is_empty() {
         field.to_string()
     } else {
@@ -493,7 +476,6 @@ mod tests {
         assert_eq!(p.actuator.static_torque_nm(7.0), p.actuator.max_torque_nm());
         assert!((p.rig.lever_mu_limit() - 2.2).abs() < 0.01);
         p.validate("plant").unwrap();
-        p.check_lever(0.11).unwrap();
     }
 
     #[test]
@@ -541,16 +523,5 @@ mod tests {
             assert_eq!((key, range), (key2, range2));
         }
         assert_eq!(plant_ranges().len(), 28);
-    }
-
-    #[test]
-    fn lever_angle_that_makes_eq8_singular_is_rejected() {
-        let mut p = PlantParams::default();
-        p.rig.lever_angle_deg = 40.0; // tan 40 = 0.84 < mu_s / 0.11 = 0.98
-        let err = p.check_lever(0.11).unwrap_err().to_string();
-        assert!(
-            err.contains("lever_angle_deg") && err.contains("40"),
-            "{err}"
-        );
     }
 }

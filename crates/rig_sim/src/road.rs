@@ -86,10 +86,23 @@ impl RoadProfile {
 
     /// Smallest alpha on the profile (the grippiest road).
     pub fn smallest_alpha(&self) -> f64 {
-        self.changes
-            .iter()
-            .map(|c| c.alpha)
-            .fold(self.initial_alpha, f64::min)
+        self.grippiest("road").1
+    }
+
+    /// The grippiest road (smallest alpha, the first of equals): its key, prefixed with
+    /// `table` (`road.initial_alpha`, `road.changes[i].alpha`), and its alpha.
+    pub fn grippiest(&self, table: &str) -> (String, f64) {
+        let mut best = (None, self.initial_alpha);
+        for (i, c) in self.changes.iter().enumerate() {
+            if c.alpha < best.1 {
+                best = (Some(i), c.alpha);
+            }
+        }
+        let key = match best.0 {
+            Some(i) => format!("{table}.changes[{i}].alpha"),
+            None => format!("{table}.initial_alpha"),
+        };
+        (key, best.1)
     }
 
     /// Check alphas and triggers against their ranges ([`crate::ranges`]); `table`

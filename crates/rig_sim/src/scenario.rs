@@ -17,7 +17,11 @@
 //!                                 # "bang-bang" or "none"; the simulator does not read it
 //!
 //! [road]                          # required
-//! initial_alpha = 0.5             # required, [0.05, 2]
+//! initial_alpha = 0.5             # required, [0.05, 2]; the grippiest road (smallest
+//!                                 # alpha) must also suit the lever of Eq. (8):
+//!                                 # mu_static / alpha + sigma2 v0 <= 0.9 tan(phi), so
+//!                                 # alpha >= 0.0545 with the documented rig from 50 km/h
+//!                                 # (0.05 needs lever_angle_deg >= 67.38)
 //! transition = "blend"            # optional: "blend" (default, alpha blends while the
 //!                                 # boundary crosses the patch, ERRATA 15) or "step"
 //! [[road.changes]]                # zero or more; each at its own trigger, applied in the
@@ -25,7 +29,7 @@
 //!                                 # changes of one kind in order)
 //! at_time_s = 0.5                 # after brake onset (s), [0, 600] ... or
 //!                                 # at_distance_m (m of road surface), [0, 40000]
-//! alpha = 1.0                     # [0.05, 2]
+//! alpha = 1.0                     # [0.05, 2], and suiting the lever (initial_alpha)
 //!
 //! [stop]
 //! speed_kmh = 10.0                # stop when r2 w2 falls below (km/h), [0.5, 200]
@@ -113,7 +117,7 @@
 //! | `initial_speed_kmh` | 50 | (stop.speed_kmh, 200] | the rig runs to 64 km/h; the controller's envelope refuses above 143 |
 //! | `stop.speed_kmh` | 10 | [0.5, 200] | walking pace up, below the initial speed |
 //! | `stop.time_limit_s`, `stop.locked_for_s` | 10, none | (0, 600], [0, 600] | up to 10 minutes |
-//! | `road.*alpha` | 0.11 / 0.5 / 1.0 | [0.05, 2] | `lugre`'s range: very grippy to twice frozen |
+//! | `road.*alpha` | 0.11 / 0.5 / 1.0 | [0.05, 2] | `lugre`'s range: very grippy to twice frozen; the grippiest road also needs `mu_static / alpha + sigma2 v0 <= 0.9 tan(phi)` (the lever of Eq. 8), `alpha >= 0.0545` on the documented rig from 50 km/h |
 //! | `road.changes[].at_time_s` | 0.5 | [0, 600] | within the longest time limit |
 //! | `road.changes[].at_distance_m` | | [0, 40000] | within the longest run (600 s at 200 km/h is 33.3 km) |
 //!
@@ -314,7 +318,52 @@ impl Scenario {
             })?,
             None => self.plant.validate("plant")?,
         }
-        self.plant.check_lever(self.road.smallest_alpha())
+        self.check_lever()
+    }
+
+    /// The lever of Eq. (8) away from its singularity on the grippiest road.
+    ///
+    /// Eq. (8): `F_n L (sin phi - mu cos phi) = Mg + tau`. The largest steady friction on
+    /// the grippiest road is the sliding limit `mu_s / alpha + sigma2 v_rel`, with `v_rel` at
+    /// most the initial speed (ERRATA 1); the denominator must keep at least 10% of `sin phi`
+    /// there, so `mu <= 0.9 tan phi`. With the documented rig from 50 km/h that is
+    /// `alpha >= 0.0545`: the lower end of alpha's range, 0.05, needs a steeper lever.
+    fn check_lever(&self) -> Result<(), ConfigError> {
+        let (road_key, alpha) = self.road.grippiest("road");
+        let lugre = &self.plant.friction.lugre;
+        let viscous = lugre.sigma2_s_per_m * self.initial_speed_m_s();
+        let mu_needed = lugre.mu_static / alpha + viscous;
+        let (s, c) = self.plant.rig.lever_sin_cos();
+        if s - mu_needed * c >= 0.1 * s {
+            return Ok(());
+        }
+        let mu_taken = 0.9 * s / c;
+        let alpha_min = if mu_taken > viscous {
+            crate::round_sig(lugre.mu_static / (mu_taken - viscous), 3, f64::ceil)
+        } else {
+            f64::INFINITY
+        };
+        let angle_min_deg = crate::round_sig((mu_needed / 0.9).atan().to_degrees(), 4, f64::ceil);
+        let (lever_key, mu_static_key) = match &self.rig_file {
+            Some(file) => (
+                format!("rig.lever_angle_deg (in {file})"),
+                format!("friction.lugre.mu_static (in {file})"),
+            ),
+            None => (
+                "plant.rig.lever_angle_deg".to_string(),
+                "plant.friction.lugre.mu_static".to_string(),
+            ),
+        };
+        Err(ConfigError::LeverSingular {
+            road_key,
+            alpha,
+            mu_needed,
+            lever_key,
+            angle_deg: self.plant.rig.lever_angle_deg,
+            mu_static_key,
+            alpha_min,
+            angle_min_deg,
+        })
     }
 
     /// Road speed at brake onset (m/s).
@@ -411,6 +460,36 @@ mod tests {
         assert!(
             Scenario::from_toml_str("controller = 3\n[road]\ninitial_alpha = 0.5\n", "t", true)
                 .is_err()
+        );
+    }
+
+    #[test]
+    fn the_lever_check_names_the_grippiest_road_and_what_would_pass() {
+        let err = |text: &str| {
+            Scenario::from_toml_str(text, "t", true)
+                .unwrap_err()
+                .to_string()
+        };
+        let e = err("[road]\ninitial_alpha = 0.5\n[[road.changes]]\nat_time_s = 1\nalpha = 0.05\n");
+        assert!(
+            e.starts_with("road.changes[0].alpha = 0.05: this road needs friction up to mu = 2.16"),
+            "{e}"
+        );
+        assert!(
+            e.contains("use alpha >= 0.0545 on this rig, or plant.rig.lever_angle_deg >= 67.38"),
+            "{e}"
+        );
+        // the bound it proposes passes
+        Scenario::from_toml_str("[road]\ninitial_alpha = 0.0545\n", "t", true).unwrap();
+        let lever = "[road]\ninitial_alpha = 0.05\n[plant.rig]\nlever_angle_deg = 67.38\n";
+        Scenario::from_toml_str(lever, "t", true).unwrap();
+        // a rig where no alpha is possible
+        let e = err(
+            "[road]\ninitial_alpha = 1\n[plant.rig]\nlever_angle_deg = 1\n[plant.friction.lugre]\nmu_static = 2\n",
+        );
+        assert!(
+            e.contains("no alpha in [0.05, 2] is possible on this rig"),
+            "{e}"
         );
     }
 }
