@@ -106,6 +106,42 @@ fn estimator_rig_keys_are_checked_like_the_plants() {
     );
 }
 
+/// A time-triggered change followed by a distance-triggered one: each happens at its own
+/// trigger, in the order they occur (5 m at about 0.36 s, then 0.5 s), and the true alpha
+/// stays within the profile's alphas (it went to -0.2).
+#[test]
+fn mixed_road_triggers_happen_in_the_order_they_occur() {
+    let dir = Scratch::new("val-mixed");
+    let csv = dir.join("mixed.csv");
+    let (code, stdout, err) = run_file(
+        &dir,
+        "mixed.toml",
+        "[road]\ninitial_alpha = 0.5\n\
+         [[road.changes]]\nat_time_s = 0.5\nalpha = 1.0\n\
+         [[road.changes]]\nat_distance_m = 5.0\nalpha = 0.3\n",
+        &["--csv", csv.to_str().unwrap()],
+    );
+    assert_eq!(code, Some(0), "{err}");
+    let summary: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    assert_eq!(summary["alpha_true_final"], 1.0, "{summary}");
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let (t_col, a_col) = (col("time_s"), col("alpha_true"));
+    let mut seen_03 = None;
+    for line in lines {
+        let row: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+        let (t, alpha) = (row[t_col], row[a_col]);
+        assert!((0.3..=1.0).contains(&alpha), "alpha_true {alpha} at {t} s");
+        if alpha == 0.3 && seen_03.is_none() {
+            seen_03 = Some(t);
+        }
+    }
+    let t = seen_03.expect("the distance-triggered change happened");
+    assert!(t > 0.3 && t < 0.5, "alpha 0.3 from {t} s");
+}
+
 /// `road.initial_alpha = 0.05`, the documented minimum, was refused by an error about
 /// `rig.lever_angle_deg = 65.61`: the message now starts from the road and explains the
 /// coupling with the lever, with the smallest alpha this rig accepts.

@@ -53,7 +53,8 @@ pub enum RoadTransition {
 pub struct RoadProfile {
     /// alpha at the start (0.11 dry, 0.5 wet, 1.0 frozen).
     pub initial_alpha: f64,
-    /// Changes, in the order they occur.
+    /// Changes. Each happens at its own trigger, in the order they occur; time- and
+    /// distance-triggered changes may be mixed (each kind listed in its trigger order).
     #[serde(default)]
     pub changes: Vec<RoadChange>,
     /// How each change passes under the tire (TOML `transition = "blend" | "step"`).
@@ -154,28 +155,63 @@ fn in_order(key: &str, value: f64, range: Range, last: f64) -> Result<(), Config
 }
 
 /// Run-time state of a profile: where each boundary entered the patch.
+///
+/// Each change happens at its own trigger, and the changes are applied in the order they
+/// occur (a distance-triggered change listed after a time-triggered one may come first):
+/// a time-triggered boundary enters the patch where the road is when its time comes, a
+/// distance-triggered one at its own distance, and boundaries that come in the same call
+/// are taken in the order of where they entered (list order for equals). Entries never go
+/// backwards, and each step is the difference to the alpha of the change before it, so the
+/// patch-averaged alpha is a convex combination of the profile's alphas: it stays within
+/// their smallest and largest.
 #[derive(Debug, Clone)]
 pub(crate) struct RoadState {
     initial_alpha: f64,
-    /// (trigger, alpha after) per change, in order.
     changes: Vec<RoadChange>,
+    /// Indices of the time-triggered changes, in list order (which validation keeps in time
+    /// order).
+    by_time: Vec<usize>,
+    /// Indices of the distance-triggered changes, in list order (in distance order).
+    by_distance: Vec<usize>,
+    next_time: usize,
+    next_distance: usize,
     /// `(distance where the boundary entered the patch, alpha step)` for the boundaries that
-    /// have entered; capacity reserved up front so the step path never allocates.
+    /// have entered, in the order they entered; capacity reserved up front so the step path
+    /// never allocates.
     entered: Vec<(f64, f64)>,
-    next: usize,
     last_alpha: f64,
+    last_entry_m: f64,
     /// Length over which a change blends (m); 0 for [`RoadTransition::Step`].
     blend_length_m: f64,
 }
 
 impl RoadState {
     pub(crate) fn new(profile: &RoadProfile, patch_length_m: f64) -> Self {
+        let kind = |time: bool| {
+            profile
+                .changes
+                .iter()
+                .enumerate()
+                .filter(|(_, c)| {
+                    if time {
+                        c.at_time_s.is_some()
+                    } else {
+                        c.at_time_s.is_none() && c.at_distance_m.is_some()
+                    }
+                })
+                .map(|(i, _)| i)
+                .collect::<Vec<_>>()
+        };
         Self {
             initial_alpha: profile.initial_alpha,
             changes: profile.changes.clone(),
+            by_time: kind(true),
+            by_distance: kind(false),
+            next_time: 0,
+            next_distance: 0,
             entered: Vec::with_capacity(profile.changes.len()),
-            next: 0,
             last_alpha: profile.initial_alpha,
+            last_entry_m: f64::NEG_INFINITY,
             blend_length_m: match profile.transition {
                 RoadTransition::Blend => patch_length_m,
                 RoadTransition::Step => 0.0,
@@ -185,15 +221,41 @@ impl RoadState {
 
     /// Register the boundaries reached at time `t_s` and distance `s_m`.
     pub(crate) fn advance_to(&mut self, t_s: f64, s_m: f64) {
-        while let Some(c) = self.changes.get(self.next) {
-            let entry = match (c.at_time_s, c.at_distance_m) {
-                (Some(t), _) if t_s >= t => s_m,
-                (None, Some(d)) if s_m >= d => d,
-                _ => break,
+        loop {
+            // the next change of each kind, if its trigger is reached: (list index, entry)
+            let time = self.by_time.get(self.next_time).and_then(|&i| {
+                let at = self.changes[i].at_time_s?;
+                (t_s >= at).then_some((i, s_m))
+            });
+            let distance = self.by_distance.get(self.next_distance).and_then(|&i| {
+                let at = self.changes[i].at_distance_m?;
+                (s_m >= at).then_some((i, at))
+            });
+            let (i, entry) = match (time, distance) {
+                (Some(t), Some(d)) => {
+                    if (d.1, d.0) < (t.1, t.0) {
+                        self.next_distance += 1;
+                        d
+                    } else {
+                        self.next_time += 1;
+                        t
+                    }
+                }
+                (Some(t), None) => {
+                    self.next_time += 1;
+                    t
+                }
+                (None, Some(d)) => {
+                    self.next_distance += 1;
+                    d
+                }
+                (None, None) => break,
             };
-            self.entered.push((entry, c.alpha - self.last_alpha));
-            self.last_alpha = c.alpha;
-            self.next += 1;
+            let entry = entry.max(self.last_entry_m);
+            let alpha = self.changes[i].alpha;
+            self.entered.push((entry, alpha - self.last_alpha));
+            self.last_alpha = alpha;
+            self.last_entry_m = entry;
         }
     }
 
@@ -322,5 +384,127 @@ mod tests {
                 .to_string()
                 .contains("exactly one")
         );
+    }
+
+    #[test]
+    fn mixed_triggers_happen_in_the_order_they_occur() {
+        // the profile: the distance change (5 m) comes before the time change (0.5 s)
+        let profile = RoadProfile {
+            initial_alpha: 0.5,
+            changes: vec![
+                RoadChange {
+                    at_time_s: Some(0.5),
+                    at_distance_m: None,
+                    alpha: 1.0,
+                },
+                RoadChange {
+                    at_time_s: None,
+                    at_distance_m: Some(5.0),
+                    alpha: 0.3,
+                },
+            ],
+            transition: RoadTransition::Blend,
+        };
+        let mut st = RoadState::new(&profile, 0.25);
+        st.advance_to(0.36, 5.1);
+        assert!((st.alpha_at(5.1) - (0.5 - 0.2 * 0.4)).abs() < 1e-12);
+        assert!((st.alpha_at(6.0) - 0.3).abs() < 1e-12);
+        st.advance_to(0.5, 6.9);
+        assert!((st.alpha_at(6.9) - 0.3).abs() < 1e-12);
+        assert!((st.alpha_at(7.025) - 0.65).abs() < 1e-12);
+        assert!((st.alpha_at(8.0) - 1.0).abs() < 1e-12);
+        // both reached in one call: taken in the order they entered the patch
+        let mut st = RoadState::new(&profile, 0.25);
+        st.advance_to(0.5, 6.9);
+        assert!((st.alpha_at(6.9) - 0.3).abs() < 1e-12);
+        assert!((st.alpha_at(100.0) - 1.0).abs() < 1e-12);
+    }
+
+    /// A road profile mixing time and distance triggers, each kind in order.
+    fn mixed_profile() -> impl Strategy<Value = (RoadProfile, f64)> {
+        let change = (any::<bool>(), 0.0..3.0f64, 0.05..2.0f64);
+        (
+            0.05..2.0f64,
+            proptest::collection::vec(change, 0..8),
+            any::<bool>(),
+            0.01..1.0f64,
+        )
+            .prop_map(|(initial_alpha, raw, step, patch)| {
+                let (mut t, mut d) = (0.0, 0.0);
+                let changes = raw
+                    .into_iter()
+                    .map(|(by_time, gap, alpha)| {
+                        if by_time {
+                            t += gap * 0.2;
+                            RoadChange {
+                                at_time_s: Some(t),
+                                at_distance_m: None,
+                                alpha,
+                            }
+                        } else {
+                            d += gap;
+                            RoadChange {
+                                at_time_s: None,
+                                at_distance_m: Some(d),
+                                alpha,
+                            }
+                        }
+                    })
+                    .collect();
+                let transition = if step {
+                    RoadTransition::Step
+                } else {
+                    RoadTransition::Blend
+                };
+                let profile = RoadProfile {
+                    initial_alpha,
+                    changes,
+                    transition,
+                };
+                (profile, patch)
+            })
+    }
+
+    use proptest::prelude::*;
+
+    proptest! {
+        // seeded, no regression files: every run checks the same cases
+        #![proptest_config(ProptestConfig {
+            cases: 512,
+            failure_persistence: None,
+            rng_seed: proptest::test_runner::RngSeed::Fixed(15),
+            ..ProptestConfig::default()
+        })]
+
+        /// However time and distance triggers mix, the patch-averaged alpha stays within the
+        /// smallest and largest alpha of the profile, and ends at the last change to occur.
+        #[test]
+        fn alpha_stays_within_the_profiles_alphas(
+            (profile, patch) in mixed_profile(),
+            speeds in proptest::collection::vec(0.0..20.0f64, 1..400),
+        ) {
+            prop_assert!(profile.validate("road").is_ok());
+            let alphas = profile.changes.iter().map(|c| c.alpha).chain([profile.initial_alpha]);
+            let lo = alphas.clone().fold(f64::INFINITY, f64::min);
+            let hi = alphas.fold(f64::NEG_INFINITY, f64::max);
+            let mut st = RoadState::new(&profile, patch);
+            let (mut t, mut s) = (0.0, 0.0);
+            st.advance_to(t, s);
+            let h = 0.01;
+            for v in speeds {
+                t += h;
+                s += v * h;
+                st.advance_to(t, s);
+                for probe in [s, s + 0.3 * patch, s + 2.0 * patch] {
+                    let a = st.alpha_at(probe);
+                    prop_assert!(a >= lo - 1e-12 && a <= hi + 1e-12, "alpha {a} at {probe} m outside [{lo}, {hi}]");
+                }
+            }
+            // once every change has happened, far past the last entry: the last one's alpha
+            if st.next_time == st.by_time.len() && st.next_distance == st.by_distance.len() {
+                let far = st.alpha_at(s + 1e3);
+                prop_assert!((far - st.last_alpha).abs() < 1e-9, "{far} vs {}", st.last_alpha);
+            }
+        }
     }
 }
