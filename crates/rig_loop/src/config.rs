@@ -10,19 +10,22 @@
 //! mismatch (`mismatches`).
 //!
 //! `[estimator]` keys: `initial_alpha` (in [0.05, 2]), `measurement` (`"both"` or
-//! `"upper"`), `model` (`"average-lumped"` or `"point-contact"`), `period_s` (in [1e-5, 0.1]),
-//! `encoder_counts_per_rev` (an integer in [1, 16777216]), and a table `[estimator.rig]`
-//! with any of `upper_radius_m`, `lower_radius_m`, `upper_inertia_kg_m2`,
-//! `lower_inertia_kg_m2`, `upper_viscous_nm_s`, `lower_viscous_nm_s`, `upper_static_nm`,
-//! `lower_static_nm`, `lever_torque_nm`, `lever_length_m`, `lever_angle_deg` (the fields of
-//! `rig_model::RigMechanics`, the plant's and the estimator's type). Unknown keys and wrong
-//! types are errors naming the key.
+//! `"upper"`), `model` (`"average-lumped"` or `"point-contact"`), `period_s` and
+//! `encoder_counts_per_rev` (the ranges of the plant's keys: [1e-5, 0.01] s, an integer in
+//! [256, 1048576]), and a table `[estimator.rig]` with any of `upper_radius_m`,
+//! `lower_radius_m`, `upper_inertia_kg_m2`, `lower_inertia_kg_m2`, `upper_viscous_nm_s`,
+//! `lower_viscous_nm_s`, `upper_static_nm`, `lower_static_nm`, `lever_torque_nm`,
+//! `lever_length_m`, `lever_angle_deg` (the fields of `rig_model::RigMechanics`, the plant's
+//! and the estimator's type), checked against the same ranges as `[plant.rig]`
+//! (`rig_sim::validate_rig`). Unknown keys and wrong types are errors naming the key; values
+//! outside their range name the key as written (`estimator.rig.lever_angle_deg = 95:
+//! outside the allowed range [1, 89]`).
 
 use abs_rt::EstimatorParams;
 use abs_rt::controller::{ControllerKind, ControllerParams};
 use abs_rt::road_estimator::MeasurementMode;
 use lugre::DynamicModel;
-use rig_sim::Scenario;
+use rig_sim::{Scenario, ranges};
 
 use crate::error::SetupError;
 
@@ -39,7 +42,7 @@ pub fn controller_kind(
     };
     ControllerKind::from_name(name).ok_or_else(|| SetupError::UnknownController {
         origin,
-        name: name.to_string(),
+        name: shown_key(name),
         allowed: controller_names().join(", "),
     })
 }
@@ -95,23 +98,40 @@ pub fn quantization_std_rad(counts_per_rev: u32) -> f64 {
 }
 
 fn number(key: &str, v: &toml::Value) -> Result<f64, SetupError> {
-    let x = match v {
-        toml::Value::Float(f) => *f,
-        toml::Value::Integer(i) => *i as f64,
-        other => return Err(invalid(key, other, "expected a number")),
-    };
-    if !x.is_finite() {
-        return Err(invalid(key, v, "must be finite"));
+    match v {
+        toml::Value::Float(f) => Ok(*f),
+        toml::Value::Integer(i) => Ok(*i as f64),
+        other => Err(invalid(key, other, "expected a number")),
     }
+}
+
+/// A number inside `range`, else an error naming `estimator.<key>`, the value and the range.
+fn number_in(key: &str, v: &toml::Value, range: rig_sim::Range) -> Result<f64, SetupError> {
+    let x = number(key, v)?;
+    range.check(&format!("estimator.{}", shown_key(key)), x)?;
     Ok(x)
 }
 
 fn invalid(key: &str, value: &toml::Value, message: &str) -> SetupError {
     SetupError::EstimatorValue {
-        key: key.to_string(),
-        value: value.to_string(),
+        key: shown_key(key),
+        value: shown(value),
         message: message.to_string(),
     }
+}
+
+/// A value as the user wrote it, for a message: numbers in their shortest form, anything
+/// else cut to [`rig_sim::fmt::ECHO_MAX_CHARS`].
+fn shown(value: &toml::Value) -> String {
+    match value {
+        toml::Value::Float(x) => crate::fmt::number(*x),
+        other => rig_sim::fmt::cut(&other.to_string(), rig_sim::fmt::ECHO_MAX_CHARS).into_owned(),
+    }
+}
+
+/// A key as the user wrote it, cut to [`rig_sim::fmt::ECHO_MAX_CHARS`].
+fn shown_key(key: &str) -> String {
+    rig_sim::fmt::cut(key, rig_sim::fmt::ECHO_MAX_CHARS).into_owned()
 }
 
 /// Apply a scenario's `[estimator]` table to the estimator's parameters, then validate them.
@@ -122,21 +142,7 @@ pub fn apply_estimator_overrides(
     let Some(table) = table else { return Ok(()) };
     for (key, value) in table {
         match key.as_str() {
-            "initial_alpha" => {
-                let a = number(key, value)?;
-                if !(lugre::ALPHA_MIN..=lugre::ALPHA_MAX).contains(&a) {
-                    return Err(invalid(
-                        key,
-                        value,
-                        &format!(
-                            "outside the allowed range [{}, {}]",
-                            lugre::ALPHA_MIN,
-                            lugre::ALPHA_MAX
-                        ),
-                    ));
-                }
-                params.initial_alpha = a;
-            }
+            "initial_alpha" => params.initial_alpha = number_in(key, value, ranges::ALPHA)?,
             "measurement" => {
                 params.measurement = match value.as_str() {
                     Some("both") => MeasurementMode::BothEncoders,
@@ -157,26 +163,27 @@ pub fn apply_estimator_overrides(
                     }
                 }
             }
-            "period_s" => {
-                let t = number(key, value)?;
-                if !(1e-5..=0.1).contains(&t) {
-                    return Err(invalid(key, value, "outside the allowed range [1e-5, 0.1]"));
-                }
-                params.period_s = t;
-            }
+            "period_s" => params.period_s = number_in(key, value, ranges::PERIOD_S)?,
             "encoder_counts_per_rev" => {
-                let counts = value
-                    .as_integer()
-                    .and_then(|c| u32::try_from(c).ok())
-                    .filter(|c| (1..=1 << 24).contains(c))
-                    .ok_or_else(|| invalid(key, value, "expected an integer in [1, 16777216]"))?;
-                set_encoder(params, counts);
+                let range = ranges::ENCODER_COUNTS_PER_REV;
+                let Some(counts) = value.as_integer() else {
+                    let message = format!("expected an integer in {range}");
+                    return Err(invalid(key, value, &message));
+                };
+                range.check("estimator.encoder_counts_per_rev", counts as f64)?;
+                // inside the range, so a u32
+                set_encoder(params, counts as u32);
             }
-            "rig" => apply_rig_overrides(params, value)?,
+            "rig" => {
+                apply_rig_overrides(params, value)?;
+                rig_sim::validate_rig(&params.rig, "estimator.rig")?;
+            }
             _ => {
                 return Err(SetupError::EstimatorKey {
-                    key: key.clone(),
-                    message: "unknown key (allowed: initial_alpha, measurement, model, rig)".into(),
+                    key: shown_key(key),
+                    message: "unknown key (allowed: initial_alpha, measurement, model, period_s, \
+                              encoder_counts_per_rev, rig)"
+                        .into(),
                 });
             }
         }
@@ -209,7 +216,7 @@ fn apply_rig_overrides(
             "lever_angle_deg" => &mut r.lever_angle_deg,
             _ => {
                 return Err(SetupError::EstimatorKey {
-                    key: full,
+                    key: shown_key(&full),
                     message: "unknown key".into(),
                 });
             }
@@ -277,7 +284,7 @@ mod tests {
             msg("encoder_counts_per_rev = 0\n").contains("estimator.encoder_counts_per_rev = 0")
         );
         assert!(msg("encoder_counts_per_rev = 1.5\n").contains("integer"));
-        assert!(msg("period_s = 1.0\n").contains("estimator.period_s = 1.0"));
+        assert!(msg("period_s = 1.0\n").contains("estimator.period_s = 1:"));
     }
 
     #[test]
