@@ -38,6 +38,10 @@ pub enum Command {
     Run(RunArgs),
     /// Every controller on every built-in scenario: the scorecard.
     Compare(CompareArgs),
+    /// Re-run the controller on a log's inputs and check every output bit for bit.
+    Replay(ReplayArgs),
+    /// Channels, message counts, time range and metadata of an MCAP log.
+    LogInfo(LogInfoArgs),
 }
 
 /// Arguments of `absrig compare`.
@@ -70,6 +74,32 @@ pub struct RunArgs {
     /// Pace the loop against the wall clock (1 tick per period) and report jitter.
     #[arg(long)]
     pub realtime: bool,
+    /// Write the MCAP log here (default: out/run-<scenario>-<controller>.mcap).
+    #[arg(long, value_name = "FILE", conflicts_with = "no_log")]
+    pub mcap: Option<std::path::PathBuf>,
+    /// Do not write the MCAP log.
+    #[arg(long = "no-log")]
+    pub no_log: bool,
+}
+
+/// Arguments of `absrig replay`.
+#[derive(Debug, Args)]
+pub struct ReplayArgs {
+    /// An MCAP log written by `absrig run`.
+    pub file: std::path::PathBuf,
+    /// Print one JSON object instead of the text summary.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Arguments of `absrig log-info`.
+#[derive(Debug, Args)]
+pub struct LogInfoArgs {
+    /// An MCAP log written by `absrig run`.
+    pub file: std::path::PathBuf,
+    /// Print one JSON object instead of the text summary.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// Which encoders the estimator uses.

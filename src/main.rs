@@ -7,8 +7,11 @@
 //! first). Writing to stdout or stderr never panics.
 
 use absrig::cli::{Cli, Command, RunArgs};
-use absrig::commands::{compare, curves, estimate, open_loop, run};
-use absrig::report::{EXIT_INCOMPLETE, NonFiniteFigures, StdoutError, print_json};
+use absrig::commands::{compare, curves, estimate, log_info, open_loop, replay, run};
+use absrig::report::{
+    EXIT_INCOMPLETE, EXIT_INTERRUPTED, Interrupted, LogIncomplete, NonFiniteFigures,
+    StdoutError, print_json,
+};
 use clap::Parser;
 use std::io::{self, BufWriter, Write};
 use std::process::ExitCode;
@@ -40,8 +43,10 @@ fn main() -> ExitCode {
         }
         let _ = writeln!(io::stderr(), "error: {err:#}");
         if code == 0 {
-            code = if err.is::<NonFiniteFigures>() {
+            code = if err.is::<NonFiniteFigures>() || err.is::<LogIncomplete>() {
                 EXIT_INCOMPLETE
+            } else if err.is::<Interrupted>() {
+                EXIT_INTERRUPTED
             } else {
                 1
             };
@@ -91,6 +96,23 @@ fn dispatch(cli: Cli, out: &mut impl Write) -> anyhow::Result<()> {
             }
         }
         Some(Command::Run(args)) => run_command(out, &args),
+        Some(Command::Replay(args)) => {
+            let report = replay::run(&args.file)?;
+            if args.json {
+                print_json(out, &report)?;
+            } else {
+                emit(replay::print_text(out, &report))?;
+            }
+            replay::check(&report)
+        }
+        Some(Command::LogInfo(args)) => {
+            let report = log_info::run(&args.file)?;
+            if args.json {
+                print_json(out, &report)
+            } else {
+                emit(log_info::print_text(out, &report))
+            }
+        }
         Some(Command::Compare(args)) => {
             let report = if args.scenarios.is_empty() {
                 compare::run_builtin()?
@@ -138,8 +160,10 @@ fn dispatch(cli: Cli, out: &mut impl Write) -> anyhow::Result<()> {
                     scenario: "wet".into(),
                     controller: None,
                     json: false,
-                    csv: Some(DEMO_CSV.into()),
+                    csv: None,
                     realtime: false,
+                    mcap: None,
+                    no_log: false,
                 },
             )
         }
@@ -148,11 +172,17 @@ fn dispatch(cli: Cli, out: &mut impl Write) -> anyhow::Result<()> {
 
 /// `absrig run` (also the main job, with the demo's arguments).
 fn run_command(out: &mut impl Write, args: &RunArgs) -> anyhow::Result<()> {
+    let log = match (&args.mcap, args.no_log) {
+        (_, true) => run::LogTarget::Off,
+        (Some(path), false) => run::LogTarget::File(path),
+        (None, false) => run::LogTarget::Default,
+    };
     let report = run::run(&run::RunRequest {
         scenario: &args.scenario,
         controller: args.controller.as_deref(),
         realtime: args.realtime,
         csv: args.csv.as_deref(),
+        log,
     })?;
     for warning in &report.summary.warnings[report.warned_before_run..] {
         let _ = writeln!(io::stderr(), "warning: {warning}");
@@ -162,9 +192,7 @@ fn run_command(out: &mut impl Write, args: &RunArgs) -> anyhow::Result<()> {
     } else {
         emit(run::print_text(out, &report, args.csv.as_deref()))?;
     }
+    run::check_outcome(&report)?;
     run::check_figures(&report)?;
     Ok(())
 }
-
-/// Trajectory file of the default demo.
-const DEMO_CSV: &str = "out/run-wet-gs.csv";

@@ -23,11 +23,13 @@ pub struct Header {
 }
 
 /// `schema_minor` of each command's report (see [`Header`]): `run` added `stop_reason`,
-/// `stop_speed_kmh`, `slip_window_ticks`, `mismatches` and `warnings`; `compare` added
-/// `scenarios[].reachability` and `checks[].status`.
+/// `stop_speed_kmh`, `slip_window_ticks`, `mismatches` and `warnings` (1), then `log_path`,
+/// `log_dropped` and `log_lost` (2); `compare` added `scenarios[].reachability` and
+/// `checks[].status` (1).
 fn schema_minor(command: &str) -> u32 {
     match command {
-        "run" | "compare" => 1,
+        "run" => 2,
+        "compare" => 1,
         _ => 0,
     }
 }
@@ -93,8 +95,23 @@ pub fn print_json<T: Serialize>(out: &mut impl Write, report: &T) -> anyhow::Res
 #[error("not finite: {}; the run's result is incomplete (exit status 3)", .0.join(", "))]
 pub struct NonFiniteFigures(pub Vec<&'static str>);
 
-/// Exit status of a run whose result is incomplete.
+/// Exit status of a run whose result is incomplete (figures or log).
 pub const EXIT_INCOMPLETE: u8 = 3;
+
+/// Exit status of a run interrupted by Ctrl-C (128 + SIGINT, as shells report it).
+pub const EXIT_INTERRUPTED: u8 = 130;
+
+/// The run's MCAP log is incomplete (a write error, or records a paced run could not queue):
+/// the report is printed, and the program exits with status 3.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("the log is incomplete: {0} (exit status 3)")]
+pub struct LogIncomplete(pub String);
+
+/// The run was interrupted (Ctrl-C): its report and log are complete up to the interrupt,
+/// and the program exits with status 130.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+#[error("interrupted: the run, its summary and its log end at the interrupt (exit status 130)")]
+pub struct Interrupted;
 
 #[cfg(test)]
 mod tests {

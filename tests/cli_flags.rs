@@ -19,10 +19,11 @@ const NUMERIC_FLAGS: [(&str, &[&str], &str); 6] = [
 ];
 
 /// Flags whose value is not a number.
-const OTHER_VALUE_FLAGS: [&str; 5] = [
+const OTHER_VALUE_FLAGS: [&str; 6] = [
     "--scenario",
     "--controller",
     "--csv",
+    "--mcap",
     "--measure",
     "--model",
 ];

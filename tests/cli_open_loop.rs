@@ -107,5 +107,5 @@ fn default_run_says_what_it_does() {
         text.contains("closed-loop ABS") && text.contains("slip:"),
         "{text}"
     );
-    assert!(dir.join("out/run-wet-gs.csv").exists());
+    assert!(dir.join("out/run-wet-gs.mcap").exists());
 }

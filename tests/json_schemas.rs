@@ -97,3 +97,14 @@ fn compare_follows_its_schema_and_its_runs_the_run_schema() {
         }
     }
 }
+
+#[test]
+fn replay_and_log_info_follow_their_schemas() {
+    let dir = Scratch::new("schema-log");
+    let file = dir.join("wet.mcap");
+    absrig_ok(&["run", "--scenario", "wet", "--mcap", file.to_str().unwrap()]);
+    let v = json(&["replay", file.to_str().unwrap(), "--json"]);
+    assert_valid(&schema("replay"), &v, "replay");
+    let v = json(&["log-info", file.to_str().unwrap(), "--json"]);
+    assert_valid(&schema("log-info"), &v, "log-info");
+}

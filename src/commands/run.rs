@@ -19,6 +19,18 @@
 //!   cut-off, a long run) and what the scenario asked for and the run never did (a road
 //!   change scheduled after the stop); omitted when there is none. Each is also printed on
 //!   stderr.
+//! * `log_path` (the MCAP log, `null` with `--no-log`), `log_dropped` (records a paced run
+//!   could not queue), `log_lost` (records lost to a write error).
+//!
+//! ## The log
+//!
+//! Every run writes an MCAP log (`rig_log`): `out/run-<scenario>-<controller>.mcap` unless
+//! `--mcap FILE` or `--no-log`. A path that cannot be created is an error before the run. A
+//! write error during the run never stops it: the run completes, the error is said once on
+//! stderr, the summary counts what was lost, and the program exits with status 3. Ctrl-C ends
+//! the run after the current tick: the log is finalized (summary and footer, every tick up
+//! to the interrupt), the summary printed (`stop_reason` = `interrupted`), and the program
+//! exits with status 130.
 //!
 //! `null`s: `recovery_s` without a road change or without a recovery before the stop,
 //! `alpha_settle_s` when alpha_hat is not within 5 % at the stop, `slip_rmse` and
@@ -27,7 +39,9 @@
 
 use std::fs::File;
 use std::io::{self, BufWriter, Write};
-use std::path::Path;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::AtomicBool;
+use std::sync::{Arc, OnceLock};
 
 use anyhow::Context;
 use rig_loop::csv::CsvSink;
@@ -37,7 +51,7 @@ use rig_loop::{ClosedLoop, Pacing, RunOptions, RunSummary};
 use rig_sim::Scenario;
 use serde::Serialize;
 
-use crate::report::{Header, NonFiniteFigures, fmt_fixed, fmt_number};
+use crate::report::{Header, Interrupted, LogIncomplete, NonFiniteFigures, fmt_fixed, fmt_number};
 
 /// Schema version of the `run` report.
 pub const SCHEMA_VERSION: u32 = 1;
@@ -51,9 +65,26 @@ pub struct RunReport {
     /// The run's figures.
     #[serde(flatten)]
     pub summary: RunSummary,
+    /// The MCAP log.
+    #[serde(flatten)]
+    pub log: LogFields,
     /// How many of the summary's warnings were printed before the run.
     #[serde(skip)]
     pub warned_before_run: usize,
+    /// What went wrong with the log (its report), if it is incomplete.
+    #[serde(skip)]
+    pub log_problem: Option<String>,
+}
+
+/// The log's keys of the `run` summary.
+#[derive(Debug, Clone, Default, PartialEq, Eq, Serialize)]
+pub struct LogFields {
+    /// Where the MCAP log is (`None` with `--no-log`).
+    pub log_path: Option<String>,
+    /// Records a paced run could not queue for the log (the queue was full).
+    pub log_dropped: u64,
+    /// Records lost to a write error.
+    pub log_lost: u64,
 }
 
 impl RunReport {
@@ -62,13 +93,15 @@ impl RunReport {
         Self {
             header: Header::new("run", SCHEMA_VERSION),
             summary,
+            log: LogFields::default(),
             warned_before_run: 0,
+            log_problem: None,
         }
     }
 }
 
 /// What `absrig run` needs: the scenario (name or file), the controller flag, pacing, and
-/// where the trajectory goes.
+/// where the trajectory and the log go.
 #[derive(Debug, Clone, Copy)]
 pub struct RunRequest<'a> {
     /// Built-in scenario name or TOML file.
@@ -79,6 +112,76 @@ pub struct RunRequest<'a> {
     pub realtime: bool,
     /// `--csv FILE`.
     pub csv: Option<&'a Path>,
+    /// Where the MCAP log goes.
+    pub log: LogTarget<'a>,
+}
+
+/// Where the MCAP log of a run goes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LogTarget<'a> {
+    /// `out/run-<scenario>-<controller>.mcap`.
+    Default,
+    /// `--mcap FILE`.
+    File(&'a Path),
+    /// `--no-log`.
+    Off,
+}
+
+/// The default log of a run: `out/run-<scenario>-<controller>.mcap` (the scenario's name with
+/// anything but letters, digits, `-` and `_` replaced by `_`).
+pub fn default_log_path(scenario: &str, controller: &str) -> PathBuf {
+    let name: String = scenario
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect();
+    PathBuf::from(format!("out/run-{name}-{controller}.mcap"))
+}
+
+/// The flag a Ctrl-C sets, with its handler installed on first use (one per process).
+fn interrupt_flag() -> Arc<AtomicBool> {
+    static FLAG: OnceLock<Arc<AtomicBool>> = OnceLock::new();
+    FLAG.get_or_init(|| {
+        let flag = Arc::new(AtomicBool::new(false));
+        let set = flag.clone();
+        // without a handler (another one installed), Ctrl-C kills the process as usual
+        let _ = ctrlc::set_handler(move || set.store(true, std::sync::atomic::Ordering::Relaxed));
+        flag
+    })
+    .clone()
+}
+
+/// What the log needs to know of the run beyond the engine's records.
+fn run_info(request: &RunRequest<'_>) -> rig_log::RunInfo {
+    let is_file = Scenario::builtin(request.scenario).is_none();
+    rig_log::RunInfo {
+        program_version: crate::VERSION.to_string(),
+        git_describe: Some(env!("ABSRIG_GIT_DESCRIBE").to_string()),
+        scenario_origin: Some(request.scenario.to_string()),
+        scenario_text: is_file
+            .then(|| std::fs::read_to_string(request.scenario).ok())
+            .flatten(),
+    }
+}
+
+/// Open the MCAP log before the run (an unwritable path is an error now, not after it).
+fn open_log(
+    path: &Path,
+    request: &RunRequest<'_>,
+    pacing: Pacing,
+) -> anyhow::Result<rig_log::McapSink> {
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir)
+            .with_context(|| format!("--mcap {}: creating {}", path.display(), dir.display()))?;
+    }
+    let options = rig_log::SinkOptions::new(path, run_info(request))
+        .queue(rig_log::QueueMode::for_pacing(pacing));
+    rig_log::McapSink::create(options).with_context(|| format!("--mcap {}", path.display()))
 }
 
 /// Resolve and run one closed-loop stop; the trajectory is streamed to the CSV file if one
@@ -91,26 +194,63 @@ pub fn run(request: &RunRequest<'_>) -> anyhow::Result<RunReport> {
         Pacing::AsFastAsPossible
     };
     let options = RunOptions::from_scenario(scenario, request.controller)?.pacing(pacing);
-    let mut engine = ClosedLoop::new(options)?;
+    let log_path = match request.log {
+        LogTarget::Default => Some(default_log_path(
+            &options.scenario.name,
+            options.controller.kind.name(),
+        )),
+        LogTarget::File(path) => Some(path.to_path_buf()),
+        LogTarget::Off => None,
+    };
+    let mut engine = ClosedLoop::new(options)?.with_interrupt(interrupt_flag());
     // a long run or a caveat is said before the wait, not after
     for warning in engine.warnings() {
         let _ = writeln!(io::stderr(), "warning: {warning}");
     }
     let warned_before_run = engine.warnings().len();
-    let summary = match request.csv {
-        Some(path) => {
-            let mut sink = CsvSink::new(create_csv(path)?, Columns::closed_loop());
-            let summary = engine.run(&mut sink);
-            sink.finish()
-                .with_context(|| format!("--csv {}", path.display()))?;
-            summary
-        }
-        None => engine.run(&mut ()),
+    let mut log = match &log_path {
+        Some(path) => Some(open_log(path, request, pacing)?),
+        None => None,
+    };
+    let mut csv = match request.csv {
+        Some(path) => Some(CsvSink::new(create_csv(path)?, Columns::closed_loop())),
+        None => None,
+    };
+    let summary = engine.run(&mut (log.as_mut(), csv.as_mut()));
+    let log_report = match log {
+        Some(sink) => Some(sink.finish().context("the MCAP log's writer")?),
+        None => None,
+    };
+    if let (Some(sink), Some(path)) = (csv, request.csv) {
+        sink.finish()
+            .with_context(|| format!("--csv {}", path.display()))?;
+    }
+    let log = LogFields {
+        log_path: log_path.map(|p| p.display().to_string()),
+        log_dropped: log_report.as_ref().map_or(0, |r| r.dropped.total()),
+        log_lost: log_report.as_ref().map_or(0, |r| r.lost.total()),
     };
     Ok(RunReport {
+        log,
         warned_before_run,
+        log_problem: log_report
+            .as_ref()
+            .filter(|r| !r.complete())
+            .map(ToString::to_string),
         ..RunReport::new(summary)
     })
+}
+
+/// After the report is printed: a log that is not complete (status 3) or an interrupted run
+/// (status 130) is an error.
+pub fn check_outcome(report: &RunReport) -> anyhow::Result<()> {
+    if let Some(problem) = &report.log_problem {
+        return Err(LogIncomplete(problem.clone()).into());
+    }
+    if report.summary.stop_reason == rig_loop::closed_loop::INTERRUPTED {
+        return Err(Interrupted.into());
+    }
+    Ok(())
 }
 
 /// The report's figures are all finite, except the documented `null`s.
@@ -263,6 +403,9 @@ pub fn print_text(out: &mut impl Write, r: &RunReport, csv: Option<&Path>) -> io
     }
     if let Some(p) = csv {
         writeln!(out, "  trajectory:        {}", p.display())?;
+    }
+    if let Some(p) = &r.log.log_path {
+        writeln!(out, "  log (MCAP):        {p}")?;
     }
     Ok(())
 }

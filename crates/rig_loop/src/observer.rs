@@ -100,6 +100,30 @@ impl<O: Observer + ?Sized> Observer for Box<O> {
     }
 }
 
+/// An observer that may be absent (a log the user turned off).
+impl<O: Observer> Observer for Option<O> {
+    fn on_start(&mut self, start: &RunStart<'_>) {
+        if let Some(o) = self {
+            o.on_start(start);
+        }
+    }
+    fn on_event(&mut self, event: &Event) {
+        if let Some(o) = self {
+            o.on_event(event);
+        }
+    }
+    fn on_tick(&mut self, record: &TickRecord) {
+        if let Some(o) = self {
+            o.on_tick(record);
+        }
+    }
+    fn on_finish(&mut self, finish: &RunFinish<'_>) {
+        if let Some(o) = self {
+            o.on_finish(finish);
+        }
+    }
+}
+
 /// Several observers, each called in order.
 impl<O: Observer> Observer for [O] {
     fn on_start(&mut self, start: &RunStart<'_>) {

@@ -43,7 +43,7 @@ impl Command {
 }
 
 /// What the rig measures at the end of a tick: what a controller may use.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Measurement {
     /// Tick index (counts from 1 after the first `step`); time = `tick * T`.
     pub tick: u64,
@@ -58,7 +58,7 @@ pub struct Measurement {
 }
 
 /// The simulator's truth at the end of a tick (not available to a controller).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Truth {
     /// Time since the start of the run (s).
     pub time_s: f64,
@@ -156,7 +156,7 @@ impl Default for StopConditions {
 }
 
 /// Output of one tick.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Sample {
     /// What the rig measures.
     pub measured: Measurement,
