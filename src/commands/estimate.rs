@@ -30,7 +30,7 @@ use lugre::DynamicModel;
 use rig_loop::csv::CsvSink;
 use rig_loop::fields::Columns;
 use rig_loop::metrics::EstimatorMetrics;
-use rig_loop::{Constant, OpenLoop};
+use rig_loop::{Constant, Observer, OpenLoop};
 use rig_sim::{Command, Scenario};
 use serde::Serialize;
 
@@ -77,24 +77,53 @@ pub struct EstimateReport {
     pub degraded_ticks: u64,
 }
 
+/// What `absrig estimate` does to a resolved scenario: every flag but `--scenario`, `--json`
+/// and `--csv` (the Python bindings fill it from their arguments).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EstimateSettings {
+    /// Brake PWM duty in [0, 1] (validated by the caller).
+    pub duty: f64,
+    /// `--measure`, if given.
+    pub measure: Option<MeasureArg>,
+    /// `--model`, if given.
+    pub model: Option<ModelArg>,
+    /// `--initial-alpha`, if given (validated by the caller).
+    pub initial_alpha: Option<f64>,
+}
+
+impl EstimateArgs {
+    /// The settings these arguments ask for.
+    pub fn settings(&self) -> EstimateSettings {
+        EstimateSettings {
+            duty: self.duty,
+            measure: self.measure,
+            model: self.model,
+            initial_alpha: self.initial_alpha,
+        }
+    }
+}
+
 /// The estimator's parameters: the defaults configured for the scenario's rig, then the
 /// scenario's `[estimator]` table (`rig_loop::config::estimator_params`), then the flags
 /// given on the command line.
-fn estimator_params(args: &EstimateArgs, scenario: &Scenario) -> anyhow::Result<EstimatorParams> {
+fn estimator_params(
+    settings: &EstimateSettings,
+    scenario: &Scenario,
+) -> anyhow::Result<EstimatorParams> {
     let mut params = rig_loop::config::estimator_params(EstimatorParams::DEFAULT, scenario)?;
-    if let Some(measure) = args.measure {
+    if let Some(measure) = settings.measure {
         params.measurement = match measure {
             MeasureArg::Both => MeasurementMode::BothEncoders,
             MeasureArg::Upper => MeasurementMode::UpperEncoderOnly,
         };
     }
-    if let Some(model) = args.model {
+    if let Some(model) = settings.model {
         params.friction_model = match model {
             ModelArg::Lumped => DynamicModel::AverageLumped,
             ModelArg::PointContact => DynamicModel::PointContact,
         };
     }
-    if let Some(alpha) = args.initial_alpha {
+    if let Some(alpha) = settings.initial_alpha {
         params.initial_alpha = alpha;
     }
     Ok(params)
@@ -103,28 +132,41 @@ fn estimator_params(args: &EstimateArgs, scenario: &Scenario) -> anyhow::Result<
 /// Run the estimation for validated arguments; the trajectory is streamed to `--csv`.
 pub fn run(args: &EstimateArgs) -> anyhow::Result<EstimateReport> {
     let scenario = Scenario::resolve(&args.scenario)?;
-    let params = estimator_params(args, &scenario)?;
-    rig_loop::envelope::check_estimator_envelope(&scenario, &params)?;
-    crate::commands::run::check_work(&scenario, rig_loop::envelope::ESTIMATOR_STEP_COST_S)?;
-    let mut open_loop =
-        OpenLoop::new(&scenario, Constant(Command::brake(args.duty))).with_estimator(params)?;
-    let mut metrics = EstimatorMetrics::default();
+    let settings = args.settings();
     match &args.csv {
         Some(path) => {
-            let mut sink = CsvSink::new(create_csv(path)?, Columns::estimate());
-            open_loop.run(&mut (&mut metrics, &mut sink));
+            let (report, sink) = run_scenario(&scenario, &settings, || {
+                Ok(CsvSink::new(create_csv(path)?, Columns::estimate()))
+            })?;
             sink.finish()
                 .with_context(|| format!("--csv {}", path.display()))?;
+            Ok(report)
         }
-        None => {
-            open_loop.run(&mut metrics);
-        }
+        None => run_scenario(&scenario, &settings, || Ok(())).map(|(report, ())| report),
     }
+}
+
+/// Run the estimation on a resolved scenario: the estimator's parameters are checked first,
+/// then `observer` is made (a CSV file is only created for a run that starts) and watches
+/// every tick beside the metrics; it is handed back with the report.
+pub fn run_scenario<O: Observer>(
+    scenario: &Scenario,
+    settings: &EstimateSettings,
+    observer: impl FnOnce() -> anyhow::Result<O>,
+) -> anyhow::Result<(EstimateReport, O)> {
+    let params = estimator_params(settings, scenario)?;
+    rig_loop::envelope::check_estimator_envelope(scenario, &params)?;
+    crate::commands::run::check_work(scenario, rig_loop::envelope::ESTIMATOR_STEP_COST_S)?;
+    let mut open_loop =
+        OpenLoop::new(scenario, Constant(Command::brake(settings.duty))).with_estimator(params)?;
+    let mut metrics = EstimatorMetrics::default();
+    let mut observer = observer()?;
+    open_loop.run(&mut (&mut metrics, &mut observer));
     let f = metrics.figures();
-    Ok(EstimateReport {
+    let report = EstimateReport {
         header: Header::new("estimate", SCHEMA_VERSION),
         scenario: scenario.name.clone(),
-        duty: args.duty,
+        duty: settings.duty,
         measure: match params.measurement {
             MeasurementMode::BothEncoders => "both",
             MeasurementMode::UpperEncoderOnly => "upper",
@@ -143,7 +185,8 @@ pub fn run(args: &EstimateArgs) -> anyhow::Result<EstimateReport> {
         mu_inst_abs_err_rms: f.mu_inst_abs_err_rms,
         slip_abs_err_max: f.slip_abs_err_max,
         degraded_ticks: f.degraded_ticks,
-    })
+    };
+    Ok((report, observer))
 }
 
 /// Human-readable summary.

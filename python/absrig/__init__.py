@@ -1,0 +1,59 @@
+"""absrig: anti-lock braking research on the simulated two-wheel laboratory rig.
+
+Python bindings of the Rust workspace (``absrig._native``, pyo3): closed-loop stops with
+every controller (:func:`simulate`), the open-loop road estimation (:func:`estimate`), the
+scorecard (:func:`compare`), the LuGre friction curve (:func:`steady_state_mu`,
+:func:`peak_slip`), MCAP telemetry logs (:func:`read_log`) and the paper's figures
+(``python -m absrig.figures --out DIR``). Results are numpy arrays over 1 ms ticks, SI
+units, and the summaries are the command line's ``--json`` reports.
+
+>>> import absrig
+>>> run = absrig.simulate("wet")
+>>> round(run.summary["stop_distance_m"], 3)
+18.561
+>>> float(run.slip[-1]) < 0.25
+True
+"""
+
+from ._api import (
+    Scorecard,
+    compare,
+    controllers,
+    estimate,
+    fields,
+    friction_params,
+    load_scenario,
+    peak_slip,
+    road_presets,
+    scenarios,
+    simulate,
+    steady_state_mu,
+)
+from ._log import CHANNEL_TOPICS, EVENTS_TOPIC, Log, read_log
+from ._native import PERIOD_S, VERSION
+from ._result import Run
+
+#: The package version: that of the Rust workspace, as ``absrig --version`` prints it.
+__version__: str = VERSION
+
+__all__ = [
+    "CHANNEL_TOPICS",
+    "EVENTS_TOPIC",
+    "PERIOD_S",
+    "Log",
+    "Run",
+    "Scorecard",
+    "__version__",
+    "compare",
+    "controllers",
+    "estimate",
+    "fields",
+    "friction_params",
+    "load_scenario",
+    "peak_slip",
+    "read_log",
+    "road_presets",
+    "scenarios",
+    "simulate",
+    "steady_state_mu",
+]

@@ -1,0 +1,72 @@
+"""Type stubs of the compiled module ``absrig._native`` (python/src/lib.rs). Use the
+package's functions (``absrig.simulate``, ...) rather than these directly: they check
+argument types, merge overrides and wrap the results."""
+
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+#: Package version (``absrig --version``).
+VERSION: str
+#: Control period T of the rig loop (s).
+PERIOD_S: float
+#: Allowed range of the road parameter alpha (dimensionless).
+ALPHA_MIN: float
+ALPHA_MAX: float
+#: Allowed range of the road speed of the friction curve (km/h).
+SPEED_KMH_MIN: float
+SPEED_KMH_MAX: float
+
+def simulate(
+    scenario: str | dict[str, Any], controller: str | None = None
+) -> tuple[dict[str, npt.NDArray[Any]], str, list[dict[str, Any]], list[str]]:
+    """One closed-loop stop: (columns, ``absrig run --json`` text, events, warnings)."""
+
+def estimate(
+    scenario: str | dict[str, Any],
+    duty: float,
+    measure: str | None = None,
+    model: str | None = None,
+    initial_alpha: float | None = None,
+) -> tuple[dict[str, npt.NDArray[Any]], str, list[dict[str, Any]], list[str]]:
+    """Open-loop estimation: (columns, ``absrig estimate --json`` text, events, warnings)."""
+
+def compare(scenarios: list[str | dict[str, Any]] | None = None) -> str:
+    """The ``absrig compare --json`` text."""
+
+def scenario_table(scenario: str) -> dict[str, Any]:
+    """The TOML table of a built-in scenario or a scenario file."""
+
+def friction_params() -> str:
+    """``lugre::LugreParams::RIG`` as JSON text."""
+
+def steady_state_mu(
+    alpha: npt.NDArray[np.float64],
+    speed_kmh: npt.NDArray[np.float64],
+    slip: npt.NDArray[np.float64],
+) -> npt.NDArray[np.float64]:
+    """mu of 1-D inputs of a common length n or of length 1 (alpha 1, speed km/h, slip 1)."""
+
+def peak(
+    alpha: npt.NDArray[np.float64], speed_kmh: npt.NDArray[np.float64]
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+    """(slip, mu) of the curve's peak, element by element."""
+
+def fields() -> list[dict[str, str]]:
+    """The telemetry fields: name, unit, group, doc, dtype."""
+
+def groups() -> list[str]:
+    """The channel groups, in channel order."""
+
+def scenarios() -> list[str]:
+    """The built-in scenario names."""
+
+def controllers() -> list[str]:
+    """The controller names."""
+
+def road_presets() -> list[tuple[str, float, float]]:
+    """Table 2: (name, alpha, mu at slip 0.2 and 50 km/h)."""
+
+def _panic_for_tests() -> None:
+    """Panics in Rust: raises RuntimeError."""

@@ -1,0 +1,468 @@
+//! # `absrig._native`: the compiled half of the Python package `absrig`
+//!
+//! Thin wrappers over the workspace's crates, with nothing of pyo3 in them: a closed-loop
+//! run is `rig_loop::ClosedLoop` with an observer that gathers every column of
+//! `rig_loop::fields::FIELDS`, its summary is the `absrig run --json` report
+//! (`absrig::commands::run::RunReport`), the open-loop estimation is
+//! `absrig::commands::estimate::run_scenario`, the scorecard `absrig::commands::compare`, the
+//! friction curve `lugre::steady_state_mu` and `lugre::find_peak`. The Python layer
+//! (`python/absrig/*.py`) checks argument types, broadcasts arrays and merges overrides; this
+//! module checks values again, so nothing invalid reaches the engine either way.
+//!
+//! Every function that runs for long releases the GIL (`Python::detach`), and every call is
+//! guarded by `std::panic::catch_unwind`: a Rust panic becomes a `RuntimeError`, never
+//! pyo3's `PanicException` (a `BaseException`, which `except Exception` does not catch).
+#![deny(missing_docs)]
+
+mod columns;
+mod convert;
+mod failure;
+
+use abs_rt::controller::ControllerKind;
+use absrig::cli::{MeasureArg, ModelArg, SPEED_KMH_MAX, SPEED_KMH_MIN};
+use absrig::commands::estimate::EstimateSettings;
+use absrig::commands::run::RunReport;
+use lugre::{ALPHA_MAX, ALPHA_MIN, LugreParams, RoadPreset};
+use numpy::{PyArray1, PyReadonlyArray1};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+use rig_loop::fields::{FIELDS, FieldType, Group};
+use rig_loop::{ClosedLoop, RunOptions};
+use rig_sim::{BUILTIN_SCENARIOS, Scenario};
+
+use crate::columns::ColumnSink;
+use crate::convert::{scenario_spec, toml_table_to_py};
+use crate::failure::{Failure, guarded, guarded_detached};
+
+/// A scenario as Python gives it: a built-in name or a TOML path, or a table with the TOML
+/// schema (`rig_sim::scenario`).
+#[derive(Debug, Clone)]
+enum ScenarioSpec {
+    /// `Scenario::resolve`: a built-in name, else a file.
+    Name(String),
+    /// A table with the schema of a scenario file.
+    Table(toml::Table),
+}
+
+impl ScenarioSpec {
+    /// The scenario, validated as the command line validates a file.
+    fn resolve(self) -> Result<Scenario, Failure> {
+        match self {
+            Self::Name(name) => {
+                Scenario::resolve(&name).map_err(|e| Failure::scenario(&e, Some(&name)))
+            }
+            Self::Table(mut table) => {
+                if table.contains_key("rig_file") {
+                    return Err(Failure::Value(
+                        "scenario['rig_file']: only a scenario file may name a rig file; give \
+                         the rig's parameters as scenario['plant'] instead"
+                            .into(),
+                    ));
+                }
+                table
+                    .entry("name")
+                    .or_insert_with(|| toml::Value::String("custom".into()));
+                let text = toml::to_string(&table).map_err(|e| {
+                    Failure::Value(format!("scenario: cannot be written as TOML: {e}"))
+                })?;
+                Scenario::from_toml_str(&text, "scenario (the dict, as TOML)", true)
+                    .map_err(|e| Failure::scenario(&e, None))
+            }
+        }
+    }
+}
+
+/// A value in `[lo, hi]`, else a `ValueError` naming the argument and the value.
+fn in_range(name: &str, value: f64, lo: f64, hi: f64) -> Result<f64, Failure> {
+    if value.is_finite() && (lo..=hi).contains(&value) {
+        Ok(value)
+    } else {
+        Err(Failure::Value(format!(
+            "{name} = {}: must be a finite number in [{}, {}]",
+            rig_loop::fmt::number(value),
+            rig_loop::fmt::number(lo),
+            rig_loop::fmt::number(hi)
+        )))
+    }
+}
+
+/// A known controller name, else a `ValueError` listing them.
+fn controller_name(name: Option<String>) -> Result<Option<String>, Failure> {
+    match name {
+        Some(n) if ControllerKind::from_name(&n).is_none() => Err(Failure::Value(format!(
+            "controller = {n:?}: unknown controller (use one of {})",
+            rig_loop::config::controller_names().join(", ")
+        ))),
+        other => Ok(other),
+    }
+}
+
+/// What a run hands back to Python: the columns, the report (JSON text, exactly as the
+/// command line prints it with `--json`), the events, the warnings.
+type RunOutput<'py> = (Bound<'py, PyDict>, String, Bound<'py, PyList>, Vec<String>);
+
+/// Run one closed-loop stop, as `absrig run` does, and gather every telemetry column.
+///
+/// `scenario`: a built-in name, a TOML path or a dict with the TOML schema; `controller`:
+/// a controller name, or `None` for the scenario's `controller` key, else `gs`.
+///
+/// Returns `(columns, summary, events, warnings)`: a dict of 1-D numpy arrays, one per field
+/// of `fields()` (one element per 1 ms tick), the `absrig run --json` report as a dict, the
+/// run's events (dicts), and the caveats found before the run. The report is the JSON text
+/// of `absrig run --json` (`json.loads` gives the dict, keys in the command line's order).
+#[pyfunction]
+#[pyo3(signature = (scenario, controller=None))]
+fn simulate<'py>(
+    py: Python<'py>,
+    scenario: &Bound<'py, PyAny>,
+    controller: Option<String>,
+) -> PyResult<RunOutput<'py>> {
+    let spec = guarded(|| scenario_spec(scenario))?;
+    let controller = controller_name(controller)?;
+    let (report, sink, warnings) = guarded_detached(py, move || {
+        let scenario = spec.resolve()?;
+        let options = RunOptions::from_scenario(scenario, controller.as_deref())
+            .map_err(|e| Failure::Value(e.to_string()))?;
+        let mut engine = ClosedLoop::new(options).map_err(|e| Failure::Value(e.to_string()))?;
+        let warnings = engine.warnings().to_vec();
+        let mut sink = ColumnSink::new();
+        let summary = engine.run(&mut sink);
+        let report = serde_json::to_string(&RunReport::new(summary))
+            .map_err(|e| Failure::Runtime(format!("the run's report: {e}")))?;
+        Ok((report, sink, warnings))
+    })?;
+    guarded(|| {
+        let (columns, events) = sink.into_py(py)?;
+        Ok((columns, report, events, warnings))
+    })
+}
+
+/// The open-loop estimation of `absrig estimate` (Fig. 3): constant brake duty, the road
+/// estimator on the simulated encoders.
+///
+/// `duty` in [0, 1]; `measure` `"both"` or `"upper"`; `model` `"lumped"` or
+/// `"point-contact"`; `initial_alpha` in [0.05, 2]; `None` takes the scenario's
+/// `[estimator]` table, else the defaults (both, lumped, 0.5).
+///
+/// Returns `(columns, report, events, warnings)` as `simulate` does; the report is the
+/// `absrig estimate --json` object.
+#[pyfunction]
+#[pyo3(signature = (scenario, duty, measure=None, model=None, initial_alpha=None))]
+fn estimate<'py>(
+    py: Python<'py>,
+    scenario: &Bound<'py, PyAny>,
+    duty: f64,
+    measure: Option<String>,
+    model: Option<String>,
+    initial_alpha: Option<f64>,
+) -> PyResult<RunOutput<'py>> {
+    let spec = guarded(|| scenario_spec(scenario))?;
+    let settings = guarded(|| {
+        let measure = match measure.as_deref() {
+            None => None,
+            Some("both") => Some(MeasureArg::Both),
+            Some("upper") => Some(MeasureArg::Upper),
+            Some(other) => {
+                return Err(Failure::Value(format!(
+                    "measure = {other:?}: use \"both\" or \"upper\""
+                )));
+            }
+        };
+        let model = match model.as_deref() {
+            None => None,
+            Some("lumped") => Some(ModelArg::Lumped),
+            Some("point-contact") => Some(ModelArg::PointContact),
+            Some(other) => {
+                return Err(Failure::Value(format!(
+                    "model = {other:?}: use \"lumped\" or \"point-contact\""
+                )));
+            }
+        };
+        Ok(EstimateSettings {
+            duty: in_range("duty", duty, 0.0, 1.0)?,
+            measure,
+            model,
+            initial_alpha: initial_alpha
+                .map(|a| in_range("initial_alpha", a, ALPHA_MIN, ALPHA_MAX))
+                .transpose()?,
+        })
+    })?;
+    let (report, sink) =
+        guarded_detached(py, move || {
+            let scenario = spec.resolve()?;
+            let (report, sink) =
+                absrig::commands::estimate::run_scenario(&scenario, &settings, || {
+                    Ok(ColumnSink::new())
+                })
+                .map_err(|e| Failure::Value(format!("{e:#}")))?;
+            let report = serde_json::to_string(&report)
+                .map_err(|e| Failure::Runtime(format!("the estimate's report: {e}")))?;
+            Ok((report, sink))
+        })?;
+    guarded(|| {
+        let (columns, events) = sink.into_py(py)?;
+        Ok((columns, report, events, Vec::new()))
+    })
+}
+
+/// The scorecard of `absrig compare --json` (JSON text): every controller on each scenario
+/// (a list of names, paths or dicts; `None` for the five built-in scenarios).
+#[pyfunction]
+#[pyo3(signature = (scenarios=None))]
+fn compare<'py>(py: Python<'py>, scenarios: Option<Vec<Bound<'py, PyAny>>>) -> PyResult<String> {
+    let specs = guarded(|| {
+        scenarios
+            .map(|list| {
+                list.iter()
+                    .map(scenario_spec)
+                    .collect::<Result<Vec<_>, _>>()
+            })
+            .transpose()
+    })?;
+    let report = guarded_detached(py, move || {
+        let report = match specs {
+            None => absrig::commands::compare::run_builtin(),
+            Some(specs) => {
+                let scenarios = specs
+                    .into_iter()
+                    .map(ScenarioSpec::resolve)
+                    .collect::<Result<Vec<_>, _>>()?;
+                absrig::commands::compare::run(&scenarios)
+            }
+        }
+        .map_err(|e| Failure::Value(format!("{e:#}")))?;
+        serde_json::to_string(&report)
+            .map_err(|e| Failure::Runtime(format!("the scorecard's report: {e}")))
+    })?;
+    Ok(report)
+}
+
+/// The parameters of the LuGre model on the rig (`lugre::LugreParams::RIG`) as JSON text:
+/// `sigma0_per_m` (1/m), `sigma1_s_per_m`, `sigma2_s_per_m` (s/m), `mu_coulomb`,
+/// `mu_static` (1), `stribeck_speed_m_s` (m/s), `stribeck_exponent` (1), `patch_length_m`
+/// (m).
+#[pyfunction]
+fn friction_params() -> PyResult<String> {
+    guarded(|| {
+        serde_json::to_string(&LugreParams::RIG)
+            .map_err(|e| Failure::Runtime(format!("the friction parameters: {e}")))
+    })
+}
+
+/// The TOML table of a scenario (a built-in name or a file; a file's `rig_file` is read
+/// into `plant`) as a dict, the starting point for overrides.
+#[pyfunction]
+fn scenario_table<'py>(py: Python<'py>, scenario: &str) -> PyResult<Bound<'py, PyDict>> {
+    guarded(|| {
+        let resolved = ScenarioSpec::Name(scenario.to_string()).resolve()?;
+        let mut table = toml::Table::try_from(&resolved)
+            .map_err(|e| Failure::Runtime(format!("scenario {scenario:?} as TOML: {e}")))?;
+        table.remove("rig_file");
+        toml_table_to_py(py, &table)
+    })
+}
+
+/// The length of the broadcast inputs: each has length `n` or 1.
+fn common_length(inputs: &[(&str, &[f64])]) -> Result<usize, Failure> {
+    let n = inputs.iter().map(|(_, v)| v.len()).max().unwrap_or(0);
+    for (name, v) in inputs {
+        if v.len() != n && v.len() != 1 {
+            return Err(Failure::Value(format!(
+                "{name}: length {} does not broadcast to {n}",
+                v.len()
+            )));
+        }
+    }
+    Ok(n)
+}
+
+/// Every element of `values` in `[lo, hi]`, else a `ValueError` naming the first one off.
+fn all_in_range(name: &str, values: &[f64], lo: f64, hi: f64) -> Result<(), Failure> {
+    match values
+        .iter()
+        .position(|v| !(v.is_finite() && (lo..=hi).contains(v)))
+    {
+        None => Ok(()),
+        Some(i) => {
+            let at = if values.len() == 1 {
+                name.to_string()
+            } else {
+                format!("{name}[{i}]")
+            };
+            in_range(&at, values[i], lo, hi).map(|_| ())
+        }
+    }
+}
+
+/// Element `i` of an input of length `n` or 1.
+fn at(v: &[f64], i: usize) -> f64 {
+    if v.len() == 1 { v[0] } else { v[i] }
+}
+
+/// The three inputs of the friction curve, checked.
+fn curve_inputs(alpha: &[f64], speed_kmh: &[f64], slip: Option<&[f64]>) -> Result<usize, Failure> {
+    all_in_range("alpha", alpha, ALPHA_MIN, ALPHA_MAX)?;
+    all_in_range("speed_kmh", speed_kmh, SPEED_KMH_MIN, SPEED_KMH_MAX)?;
+    let mut inputs = vec![("alpha", alpha), ("speed_kmh", speed_kmh)];
+    if let Some(slip) = slip {
+        all_in_range("slip", slip, 0.0, 1.0)?;
+        inputs.push(("slip", slip));
+    }
+    common_length(&inputs)
+}
+
+/// Steady-state friction coefficient of the distributed LuGre model (corrected Eq. 4,
+/// ERRATA 1) on the rig's parameter set, element by element, exactly as
+/// `absrig curves --json` computes it: road speed `speed_kmh * (1 / 3.6)` m/s.
+///
+/// Inputs are 1-D float64 arrays of one common length `n` or of length 1 (the Python layer
+/// broadcasts); `alpha` in [0.05, 2], `speed_kmh` in [0.1, 200] km/h, `slip` in [0, 1].
+#[pyfunction]
+fn steady_state_mu<'py>(
+    py: Python<'py>,
+    alpha: PyReadonlyArray1<'py, f64>,
+    speed_kmh: PyReadonlyArray1<'py, f64>,
+    slip: PyReadonlyArray1<'py, f64>,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    // copies, so that no other thread can write the inputs while the GIL is released
+    let (alpha, speed, slip) = guarded(|| {
+        Ok((
+            alpha.as_array().to_vec(),
+            speed_kmh.as_array().to_vec(),
+            slip.as_array().to_vec(),
+        ))
+    })?;
+    let mu = guarded_detached(py, move || {
+        let n = curve_inputs(&alpha, &speed, Some(&slip))?;
+        let params = LugreParams::RIG;
+        Ok((0..n)
+            .map(|i| {
+                let v = at(&speed, i) * absrig::KMH_TO_M_S;
+                lugre::steady_state_mu(&params, at(&alpha, i), at(&slip, i), v)
+            })
+            .collect::<Vec<f64>>())
+    })?;
+    Ok(PyArray1::from_vec(py, mu))
+}
+
+/// Two float64 arrays.
+type ArrayPair<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>);
+
+/// The peak of the mu-lambda curve (`lugre::find_peak`, golden-section search, as
+/// `absrig curves` reports `peak_lambda` and `peak_mu`), element by element.
+///
+/// Returns `(slip, mu)`, two 1-D float64 arrays.
+#[pyfunction]
+fn peak<'py>(
+    py: Python<'py>,
+    alpha: PyReadonlyArray1<'py, f64>,
+    speed_kmh: PyReadonlyArray1<'py, f64>,
+) -> PyResult<ArrayPair<'py>> {
+    let (alpha, speed) =
+        guarded(|| Ok((alpha.as_array().to_vec(), speed_kmh.as_array().to_vec())))?;
+    let (slip, mu) = guarded_detached(py, move || {
+        let n = curve_inputs(&alpha, &speed, None)?;
+        let params = LugreParams::RIG;
+        let mut slip = Vec::with_capacity(n);
+        let mut mu = Vec::with_capacity(n);
+        for i in 0..n {
+            let (a, v) = (at(&alpha, i), at(&speed, i) * absrig::KMH_TO_M_S);
+            let p = lugre::find_peak(&params, a, v).ok_or_else(|| {
+                Failure::Runtime(format!("the curve at alpha = {a} is not finite"))
+            })?;
+            slip.push(p.slip);
+            mu.push(p.mu);
+        }
+        Ok((slip, mu))
+    })?;
+    Ok((PyArray1::from_vec(py, slip), PyArray1::from_vec(py, mu)))
+}
+
+/// The telemetry fields, in table order: dicts with `name`, `unit` (SI, `"1"` for
+/// dimensionless), `group` (the channel, e.g. `"rig/truth"`), `doc` and `dtype` (the numpy
+/// dtype of the column: `"float64"`, `"int64"`, `"uint64"` or `"bool"`).
+#[pyfunction]
+fn fields(py: Python<'_>) -> PyResult<Bound<'_, PyList>> {
+    guarded(|| {
+        let list = PyList::empty(py);
+        for f in FIELDS {
+            let d = PyDict::new(py);
+            d.set_item("name", f.name)?;
+            d.set_item("unit", f.unit)?;
+            d.set_item("group", f.group.name())?;
+            d.set_item("doc", f.doc)?;
+            d.set_item(
+                "dtype",
+                match f.field_type() {
+                    FieldType::Real => "float64",
+                    FieldType::Count => "int64",
+                    FieldType::Unsigned => "uint64",
+                    FieldType::Flag => "bool",
+                },
+            )?;
+            list.append(d)?;
+        }
+        Ok(list)
+    })
+}
+
+/// The channel groups (`rig_loop::fields::Group::name`), in channel order.
+#[pyfunction]
+fn groups() -> Vec<&'static str> {
+    Group::ALL.iter().map(|g| g.name()).collect()
+}
+
+/// The built-in scenario names.
+#[pyfunction]
+fn scenarios() -> Vec<&'static str> {
+    BUILTIN_SCENARIOS.to_vec()
+}
+
+/// The controller names, in scorecard order.
+#[pyfunction]
+fn controllers() -> Vec<&'static str> {
+    rig_loop::config::controller_names()
+}
+
+/// Table 2's roads: `(name, alpha, mu at slip 0.2 and 50 km/h as the paper prints it)`.
+#[pyfunction]
+fn road_presets() -> Vec<(&'static str, f64, f64)> {
+    RoadPreset::ALL
+        .iter()
+        .map(|r| (r.name(), r.alpha(), r.table2_mu()))
+        .collect()
+}
+
+/// Panics inside the guard, with the GIL released: for the test that no panic reaches
+/// Python as anything but a `RuntimeError`.
+#[pyfunction]
+fn _panic_for_tests(py: Python<'_>) -> PyResult<()> {
+    guarded_detached(py, || -> Result<(), Failure> {
+        panic!("a deliberate panic (absrig._native._panic_for_tests)")
+    })
+}
+
+/// The compiled half of the Python package `absrig`: thin wrappers over the Rust crates.
+#[pymodule]
+fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("VERSION", absrig::VERSION)?;
+    m.add("PERIOD_S", absrig::DEFAULT_CONTROL_PERIOD_S)?;
+    m.add("ALPHA_MIN", ALPHA_MIN)?;
+    m.add("ALPHA_MAX", ALPHA_MAX)?;
+    m.add("SPEED_KMH_MIN", SPEED_KMH_MIN)?;
+    m.add("SPEED_KMH_MAX", SPEED_KMH_MAX)?;
+    m.add_function(wrap_pyfunction!(simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(estimate, m)?)?;
+    m.add_function(wrap_pyfunction!(compare, m)?)?;
+    m.add_function(wrap_pyfunction!(scenario_table, m)?)?;
+    m.add_function(wrap_pyfunction!(friction_params, m)?)?;
+    m.add_function(wrap_pyfunction!(steady_state_mu, m)?)?;
+    m.add_function(wrap_pyfunction!(peak, m)?)?;
+    m.add_function(wrap_pyfunction!(fields, m)?)?;
+    m.add_function(wrap_pyfunction!(groups, m)?)?;
+    m.add_function(wrap_pyfunction!(scenarios, m)?)?;
+    m.add_function(wrap_pyfunction!(controllers, m)?)?;
+    m.add_function(wrap_pyfunction!(road_presets, m)?)?;
+    m.add_function(wrap_pyfunction!(_panic_for_tests, m)?)?;
+    Ok(())
+}
