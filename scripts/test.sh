@@ -33,6 +33,9 @@ cargo test --workspace
 step "cargo doc -D warnings (broken intra-doc links fail)"
 RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps
 
+step "Python package: .venv, pip install ./python (maturin), pytest python/tests"
+scripts/python_test.sh
+
 step "no_std crates for the microcontroller (thumbv7em-none-eabihf, no default features)"
 for crate in $(scripts/no_std_crates.sh); do
     cargo build -p "$crate" --no-default-features --target thumbv7em-none-eabihf
