@@ -37,6 +37,17 @@ impl Column {
         }
     }
 
+    /// The number of values.
+    #[cfg(test)]
+    fn len(&self) -> usize {
+        match self {
+            Self::Real(_, v) => v.len(),
+            Self::Count(_, v) => v.len(),
+            Self::Unsigned(_, v) => v.len(),
+            Self::Flag(_, v) => v.len(),
+        }
+    }
+
     /// The values as a numpy array (the vector's buffer, not a copy).
     fn into_py(self, py: Python<'_>) -> Bound<'_, PyAny> {
         match self {
@@ -66,6 +77,26 @@ impl ColumnSink {
                 .collect(),
             events: Vec::new(),
         }
+    }
+
+    /// The number of columns.
+    #[cfg(test)]
+    pub fn len(&self) -> usize {
+        self.columns.len()
+    }
+
+    /// The number of ticks gathered (the same in every column).
+    #[cfg(test)]
+    pub fn ticks(&self) -> usize {
+        let lengths: Vec<usize> = self.columns.iter().map(|(_, c)| c.len()).collect();
+        assert!(lengths.windows(2).all(|w| w[0] == w[1]), "{lengths:?}");
+        lengths.first().copied().unwrap_or(0)
+    }
+
+    /// The number of events gathered.
+    #[cfg(test)]
+    pub fn event_count(&self) -> usize {
+        self.events.len()
     }
 
     /// The columns as a dict of numpy arrays (in table order) and the events as a list of

@@ -466,3 +466,91 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(_panic_for_tests, m)?)?;
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ranges_name_the_argument_and_the_value() {
+        assert_eq!(in_range("duty", 0.5, 0.0, 1.0).ok(), Some(0.5));
+        let Err(Failure::Value(m)) = in_range("duty", f64::NAN, 0.0, 1.0) else {
+            panic!("NaN accepted")
+        };
+        assert_eq!(m, "duty = NaN: must be a finite number in [0, 1]");
+        let Err(Failure::Value(m)) = all_in_range("slip", &[0.1, 0.2, 1.5], 0.0, 1.0) else {
+            panic!("1.5 accepted")
+        };
+        assert!(m.starts_with("slip[2] = 1.5:"), "{m}");
+        assert!(all_in_range("alpha", &[], ALPHA_MIN, ALPHA_MAX).is_ok());
+    }
+
+    #[test]
+    fn inputs_broadcast_from_length_one() {
+        let (a, b, c) = (vec![0.5], vec![50.0; 3], vec![0.1, 0.2, 0.3]);
+        assert_eq!(curve_inputs(&a, &b, Some(&c)).ok(), Some(3));
+        assert_eq!((at(&a, 2), at(&c, 2)), (0.5, 0.3));
+        let Err(Failure::Value(m)) = common_length(&[("alpha", &[0.5, 0.5]), ("slip", &c)]) else {
+            panic!("lengths 2 and 3 accepted")
+        };
+        assert!(m.contains("alpha: length 2"), "{m}");
+    }
+
+    #[test]
+    fn controllers_are_checked_by_name() {
+        assert!(controller_name(Some("pi".into())).is_ok());
+        assert!(controller_name(None).is_ok());
+        assert!(
+            matches!(controller_name(Some("fuzzy".into())), Err(Failure::Value(m)) if m.contains("\"fuzzy\""))
+        );
+    }
+
+    #[test]
+    fn a_table_resolves_like_a_file() {
+        let builtin = Scenario::builtin("wet-to-frozen").unwrap();
+        let table = toml::Table::try_from(&builtin).unwrap();
+        let back = ScenarioSpec::Table(table).resolve().unwrap();
+        assert_eq!(back, builtin);
+        // without a name, "custom"; a rig file only in files; wrong types are TypeErrors
+        let mut t = toml::Table::new();
+        t.insert(
+            "road".into(),
+            toml::Value::Table(toml::toml! { initial_alpha = 0.5 }),
+        );
+        assert_eq!(
+            ScenarioSpec::Table(t.clone()).resolve().unwrap().name,
+            "custom"
+        );
+        let mut with_file = t.clone();
+        with_file.insert("rig_file".into(), toml::Value::String("rig.toml".into()));
+        assert!(
+            matches!(ScenarioSpec::Table(with_file).resolve(), Err(Failure::Value(m)) if m.contains("rig_file"))
+        );
+        let mut wrong = t;
+        wrong.insert(
+            "road".into(),
+            toml::Value::Table(toml::toml! { initial_alpha = "abc" }),
+        );
+        assert!(
+            matches!(ScenarioSpec::Table(wrong).resolve(), Err(Failure::Type(m)) if m.contains("initial_alpha"))
+        );
+        assert!(matches!(
+            ScenarioSpec::Name("gravel".into()).resolve(),
+            Err(Failure::Value(m)) if m.starts_with("scenario = \"gravel\": unknown scenario")
+        ));
+    }
+
+    #[test]
+    fn the_sink_gathers_every_field_of_every_tick() {
+        let options = RunOptions::new(Scenario::builtin("wet").unwrap()).unwrap();
+        let mut recorder = rig_loop::Recorder::default();
+        let mut sink = ColumnSink::new();
+        let summary = ClosedLoop::new(options)
+            .unwrap()
+            .run(&mut (&mut sink, &mut recorder));
+        assert_eq!(sink.len(), FIELDS.len());
+        assert_eq!(sink.ticks(), summary.steps as usize);
+        assert_eq!(sink.ticks(), recorder.records.len());
+        assert_eq!(sink.event_count(), recorder.events.len());
+    }
+}
