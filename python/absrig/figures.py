@@ -142,6 +142,18 @@ def _road_changes(ax: Axes, run: Run) -> None:
         )
 
 
+def _finish_time_plot(fig: Figure, ax: Axes, run: Run, ylabel: str, title: str, top: float) -> Figure:
+    """The road changes, the labels (time in s), the range and the legend of Figs. 4-7."""
+    _road_changes(ax, run)
+    ax.set_xlabel("time after brake onset [s]")
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
+    ax.set_ylim(0, top)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize="small", loc="lower right")
+    return fig
+
+
 def _slip_figure(run: Run, title: str) -> Figure:
     fig, (ax,) = _figure()
     ax.plot(run.time_s, run.slip, color="tab:blue", linewidth=2.4, label="slip (true)", gid="slip")
@@ -150,14 +162,7 @@ def _slip_figure(run: Run, title: str) -> Figure:
         label="slip_hat (controller's estimate)", gid="slip_hat",
     )
     ax.plot(run.time_s, run.slip_ref, color="k", linestyle="--", label="slip_ref (target)", gid="slip_ref")
-    _road_changes(ax, run)
-    ax.set_xlabel("time after brake onset [s]")
-    ax.set_ylabel("slip ratio lambda [1]")
-    ax.set_title(title)
-    ax.set_ylim(0, 0.35)
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize="small", loc="lower right")
-    return fig
+    return _finish_time_plot(fig, ax, run, "slip ratio lambda [1]", title, 0.35)
 
 
 def _mu_figure(run: Run, title: str) -> Figure:
@@ -167,14 +172,7 @@ def _mu_figure(run: Run, title: str) -> Figure:
         label="true mu(0.2, v, alpha)", gid="mu_sched_true",
     )
     ax.plot(run.time_s, run.mu_hat, color="tab:red", label="mu_hat (estimate, scheduling)", gid="mu_hat")
-    _road_changes(ax, run)
-    ax.set_xlabel("time after brake onset [s]")
-    ax.set_ylabel("road friction coefficient mu [1]")
-    ax.set_title(title)
-    ax.set_ylim(0, 0.25)
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize="small", loc="lower right")
-    return fig
+    return _finish_time_plot(fig, ax, run, "road friction coefficient mu [1]", title, 0.25)
 
 
 def fig4_slip_wet(run: Run | None = None) -> Figure:

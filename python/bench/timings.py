@@ -30,25 +30,9 @@ import absrig
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from numpy_mu import numpy_steady_state_mu  # noqa: E402
+from workload import SPECS, simulate_spec  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[2]
-
-SPECS: list[tuple[Any, str | None, dict[str, Any]]] = [
-    ("dry", None, {}),
-    ("wet", None, {}),
-    ("frozen", None, {}),
-    ("wet-to-frozen", None, {}),
-    ("frozen-to-wet", None, {}),
-    ("wet", "pi", {}),
-    ("frozen", "oracle", {"initial_speed_kmh": 40.0}),
-    ({"road": {"initial_alpha": 0.7}}, "lqr-fixed", {}),
-]
-
-
-def _simulate(spec: tuple[Any, str | None, dict[str, Any]]) -> absrig.Run:
-    scenario, controller, overrides = spec
-    return absrig.simulate(scenario, controller, **overrides)
-
 
 def median_time(work: Callable[[], Any], repeats: int) -> float:
     """The median wall time of ``work()`` (s) over ``repeats`` calls, after one warm-up."""
@@ -69,10 +53,10 @@ def main() -> int:
     n = args.repeats
     ms = 1e3
 
-    serial = median_time(lambda: [_simulate(s) for s in SPECS], n)
+    serial = median_time(lambda: [simulate_spec(s) for s in SPECS], n)
     with ThreadPoolExecutor(max_workers=2) as pool:
-        threaded = median_time(lambda: list(pool.map(_simulate, SPECS)), n)
-    ticks = sum(_simulate(s).summary["steps"] for s in SPECS)
+        threaded = median_time(lambda: list(pool.map(simulate_spec, SPECS)), n)
+    ticks = sum(simulate_spec(s).summary["steps"] for s in SPECS)
 
     wet_py = median_time(lambda: absrig.simulate("wet"), n)
     command = [args.bin, "run", "--scenario", "wet", "--json"]

@@ -5,10 +5,15 @@ from __future__ import annotations
 import threading
 import time
 from concurrent.futures import ThreadPoolExecutor
-from typing import Any
+
+import sys
+from pathlib import Path
 
 import absrig
 from conftest import WALL_CLOCK_COLUMNS, WALL_CLOCK_KEYS, same_bits
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "bench"))
+from workload import SPECS, simulate_spec  # noqa: E402
 
 #: A long stop: frozen road and a road wheel of ten times the inertia (about 85 s of rig
 #: time, a few hundred milliseconds of wall time).
@@ -49,27 +54,10 @@ def test_a_counter_thread_advances_while_simulate_runs() -> None:
     assert max(inside) - min(inside) > 0.5 * (hi - lo)
 
 
-SPECS: list[tuple[Any, str | None, dict[str, Any]]] = [
-    ("dry", None, {}),
-    ("wet", None, {}),
-    ("frozen", None, {}),
-    ("wet-to-frozen", None, {}),
-    ("frozen-to-wet", None, {}),
-    ("wet", "pi", {}),
-    ("frozen", "oracle", {"initial_speed_kmh": 40.0}),
-    ({"road": {"initial_alpha": 0.7}}, "lqr-fixed", {}),
-]
-
-
-def _simulate(spec: tuple[Any, str | None, dict[str, Any]]) -> absrig.Run:
-    scenario, controller, overrides = spec
-    return absrig.simulate(scenario, controller, **overrides)
-
-
 def test_eight_scenarios_in_a_thread_pool_equal_the_serial_runs() -> None:
-    serial = [_simulate(s) for s in SPECS]
+    serial = [simulate_spec(s) for s in SPECS]
     with ThreadPoolExecutor(max_workers=4) as pool:
-        threaded = list(pool.map(_simulate, SPECS))
+        threaded = list(pool.map(simulate_spec, SPECS))
     assert len(threaded) == 8
     for a, b in zip(serial, threaded):
         sa = {k: v for k, v in a.summary.items() if k not in WALL_CLOCK_KEYS}
