@@ -7,10 +7,13 @@ The format (one definition of the telemetry, ``rig_loop::fields``):
   ``/abs/control``, ``/abs/schedule``, ``/abs/estimator``, ``/abs/timing``), message
   encoding ``json``; each message is one tick: an object with ``tick``, ``time_s`` and the
   group's fields under their names in ``FIELDS`` (:func:`absrig.fields`);
-* a real that is not finite is ``null`` in its field, and its IEEE-754 bits are in the
-  message's object ``"nonfinite": {"<field>": "0x7ff8000000000000"}``;
+* a real that is not finite is left out of the message (the form ``crates/rig_log`` writes:
+  Foxglove's schemas cannot say "number or null") or written ``null``, and its IEEE-754
+  bits are in the message's object ``"nonfinite": {"<field>": "0x7ff8000000000000"}``
+  (present only when needed); both forms are read;
 * the run's events on ``/events`` as ``foxglove.Log`` messages;
-* the run's description as MCAP metadata records (name -> string map).
+* the run's description as MCAP metadata records (name -> string map), and attachments
+  (``crates/rig_log`` attaches the gain table, ``gain_table.json``).
 """
 
 from __future__ import annotations
@@ -68,6 +71,7 @@ class Log:
             ``log_time_ns`` (the MCAP log time, ns) and ``time_s`` (s, from ``timestamp``)
             beside the message's own keys (``level``, ``message``, ``name``, ...).
         metadata: the MCAP metadata records, name -> dict of strings.
+        attachments: the MCAP attachments, name -> bytes.
         path: the file read.
     """
 
@@ -77,11 +81,13 @@ class Log:
         channels: dict[str, dict[str, npt.NDArray[Any]]],
         events: list[dict[str, Any]],
         metadata: dict[str, dict[str, str]],
+        attachments: dict[str, bytes] | None = None,
     ) -> None:
         self.path = path
         self.channels = channels
         self.events = events
         self.metadata = metadata
+        self.attachments = attachments or {}
 
     @property
     def topics(self) -> tuple[str, ...]:
@@ -112,21 +118,24 @@ def _columns(
 ) -> dict[str, npt.NDArray[Any]]:
     names = list(dtypes)
     for m in messages:
-        names.extend(k for k in m if k not in dtypes and k != "nonfinite" and k not in names)
+        keys = [*m, *(m.get("nonfinite") or {})]
+        names.extend(k for k in dict.fromkeys(keys) if k not in dtypes and k != "nonfinite" and k not in names)
     values: dict[str, list[Any]] = {n: [] for n in names}
     for i, m in enumerate(messages):
         nonfinite = m.get("nonfinite") or {}
         if not isinstance(nonfinite, Mapping):
             raise ValueError(f"{path}: {topic} message {i}: 'nonfinite' is not an object")
         for n in names:
-            if n not in m:
-                raise ValueError(f"{path}: {topic} message {i} (tick {m.get('tick')}): no field {n!r}")
-            v = m[n]
-            if v is None:
-                where = f"{path}: {topic} message {i} (tick {m.get('tick')}), field {n!r}"
-                if n not in nonfinite:
-                    raise ValueError(f"{where}: null without its bits in 'nonfinite'")
+            where = f"{path}: {topic} message {i} (tick {m.get('tick')}), field {n!r}"
+            v = m.get(n)
+            if n in nonfinite:
+                if v is not None:
+                    raise ValueError(f"{where}: both a value ({v!r}) and bits in 'nonfinite'")
                 v = _real_from_bits(nonfinite[n], where)
+            elif v is None:
+                if n in m:
+                    raise ValueError(f"{where}: null without its bits in 'nonfinite'")
+                raise ValueError(f"{where}: missing (neither a value nor an entry of 'nonfinite')")
             values[n].append(v)
     out: dict[str, npt.NDArray[Any]] = {}
     for n in names:
@@ -141,12 +150,13 @@ def read_log(path: str | os.PathLike[str]) -> Log:
     Returns a :class:`Log`: ``log["/rig/truth"]["slip"]`` is the true slip of every tick,
     ``log["/abs/control"]["mu_hat"]`` the controller's friction estimate, with ``tick`` and
     ``time_s`` (s) in every channel; ``log.metadata`` the metadata records and
-    ``log.events`` the events. Needs the ``mcap`` package (``pip install mcap``).
+    ``log.events`` the events, ``log.attachments`` the attachments. Needs the ``mcap`` package (``pip install mcap``).
 
     Raises:
         FileNotFoundError: no such file.
-        ValueError: a message that is not a JSON object, lacks one of its channel's fields,
-            or has a ``null`` without its bits in ``nonfinite``.
+        ValueError: a message that is not a JSON object, lacks one of its channel's fields
+            (neither a value nor bits in ``nonfinite``), has a ``null`` without its bits, or
+            gives a field both ways.
     """
     try:
         from mcap.reader import make_reader
@@ -182,8 +192,9 @@ def read_log(path: str | os.PathLike[str]) -> Log:
                 messages.setdefault(channel.topic, []).append(body)
         for record in reader.iter_metadata():
             metadata[record.name] = dict(record.metadata)
+        attachments = {a.name: bytes(a.data) for a in reader.iter_attachments()}
     ordered = [t for t in CHANNEL_TOPICS if t in messages] + sorted(
         t for t in messages if t not in CHANNEL_TOPICS
     )
     channels = {t: _columns(t, messages[t], dtypes.get(t, {}), path) for t in ordered}
-    return Log(path, channels, events, metadata)
+    return Log(path, channels, events, metadata, attachments)

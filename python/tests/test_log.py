@@ -1,7 +1,8 @@
 """read_log on MCAP files written here, in the format specified for the CLI's log:
 one JSON channel per field group ("/" + Group::name()), each message one tick with
-``tick``, ``time_s`` and the group's fields, non-finite reals as null with their bits in
-``nonfinite``, events on /events as foxglove.Log, metadata records."""
+``tick``, ``time_s`` and the group's fields, a non-finite real left out (as crates/rig_log
+writes it) or null, with its bits in ``nonfinite``, events on /events as foxglove.Log,
+metadata records and attachments."""
 
 from __future__ import annotations
 
@@ -47,10 +48,14 @@ def _json_value(value: Any, dtype: str) -> Any:
     return int(value)
 
 
-def write_log(path: Path, run: absrig.Run, ticks: int, broken: str | None = None) -> dict[str, Any]:
+def write_log(
+    path: Path, run: absrig.Run, ticks: int, broken: str | None = None, nonfinite_as: str = "absent"
+) -> dict[str, Any]:
     """Write the first ``ticks`` ticks of ``run`` in the log format; returns the columns
-    written (with the specials). ``broken`` leaves out one field, or drops the bits of a
-    non-finite value, to test the errors."""
+    written (with the specials). A non-finite real is left out (``nonfinite_as="absent"``,
+    rig_log's form) or written null (``"null"``). ``broken`` leaves out one field
+    (``"field"``), drops the bits of the non-finite values (``"bits"``) or gives a value both
+    ways (``"both"``), to test the errors."""
     columns = {name: run[name][:ticks].copy() for name in run}
     for name, bits in SPECIALS.items():
         columns[name][1] = np.array([bits], dtype=np.uint64).view(np.float64)[0]
@@ -77,7 +82,10 @@ def write_log(path: Path, run: absrig.Run, ticks: int, broken: str | None = None
                         continue
                     value = columns[fd["name"]][i]
                     if fd["dtype"] == "float64" and not math.isfinite(value):
-                        msg[fd["name"]] = None
+                        if nonfinite_as == "null" or broken == "bits":
+                            msg[fd["name"]] = None
+                        if broken == "both":
+                            msg[fd["name"]] = 0.5
                         bits = int(np.array([value]).view(np.uint64)[0])
                         if broken != "bits":
                             nonfinite[fd["name"]] = f"0x{bits:016x}"
@@ -95,6 +103,8 @@ def write_log(path: Path, run: absrig.Run, ticks: int, broken: str | None = None
                     "message": e["kind"], "name": "absrig", "file": "", "line": 0}
             w.add_message(events_id, log_time=t_ns, data=json.dumps(body).encode(), publish_time=t_ns)
         w.add_metadata("run", {"scenario": "wet", "controller": "gs", "period_s": "0.001"})
+        w.add_attachment(create_time=0, log_time=0, name="gain_table.json", media_type="application/json",
+                         data=b'{"vertices": []}')
         w.add_metadata("absrig", {"version": absrig.__version__})
         w.finish()
     return columns
@@ -105,9 +115,10 @@ def wet() -> absrig.Run:
     return absrig.simulate("wet")
 
 
-def test_read_log_returns_every_channel_as_arrays(tmp_path: Path, wet: absrig.Run) -> None:
+@pytest.mark.parametrize("nonfinite_as", ["absent", "null"])
+def test_read_log_returns_every_channel_as_arrays(tmp_path: Path, wet: absrig.Run, nonfinite_as: str) -> None:
     path = tmp_path / "run.mcap"
-    written = write_log(path, wet, ticks=25)
+    written = write_log(path, wet, ticks=25, nonfinite_as=nonfinite_as)
     log = absrig.read_log(path)
     assert log.topics == absrig.CHANNEL_TOPICS
     dtypes = {f["name"]: f["dtype"] for f in absrig.fields()}
@@ -124,9 +135,10 @@ def test_read_log_returns_every_channel_as_arrays(tmp_path: Path, wet: absrig.Ru
     assert log["rig/truth"] is log["/rig/truth"] and "abs/control" in log
 
 
-def test_non_finite_values_come_back_bit_for_bit(tmp_path: Path, wet: absrig.Run) -> None:
+@pytest.mark.parametrize("nonfinite_as", ["absent", "null"])
+def test_non_finite_values_come_back_bit_for_bit(tmp_path: Path, wet: absrig.Run, nonfinite_as: str) -> None:
     path = tmp_path / "run.mcap"
-    write_log(path, wet, ticks=3)
+    write_log(path, wet, ticks=3, nonfinite_as=nonfinite_as)
     log = absrig.read_log(path)
     topic = {f["name"]: "/" + f["group"] for f in absrig.fields()}
     for name, bits in SPECIALS.items():
@@ -147,6 +159,7 @@ def test_metadata_and_events(tmp_path: Path, wet: absrig.Run) -> None:
     assert log.events[0]["time_s"] == pytest.approx(wet.events[0]["time_s"])
     assert log.events[0]["log_time_ns"] == 1_000_000
     assert log.events[0]["level"] == 2
+    assert log.attachments == {"gain_table.json": b'{"vertices": []}'}
     assert "absrig.Log" in repr(log)
 
 
@@ -157,10 +170,17 @@ def test_a_null_without_its_bits_is_an_error(tmp_path: Path, wet: absrig.Run) ->
         absrig.read_log(path)
 
 
+def test_a_value_given_both_ways_is_an_error(tmp_path: Path, wet: absrig.Run) -> None:
+    path = tmp_path / "broken.mcap"
+    write_log(path, wet, ticks=3, broken="both")
+    with pytest.raises(ValueError, match="both a value"):
+        absrig.read_log(path)
+
+
 def test_a_missing_field_is_an_error(tmp_path: Path, wet: absrig.Run) -> None:
     path = tmp_path / "broken.mcap"
     write_log(path, wet, ticks=3, broken="field")
-    with pytest.raises(ValueError, match=r"/abs/control message 2 .*'mu_hat'"):
+    with pytest.raises(ValueError, match=r"/abs/control message 2 .*'mu_hat': missing"):
         absrig.read_log(path)
 
 
