@@ -190,18 +190,12 @@ def test_a_missing_file_is_an_error(tmp_path: Path) -> None:
 
 
 def test_read_log_of_a_cli_written_log(cli: Cli, tmp_path: Path) -> None:
-    """``read_log`` of the log ``absrig run`` writes: one sample per tick on every channel,
-    the values of ``simulate`` (skipped until the CLI writes MCAP)."""
+    """``read_log`` of the log ``absrig run`` writes (read with the Python ``mcap`` package, a
+    reader independent of the Rust one): one sample per tick on every channel, the values of
+    ``simulate`` bit for bit."""
     summary = cli.json("run", "--scenario", "wet", cwd=tmp_path)
-    logs = sorted(tmp_path.glob("out/*.mcap"))
-    if summary.get("log_path"):
-        logs = [tmp_path / summary["log_path"]]
-    if not logs:
-        pytest.skip(
-            "absrig run does not write an MCAP log yet (the MCAP sink, crates/rig_log, is being "
-            "built on main); this test runs once `absrig run` writes out/*.mcap"
-        )
-    log = absrig.read_log(logs[0])
+    assert summary["log_path"] == "out/run-wet-gs.mcap"
+    log = absrig.read_log(tmp_path / summary["log_path"])
     run = absrig.simulate("wet")
     for topic in absrig.CHANNEL_TOPICS:
         assert same_bits(log[topic]["tick"], run.tick), f"{topic}: not one sample per tick"
