@@ -9,8 +9,8 @@
 use absrig::cli::{Cli, Command, RunArgs};
 use absrig::commands::{compare, curves, estimate, log_info, open_loop, replay, run};
 use absrig::report::{
-    EXIT_INCOMPLETE, EXIT_INTERRUPTED, Interrupted, LogIncomplete, NonFiniteFigures,
-    StdoutError, print_json,
+    EXIT_INCOMPLETE, EXIT_INTERRUPTED, Interrupted, LogIncomplete, NonFiniteFigures, StdoutError,
+    print_json,
 };
 use clap::Parser;
 use std::io::{self, BufWriter, Write};

@@ -1,24 +1,21 @@
 //! The checked-in Foxglove layout (`foxglove/absrig-layout.json`) plots only what the logs
-//! hold: every plotted message path is `/<channel>.<field>` of a channel of
-//! `rig_loop::fields` (topic `/` + `Group::name()`, fields of that group plus `tick` and
-//! `time_s`), and the log panel reads the events topic.
-
-use rig_loop::fields::{FIELDS, Group};
+//! hold: every plotted message path is `/<topic>.<property>` of a channel the MCAP log
+//! writes, checked against that channel's JSON schema (`rig_log::channels`), and the log
+//! panel reads the events topic.
 
 fn layout() -> serde_json::Value {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/foxglove/absrig-layout.json");
     serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
 }
 
+/// The channel on `topic` has a number (or integer, boolean) property `field` in its schema.
 fn field_exists(topic: &str, field: &str) -> bool {
-    let Some(group) = Group::ALL
-        .iter()
-        .find(|g| format!("/{}", g.name()) == topic)
-    else {
-        return false;
-    };
-    ["tick", "time_s"].contains(&field)
-        || FIELDS.iter().any(|f| f.group == *group && f.name == field)
+    rig_log::channels::channels().iter().any(|c| {
+        c.topic == topic
+            && c.schema["properties"].get(field).is_some_and(|p| {
+                ["number", "integer", "boolean"].contains(&p["type"].as_str().unwrap_or(""))
+            })
+    })
 }
 
 /// Every panel id the mosaic tree names.
@@ -51,7 +48,11 @@ fn every_plotted_path_exists_in_the_logs() {
                 plotted += 1;
             }
         } else if id.starts_with("RosOut!") {
-            assert_eq!(config["topicToRender"], "/events", "{id}");
+            assert_eq!(
+                config["topicToRender"],
+                rig_log::channels::EVENTS_TOPIC,
+                "{id}"
+            );
         } else {
             panic!("unexpected panel {id}");
         }

@@ -30,9 +30,16 @@ fn every_builtin_scenario_and_controller_replays_bit_for_bit() {
             assert_eq!(report.log.log_path.as_deref(), file.to_str());
             assert_eq!((report.log.log_dropped, report.log.log_lost), (0, 0));
             let r = replay::run(&file).unwrap();
-            assert!(r.finalized && r.gain_table_matches, "{scenario} {controller}");
+            assert!(
+                r.finalized && r.gain_table_matches,
+                "{scenario} {controller}"
+            );
             assert_eq!(r.ticks, report.summary.steps, "{scenario} {controller}");
-            assert_eq!(r.mismatches, 0, "{scenario} {controller}: {:?}", r.first_mismatch);
+            assert_eq!(
+                r.mismatches, 0,
+                "{scenario} {controller}: {:?}",
+                r.first_mismatch
+            );
             // every field of the three channels on every tick
             let checked = rig_loop::fields::FIELDS
                 .iter()
@@ -116,12 +123,18 @@ fn an_altered_value_is_a_mismatch_naming_tick_and_field() {
     });
     let r = replay::run(&altered).unwrap();
     let m = r.first_mismatch.as_ref().expect("a mismatch");
-    assert_eq!((m.tick, m.channel.as_str(), m.field), (1000, "/abs/control", "duty"));
+    assert_eq!(
+        (m.tick, m.channel.as_str(), m.field),
+        (1000, "/abs/control", "duty")
+    );
     assert_eq!(r.mismatches, 1);
     let out = absrig(&["replay", altered.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(1));
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("tick 1000") && err.contains("/abs/control.duty"), "{err}");
+    assert!(
+        err.contains("tick 1000") && err.contains("/abs/control.duty"),
+        "{err}"
+    );
     assert!(absrig(&["replay", file.to_str().unwrap()]).status.success());
 }
 
@@ -133,8 +146,8 @@ fn rewrite_with(
     mut edit: impl FnMut(&str, &mut serde_json::Value),
 ) {
     let bytes = std::fs::read(from).unwrap();
-    let mut out = mcap::Writer::new(std::io::BufWriter::new(std::fs::File::create(to).unwrap()))
-        .unwrap();
+    let mut out =
+        mcap::Writer::new(std::io::BufWriter::new(std::fs::File::create(to).unwrap())).unwrap();
     let mut ids = std::collections::HashMap::new();
     for message in mcap::MessageStream::new(&bytes).unwrap() {
         let message = message.unwrap();
@@ -144,8 +157,13 @@ fn rewrite_with(
             let schema_id = out
                 .add_schema(&schema.name, &schema.encoding, &schema.data)
                 .unwrap();
-            out.add_channel(schema_id, &channel.topic, &channel.message_encoding, &channel.metadata)
-                .unwrap()
+            out.add_channel(
+                schema_id,
+                &channel.topic,
+                &channel.message_encoding,
+                &channel.metadata,
+            )
+            .unwrap()
         });
         let mut value: serde_json::Value = serde_json::from_slice(&message.data).unwrap();
         edit(&channel.topic, &mut value);
@@ -175,7 +193,14 @@ fn an_interrupted_run_leaves_a_finalized_log() {
     let dir = Scratch::new("mcap-sigint");
     let file = dir.join("frozen.mcap");
     let child = std::process::Command::new(env!("CARGO_BIN_EXE_absrig"))
-        .args(["run", "--scenario", "frozen", "--realtime", "--json", "--mcap"])
+        .args([
+            "run",
+            "--scenario",
+            "frozen",
+            "--realtime",
+            "--json",
+            "--mcap",
+        ])
         .arg(&file)
         .stdout(std::process::Stdio::piped())
         .stderr(std::process::Stdio::piped())
@@ -216,13 +241,22 @@ fn a_failing_log_gives_status_3_and_the_summary() {
     assert_eq!(v["stop_reason"], "below-stop-speed");
     assert!(v["log_lost"].as_u64().unwrap() > 0, "{v}");
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("log is incomplete") && !err.contains("panicked"), "{err}");
+    assert!(
+        err.contains("log is incomplete") && !err.contains("panicked"),
+        "{err}"
+    );
 }
 
 /// An unwritable log path is an error before the run; `--no-log` writes none.
 #[test]
 fn the_log_path_is_checked_before_the_run_and_can_be_turned_off() {
-    let out = absrig(&["run", "--scenario", "wet", "--mcap", "/proc/absrig-test.mcap"]);
+    let out = absrig(&[
+        "run",
+        "--scenario",
+        "wet",
+        "--mcap",
+        "/proc/absrig-test.mcap",
+    ]);
     assert_eq!(out.status.code(), Some(1));
     assert!(out.stdout.is_empty());
     let err = String::from_utf8_lossy(&out.stderr);

@@ -145,7 +145,11 @@ pub fn print_text(out: &mut impl Write, r: &LogInfoReport) -> io::Result<()> {
         for (key, value) in record {
             let one_line = value.replace('\n', " ");
             let text: String = one_line.chars().take(100).collect();
-            let cut = if one_line.chars().count() > 100 { "…" } else { "" };
+            let cut = if one_line.chars().count() > 100 {
+                "…"
+            } else {
+                ""
+            };
             writeln!(out, "      {key}: {text}{cut}")?;
         }
     }

@@ -122,7 +122,9 @@ pub fn replay_log(log: &Log) -> anyhow::Result<ReplayReport> {
     };
     for (i, message) in input.messages.iter().enumerate() {
         let v = &message.value;
-        record.tick = v["tick"].as_u64().context("/abs/input: a message without tick")?;
+        record.tick = v["tick"]
+            .as_u64()
+            .context("/abs/input: a message without tick")?;
         record.estimator = None;
         if v["delivered"].as_bool() == Some(true) {
             let inputs = logged_inputs(v)?;
@@ -231,7 +233,9 @@ fn real_text(x: f64) -> String {
 
 /// Replayed outputs that differ from the log.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{count} logged values differ from the replay, the first at tick {tick}: {channel}.{field} logged {logged}, replayed {replayed}")]
+#[error(
+    "{count} logged values differ from the replay, the first at tick {tick}: {channel}.{field} logged {logged}, replayed {replayed}"
+)]
 pub struct ReplayMismatch {
     /// How many.
     pub count: u64,
@@ -290,7 +294,10 @@ pub fn print_text(out: &mut impl Write, r: &ReplayReport) -> io::Result<()> {
         )?;
     }
     if !r.finalized {
-        writeln!(out, "  the log is not finalized (no summary or footer): replayed what it holds")?;
+        writeln!(
+            out,
+            "  the log is not finalized (no summary or footer): replayed what it holds"
+        )?;
     }
     if !r.gain_table_matches {
         writeln!(out, "  the log's gain table is not this program's")?;
