@@ -74,7 +74,7 @@ pub struct RunArgs {
     /// Pace the loop against the wall clock (1 tick per period) and report jitter.
     #[arg(long)]
     pub realtime: bool,
-    /// Write the MCAP log here (default: out/run-<scenario>-<controller>.mcap).
+    /// Write the MCAP log here (default: `out/run-<scenario>-<controller>.mcap`).
     #[arg(long, value_name = "FILE", conflicts_with = "no_log")]
     pub mcap: Option<std::path::PathBuf>,
     /// Do not write the MCAP log.
