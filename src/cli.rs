@@ -42,6 +42,52 @@ pub enum Command {
     Replay(ReplayArgs),
     /// Channels, message counts, time range and metadata of an MCAP log.
     LogInfo(LogInfoArgs),
+    /// Randomized closed-loop stops drawn from a spec, in parallel: the robustness campaign.
+    Campaign(CampaignArgs),
+}
+
+/// Most runs of one `absrig campaign` (beyond, split the indices over machines: Dask, from
+/// Python).
+pub const CAMPAIGN_RUNS_MAX: u32 = 10_000_000;
+
+/// Arguments of `absrig campaign`.
+#[derive(Debug, Args)]
+pub struct CampaignArgs {
+    /// Campaign spec (TOML; format in crates/campaign/src/spec.rs). Default: the built-in
+    /// campaigns/default.toml.
+    #[arg(long, value_name = "FILE")]
+    pub spec: Option<std::path::PathBuf>,
+    /// Number of runs (draws), run indices 0 to N-1, in [1, 10000000].
+    #[arg(long, default_value_t = 100, allow_hyphen_values = true, value_parser = parse_runs)]
+    pub runs: u32,
+    /// Seed of the draws: run K's draw is a function of (seed, K) alone.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Threads, in [1, 1024] (default: the machine's parallelism). The results do not depend
+    /// on it.
+    #[arg(long, allow_hyphen_values = true, value_parser = parse_jobs)]
+    pub jobs: Option<u32>,
+    /// Print the summary as one JSON object instead of the tables.
+    #[arg(long)]
+    pub json: bool,
+    /// Write rows.jsonl, rows.csv and summary.json here (with --replay-run: run-K.toml and
+    /// run-K.json).
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<std::path::PathBuf>,
+    /// Run only run K (as it runs in the campaign) and print its row.
+    #[arg(long = "replay-run", value_name = "K")]
+    pub replay_run: Option<u64>,
+    /// With --replay-run: print run K's scenario file (TOML) instead of its row.
+    #[arg(long = "print-scenario", requires = "replay_run")]
+    pub print_scenario: bool,
+}
+
+fn parse_runs(text: &str) -> Result<u32, String> {
+    parse_count(text, 1, CAMPAIGN_RUNS_MAX)
+}
+
+fn parse_jobs(text: &str) -> Result<u32, String> {
+    parse_count(text, 1, 1024)
 }
 
 /// Arguments of `absrig compare`.

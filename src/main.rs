@@ -6,8 +6,8 @@
 //! usage error (clap's); 3 for a run whose figures are incomplete (its report is printed
 //! first). Writing to stdout or stderr never panics.
 
-use absrig::cli::{Cli, Command, RunArgs};
-use absrig::commands::{compare, curves, estimate, log_info, open_loop, replay, run};
+use absrig::cli::{CampaignArgs, Cli, Command, RunArgs};
+use absrig::commands::{campaign, compare, curves, estimate, log_info, open_loop, replay, run};
 use absrig::report::{
     EXIT_INCOMPLETE, EXIT_INTERRUPTED, Interrupted, LogIncomplete, NonFiniteFigures, StdoutError,
     print_json,
@@ -113,6 +113,7 @@ fn dispatch(cli: Cli, out: &mut impl Write) -> anyhow::Result<()> {
                 emit(log_info::print_text(out, &report))
             }
         }
+        Some(Command::Campaign(args)) => campaign_command(out, &args),
         Some(Command::Compare(args)) => {
             let report = if args.scenarios.is_empty() {
                 compare::run_builtin()?
@@ -195,4 +196,40 @@ fn run_command(out: &mut impl Write, args: &RunArgs) -> anyhow::Result<()> {
     run::check_outcome(&report)?;
     run::check_figures(&report)?;
     Ok(())
+}
+
+/// `absrig campaign` (and its `--replay-run`).
+fn campaign_command(out: &mut impl Write, args: &CampaignArgs) -> anyhow::Result<()> {
+    if let Some(k) = args.replay_run {
+        let row = campaign::replay(args.spec.as_deref(), args.seed, k)?;
+        if let Some(dir) = &args.out {
+            campaign::write_replay(dir, &row)?;
+        }
+        return if args.print_scenario {
+            emit(write!(out, "{}", row.scenario_toml))
+        } else if args.json {
+            emit(write!(
+                out,
+                "{}",
+                ::campaign::rows_jsonl(std::slice::from_ref(&row))
+            ))
+        } else {
+            emit(campaign::print_row(out, &row))
+        };
+    }
+    let report = campaign::run(&campaign::CampaignRequest {
+        spec: args.spec.as_deref(),
+        runs: u64::from(args.runs),
+        seed: args.seed,
+        jobs: args.jobs.map(|j| j as usize),
+    })?;
+    if let Some(dir) = &args.out {
+        campaign::write_out(dir, &report)?;
+    }
+    let _ = writeln!(io::stderr(), "{}", campaign::timing_line(&report));
+    if args.json {
+        print_json(out, &report)
+    } else {
+        emit(campaign::print_text(out, &report))
+    }
 }

@@ -1,5 +1,6 @@
 //! One module per subcommand.
 
+pub mod campaign;
 pub mod compare;
 pub mod curves;
 pub mod estimate;

@@ -38,8 +38,8 @@ mod scenario;
 mod sim;
 
 pub use params::{
-    ActuatorParams, DEFAULT_PERIOD_S, DEFAULT_SUBSTEPS, FrictionParams, NoiseParams, PlantParams,
-    Range, RigParams, SensorParams, plant_ranges, ranges, validate_rig,
+    ActuatorParams, DEFAULT_PERIOD_S, DEFAULT_SUBSTEPS, ENCODER_NOISE_STREAM, FrictionParams,
+    NoiseParams, PlantParams, Range, RigParams, SensorParams, plant_ranges, ranges, validate_rig,
 };
 pub use rng::SplitMix64;
 pub use road::{RoadChange, RoadProfile, RoadTransition};

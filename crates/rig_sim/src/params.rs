@@ -149,6 +149,9 @@ pub mod ranges {
     pub const PATCH_LENGTH_M: Range = Range::closed(0.01, 1.0);
     /// `brake_torque_std_nm` (N m): 0 (off) up to 1 N m, a ninth of the brake's largest torque.
     pub const BRAKE_TORQUE_STD_NM: Range = Range::closed(0.0, 1.0);
+    /// `encoder_angle_std_rad` (rad): 0 (off) up to 0.01 rad, 6.5 counts of the rig's
+    /// 4096-count encoder (one count is 1.53e-3 rad).
+    pub const ENCODER_ANGLE_STD_RAD: Range = Range::closed(0.0, 0.01);
     /// `period_s` (s): the vendor's 1 ms loop, 100 times finer (the work budget of `rig_loop`
     /// bounds the cost) to 10 times coarser.
     pub const PERIOD_S: Range = Range::closed(1e-5, 0.01);
@@ -285,11 +288,18 @@ fn plant_fields(p: &PlantParams) -> Vec<(String, f64, Range)> {
     ));
     out.extend(table(
         "noise",
-        &[(
-            "brake_torque_std_nm",
-            p.noise.brake_torque_std_nm,
-            ranges::BRAKE_TORQUE_STD_NM,
-        )],
+        &[
+            (
+                "brake_torque_std_nm",
+                p.noise.brake_torque_std_nm,
+                ranges::BRAKE_TORQUE_STD_NM,
+            ),
+            (
+                "encoder_angle_std_rad",
+                p.noise.encoder_angle_std_rad,
+                ranges::ENCODER_ANGLE_STD_RAD,
+            ),
+        ],
     ));
     out
 }
@@ -354,21 +364,39 @@ impl Default for FrictionParams {
     }
 }
 
-/// Optional seeded noise. Off by default (all standard deviations 0).
+/// Optional seeded noise. Off by default (all standard deviations 0), and then no random
+/// number is drawn at all, so a run without noise is bit-identical whatever the seed.
+///
+/// The two sources draw from their own generators, both seeded from `seed` (the encoder's
+/// from `seed ^` [`ENCODER_NOISE_STREAM`]), so turning one on never changes the other's
+/// sequence.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct NoiseParams {
-    /// Seed of the simulator's random generator.
+    /// Seed of the simulator's random generators.
     pub seed: u64,
     /// Standard deviation of white noise added to the brake torque capacity each tick (N m).
     pub brake_torque_std_nm: f64,
+    /// Encoder noise: the standard deviation (rad) of white Gaussian noise added to each
+    /// wheel's true angle before it is quantized into counts, drawn anew for each wheel at
+    /// the end of every tick (upper wheel first). The counts are `floor((theta + n) cpr /
+    /// 2 pi)`, so a standard deviation of a fraction of a count (1.53e-3 rad on the rig's
+    /// 4096-count encoder) makes the count jitter by one around its edges, and more makes it
+    /// jump by several, backwards too. The differenced speeds of the measurement carry the
+    /// same noise; the truth (`Truth::*_angle_rad`) does not. 0 (default): exact
+    /// quantization, no draw.
+    pub encoder_angle_std_rad: f64,
 }
+
+/// Mixed into [`NoiseParams::seed`] for the encoder noise's generator (ASCII "ENCODER1").
+pub const ENCODER_NOISE_STREAM: u64 = 0x454E_434F_4445_5231;
 
 impl Default for NoiseParams {
     fn default() -> Self {
         Self {
             seed: 1,
             brake_torque_std_nm: 0.0,
+            encoder_angle_std_rad: 0.0,
         }
     }
 }
@@ -522,6 +550,6 @@ mod tests {
             assert!(range.contains(value), "{key} = {value} outside {range}");
             assert_eq!((key, range), (key2, range2));
         }
-        assert_eq!(plant_ranges().len(), 28);
+        assert_eq!(plant_ranges().len(), 29);
     }
 }

@@ -74,6 +74,8 @@
 //! [plant.noise]
 //! seed = 1                        # any integer in [0, 2^63)
 //! brake_torque_std_nm = 0.0       # (N m), [0, 1]
+//! encoder_angle_std_rad = 0.0     # (rad), [0, 0.01]: Gaussian angle noise before the
+//!                                 # encoders' quantization (NoiseParams)
 //!
 //! [estimator]                     # optional, for the application: overrides of the road
 //! initial_alpha = 0.3             # estimator's parameters, kept as an opaque table (the
@@ -114,6 +116,7 @@
 //! | `friction.lugre.stribeck_exponent` | 0.5 | [0.1, 5] | a factor 5 below, 10 above |
 //! | `friction.lugre.patch_length_m` | 0.25 | [0.01, 1] | 1 cm to 1 m (the wheel's circumference is 0.62 m) |
 //! | `noise.brake_torque_std_nm` | 0 | [0, 1] | up to a ninth of the brake's 9.03 N m |
+//! | `noise.encoder_angle_std_rad` | 0 | [0, 0.01] | up to 6.5 counts of the 4096-count encoder |
 //! | `initial_speed_kmh` | 50 | (stop.speed_kmh, 200] | the rig runs to 64 km/h; the controller's envelope refuses above 143 |
 //! | `stop.speed_kmh` | 10 | [0.5, 200] | walking pace up, below the initial speed |
 //! | `stop.time_limit_s`, `stop.locked_for_s` | 10, none | (0, 600], [0, 600] | up to 10 minutes |

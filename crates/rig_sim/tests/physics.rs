@@ -525,3 +525,65 @@ fn non_finite_duty_is_rejected_and_flagged() {
         }),
     );
 }
+
+/// Encoder noise (`[plant.noise] encoder_angle_std_rad`): the counts are the floor of the
+/// true angle plus Gaussian noise of that standard deviation; the truth is untouched, the
+/// brake noise keeps its sequence, and with the default 0 the counts are exact.
+#[test]
+fn encoder_noise_jitters_the_counts_around_the_true_angle() {
+    let mut scenario = Scenario::builtin("wet").unwrap();
+    scenario.plant.noise.brake_torque_std_nm = 0.05;
+    let exact = record(&scenario, 0.48);
+    let cpr = f64::from(scenario.plant.sensors.encoder_counts_per_rev);
+    let count_rad = std::f64::consts::TAU / cpr;
+    // exact quantization without noise
+    for s in &exact {
+        let floor = (s.truth.upper_angle_rad / count_rad).floor() as i64;
+        assert_eq!(s.measured.upper_counts, floor);
+    }
+    let std = 0.5 * count_rad;
+    scenario.plant.noise.encoder_angle_std_rad = std;
+    scenario.validate().unwrap();
+    let noisy = record(&scenario, 0.48);
+    assert_eq!(
+        noisy.len(),
+        exact.len(),
+        "the noise is on the measurement only"
+    );
+    let (mut sum, mut sq, mut differ) = (0.0, 0.0, 0usize);
+    for (n, e) in noisy.iter().zip(&exact) {
+        // the plant (and its brake noise) runs as before, bit for bit
+        assert_eq!(
+            n.truth.upper_omega_rad_s.to_bits(),
+            e.truth.upper_omega_rad_s.to_bits()
+        );
+        // the count error against the true angle's count centre, in counts
+        let err = n.measured.upper_counts as f64 + 0.5 - n.truth.upper_angle_rad / count_rad;
+        sum += err;
+        sq += err * err;
+        differ += usize::from(n.measured.upper_counts != e.measured.upper_counts);
+    }
+    let k = noisy.len() as f64;
+    let (mean, var) = (sum / k, sq / k - (sum / k).powi(2));
+    // quantization (1/12 count^2) plus the noise (0.25 count^2)
+    assert!(mean.abs() < 0.05, "mean count error {mean}");
+    assert!((var - (1.0 / 12.0 + 0.25)).abs() < 0.05, "variance {var}");
+    assert!(differ as f64 > 0.2 * k, "{differ} of {k} counts moved");
+    // the noise is seeded: the same run again is identical
+    let again = record(&scenario, 0.48);
+    assert!(
+        again
+            .iter()
+            .zip(&noisy)
+            .all(|(a, b)| a.measured == b.measured)
+    );
+    // out of range is refused, naming the key
+    scenario.plant.noise.encoder_angle_std_rad = 0.5;
+    let err = scenario.validate().unwrap_err().to_string();
+    assert!(
+        err.starts_with(
+            "plant.noise.encoder_angle_std_rad = 0.5: outside the allowed range [0, 0.01]"
+        ),
+        "{err}"
+    );
+}

@@ -107,6 +107,8 @@ pub struct Simulator {
     stop: StopConditions,
     road: RoadState,
     rng: SplitMix64,
+    /// The encoder noise's own generator (`NoiseParams::encoder_angle_std_rad`).
+    encoder_rng: SplitMix64,
     st: State,
     tick: u64,
     last_counts: EncoderCounts,
@@ -136,6 +138,7 @@ impl Simulator {
             stop,
             road: RoadState::new(road, params.friction.lugre.patch_length_m),
             rng: SplitMix64::new(params.noise.seed),
+            encoder_rng: SplitMix64::new(params.noise.seed ^ crate::params::ENCODER_NOISE_STREAM),
             st: State::default(),
             tick: 0,
             last_counts: EncoderCounts::default(),

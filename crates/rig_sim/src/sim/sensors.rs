@@ -61,13 +61,21 @@ impl Simulator {
         }
     }
 
-    /// The encoders: counts of the current angles and speeds by differencing them with the
-    /// last tick's.
+    /// The encoders: counts of the current angles (with the encoder noise, if any:
+    /// `NoiseParams::encoder_angle_std_rad`) and speeds by differencing them with the last
+    /// tick's.
     fn measure(&mut self) -> Measurement {
         let s = self.st;
         let cpr = f64::from(self.p.sensors.encoder_counts_per_rev);
         let counts = |angle: f64| (angle * cpr / core::f64::consts::TAU).floor() as i64;
-        let (c1, c2) = (counts(s.th1), counts(s.th2));
+        let std = self.p.noise.encoder_angle_std_rad;
+        let (n1, n2) = if std > 0.0 {
+            let n1 = std * self.encoder_rng.next_gaussian();
+            (n1, std * self.encoder_rng.next_gaussian())
+        } else {
+            (0.0, 0.0)
+        };
+        let (c1, c2) = (counts(s.th1 + n1), counts(s.th2 + n2));
         let per_count = core::f64::consts::TAU / cpr / self.p.period_s;
         let measured = Measurement {
             tick: self.tick,
