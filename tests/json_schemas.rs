@@ -108,3 +108,34 @@ fn replay_and_log_info_follow_their_schemas() {
     let v = json(&["log-info", file.to_str().unwrap(), "--json"]);
     assert_valid(&schema("log-info"), &v, "log-info");
 }
+
+#[test]
+fn the_campaign_summary_follows_its_schema() {
+    let campaign = schema("campaign");
+    let v = json(&[
+        "campaign", "--runs", "3", "--seed", "2", "--jobs", "2", "--json",
+    ]);
+    assert_eq!(v["controllers"]["gs"]["runs"], 3);
+    assert_valid(&campaign, &v, "campaign");
+    // a spec whose draws lock even the bound, and none reachable: other nulls and counts
+    let dir = Scratch::new("schema-campaign");
+    let spec = dir.join("lock.toml");
+    std::fs::write(
+        &spec,
+        "controllers = [\"pi\"]\n[base.road]\ninitial_alpha = 0.11\n[[base.road.changes]]\nat_time_s = 0.2\nalpha = 2.0\n[base.plant.actuator]\nrate_per_s = 10.2\n[vary]\n\"initial_speed_kmh\" = { uniform = [30, 40] }\n",
+    )
+    .unwrap();
+    let v = json(&[
+        "campaign",
+        "--spec",
+        spec.to_str().unwrap(),
+        "--runs",
+        "2",
+        "--json",
+    ]);
+    assert_eq!(v["spec"], "lock");
+    assert_valid(&campaign, &v, "campaign with locks");
+    let mut extra = v.clone();
+    extra["controllers"]["pi"]["surprise"] = serde_json::json!(1);
+    assert!(!campaign.is_valid(&extra));
+}

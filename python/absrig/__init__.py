@@ -2,7 +2,8 @@
 
 Python bindings of the Rust workspace (``absrig._native``, pyo3): closed-loop stops with
 every controller (:func:`simulate`), the open-loop road estimation (:func:`estimate`), the
-scorecard (:func:`compare`), the LuGre friction curve (:func:`steady_state_mu`,
+scorecard (:func:`compare`), robustness campaigns, on a Dask cluster if given one
+(:func:`campaign`), the LuGre friction curve (:func:`steady_state_mu`,
 :func:`peak_slip`), MCAP telemetry logs (:func:`read_log`) and the paper's figures
 (``python -m absrig.figures --out DIR``). Results are numpy arrays over 1 ms ticks, SI
 units, and the summaries are the command line's ``--json`` reports.
@@ -29,6 +30,7 @@ from ._api import (
     simulate,
     steady_state_mu,
 )
+from ._campaign import CampaignResult, campaign
 from ._log import CHANNEL_TOPICS, EVENTS_TOPIC, Log, read_log
 from ._native import PERIOD_S, VERSION
 from ._result import Run
@@ -38,12 +40,14 @@ __version__: str = VERSION
 
 __all__ = [
     "CHANNEL_TOPICS",
+    "CampaignResult",
     "EVENTS_TOPIC",
     "PERIOD_S",
     "Log",
     "Run",
     "Scorecard",
     "__version__",
+    "campaign",
     "compare",
     "controllers",
     "estimate",

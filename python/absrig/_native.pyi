@@ -70,3 +70,12 @@ def road_presets() -> list[tuple[str, float, float]]:
 
 def _panic_for_tests() -> None:
     """Panics in Rust: raises RuntimeError."""
+
+def campaign_spec(path: str | None = None) -> tuple[str, str]:
+    """The spec's text and origin (the built-in default for ``None``), checked."""
+def campaign_rows(
+    spec_text: str, origin: str, seed: int, indices: list[int], jobs: int = 1
+) -> str:
+    """Runs these indices; their rows as JSON lines (GIL released)."""
+def campaign_summary(spec_text: str, origin: str, seed: int, rows_jsonl: str) -> str:
+    """The ``absrig campaign --json`` report of these rows."""

@@ -433,6 +433,72 @@ fn road_presets() -> Vec<(&'static str, f64, f64)> {
         .collect()
 }
 
+/// A campaign spec: `(text, origin)`, from a file (`path`), or the built-in default
+/// (`campaigns/default.toml`) when `path` is `None`. Checked (a `ValueError` names the spec
+/// key and the value), so a bad spec fails here, before any work is sent anywhere.
+#[pyfunction]
+#[pyo3(signature = (path=None))]
+fn campaign_spec(py: Python<'_>, path: Option<String>) -> PyResult<(String, String)> {
+    guarded_detached(py, move || {
+        let (text, origin) = match path {
+            None => (
+                campaign::DEFAULT_SPEC.to_string(),
+                campaign::spec::DEFAULT_ORIGIN.to_string(),
+            ),
+            Some(p) => {
+                let text = std::fs::read_to_string(&p)
+                    .map_err(|e| Failure::Value(format!("spec = {p:?}: {e}")))?;
+                (text, p)
+            }
+        };
+        campaign::Spec::parse(&text, &origin).map_err(|e| Failure::Value(e.to_string()))?;
+        Ok((text, origin))
+    })
+}
+
+/// Run `indices` of the campaign of the spec `spec_text` (from `origin`) with seed `seed`
+/// on `jobs` threads, the GIL released. Returns the rows as JSON lines, each exactly the
+/// line of `absrig campaign --out DIR`'s `rows.jsonl` for that run.
+#[pyfunction]
+#[pyo3(signature = (spec_text, origin, seed, indices, jobs=1))]
+fn campaign_rows(
+    py: Python<'_>,
+    spec_text: String,
+    origin: String,
+    seed: u64,
+    indices: Vec<u64>,
+    jobs: usize,
+) -> PyResult<String> {
+    guarded_detached(py, move || {
+        let spec = campaign::Spec::parse(&spec_text, &origin)
+            .map_err(|e| Failure::Value(e.to_string()))?;
+        let rows = campaign::run_indices(&spec, seed, &indices, jobs, &|_| {})
+            .map_err(|e| Failure::Value(e.to_string()))?;
+        Ok(campaign::rows_jsonl(&rows))
+    })
+}
+
+/// The summary of rows (JSON lines, any order) of the campaign of `spec_text` with seed
+/// `seed`: the JSON text of `absrig campaign --json` for the same runs.
+#[pyfunction]
+fn campaign_summary(
+    py: Python<'_>,
+    spec_text: String,
+    origin: String,
+    seed: u64,
+    rows_jsonl: String,
+) -> PyResult<String> {
+    guarded_detached(py, move || {
+        let spec = campaign::Spec::parse(&spec_text, &origin)
+            .map_err(|e| Failure::Value(e.to_string()))?;
+        let rows =
+            campaign::rows_from_jsonl(&rows_jsonl).map_err(|e| Failure::Value(e.to_string()))?;
+        let report = absrig::commands::campaign::report(&spec, seed, rows);
+        serde_json::to_string(&report)
+            .map_err(|e| Failure::Runtime(format!("the campaign's report: {e}")))
+    })
+}
+
 /// Panics inside the guard, with the GIL released: for the test that no panic reaches
 /// Python as anything but a `RuntimeError`.
 #[pyfunction]
@@ -463,6 +529,9 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(scenarios, m)?)?;
     m.add_function(wrap_pyfunction!(controllers, m)?)?;
     m.add_function(wrap_pyfunction!(road_presets, m)?)?;
+    m.add_function(wrap_pyfunction!(campaign_spec, m)?)?;
+    m.add_function(wrap_pyfunction!(campaign_rows, m)?)?;
+    m.add_function(wrap_pyfunction!(campaign_summary, m)?)?;
     m.add_function(wrap_pyfunction!(_panic_for_tests, m)?)?;
     Ok(())
 }

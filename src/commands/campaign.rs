@@ -111,15 +111,23 @@ pub fn run(req: &CampaignRequest<'_>) -> anyhow::Result<CampaignReport> {
     let rows = campaign::run_indices(&spec, req.seed, &indices, jobs, &|_| bar.inc(1))?;
     let wall_s = started.elapsed().as_secs_f64();
     bar.finish_and_clear();
-    let summary = campaign::summarize(&spec.name, req.seed, &rows);
-    Ok(CampaignReport {
+    let mut report = report(&spec, req.seed, rows);
+    (report.wall_s, report.jobs) = (wall_s, jobs);
+    Ok(report)
+}
+
+/// The report of `rows` of the campaign of `spec` with seed `seed` (from any split of the
+/// runs: the Python package's Dask campaign builds its summary here too).
+pub fn report(spec: &Spec, seed: u64, mut rows: Vec<Row>) -> CampaignReport {
+    rows.sort_by_key(|r| r.run);
+    CampaignReport {
         header: Header::new("campaign", SCHEMA_VERSION),
         spec_origin: spec.origin.clone(),
-        summary,
+        summary: campaign::summarize(&spec.name, seed, &rows),
         rows,
-        wall_s,
-        jobs,
-    })
+        wall_s: 0.0,
+        jobs: 0,
+    }
 }
 
 /// Run `index` alone.

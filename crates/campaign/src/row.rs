@@ -15,7 +15,8 @@ use crate::bound::{LOCK_MARGIN_S, release_at_changes};
 use crate::draw::DrawValue;
 use crate::spec::Spec;
 
-/// Transmitted brake torque below which the brake counts as released (N m), for
+/// Brake torque capacity (the actuator's state, `Truth::brake_capacity_nm`) below which the
+/// brake counts as released (N m), for
 /// [`RunResult::longest_release_s`].
 pub const RELEASED_TORQUE_NM: f64 = 0.05;
 
@@ -69,8 +70,8 @@ pub struct RunResult {
     /// Controller steps with the estimator degraded (`Flags::estimator_degraded`).
     pub degraded_ticks: u64,
     /// The longest stretch (s) during which braking was requested, the road was faster than
-    /// the stop speed and the brake transmitted less than [`RELEASED_TORQUE_NM`]: the rig
-    /// coasting. A run with `longest_release_s >= COAST_S` counts in `coast_runs`.
+    /// the stop speed and the brake's torque capacity was below [`RELEASED_TORQUE_NM`]: the
+    /// rig coasting (a locked wheel held by the brake is not released). A run with `longest_release_s >= COAST_S` counts in `coast_runs`.
     pub longest_release_s: Option<f64>,
     /// The figures that are not finite although they should be
     /// (`RunSummary::non_finite_figures`).
@@ -152,7 +153,7 @@ impl Observer for Watch {
         let t = &r.sample.truth;
         let released = r.brake_request
             && t.road_speed_m_s > self.stop_speed_m_s
-            && t.brake_torque_nm < RELEASED_TORQUE_NM;
+            && t.brake_capacity_nm < RELEASED_TORQUE_NM;
         self.released_run = if released { self.released_run + 1 } else { 0 };
         self.longest_release = self.longest_release.max(self.released_run);
     }

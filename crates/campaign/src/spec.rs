@@ -276,16 +276,11 @@ impl Spec {
             path: path.display().to_string(),
             message: e.to_string(),
         })?;
-        let mut spec = Self::parse(&text, &path.display().to_string())?;
-        if spec.name.is_empty() {
-            spec.name = path
-                .file_stem()
-                .map_or_else(|| "campaign".into(), |s| s.to_string_lossy().into_owned());
-        }
-        Ok(spec)
+        Self::parse(&text, &path.display().to_string())
     }
 
-    /// Parse and check a spec from TOML text; `origin` names it in messages.
+    /// Parse and check a spec from TOML text; `origin` names it in messages (and, read as a
+    /// path, gives the name when the spec has none: its file stem).
     pub fn parse(text: &str, origin: &str) -> Result<Self, SpecError> {
         let doc: toml::Table = toml::from_str(text).map_err(|e| SpecError::Toml {
             origin: origin.to_string(),
@@ -300,7 +295,9 @@ impl Spec {
             }
         }
         let name = match doc.get("name") {
-            None => String::new(),
+            None => std::path::Path::new(origin)
+                .file_stem()
+                .map_or_else(|| "campaign".into(), |s| s.to_string_lossy().into_owned()),
             Some(toml::Value::String(s)) => s.clone(),
             Some(other) => {
                 return Err(SpecError::Value {

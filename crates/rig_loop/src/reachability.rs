@@ -1,7 +1,8 @@
 //! Can the brake hold the target slip at all? Decided from the plant, not from a scenario's
 //! name: the equilibrium brake torque that holds lambda* (Eq. 15 with the sign of ERRATA 5)
 //! against the actuator's largest torque, over the stop's speed range and every road of the
-//! profile. Where it cannot (dry asphalt, ERRATA 8: 9.28 N m needed at 50 km/h, 9.03 N m
+//! profile, with the steady-state friction of the plant's own model (`plant.friction.model`).
+//! Where it cannot (dry asphalt, ERRATA 8: 9.28 N m needed at 50 km/h, 9.03 N m
 //! available), every controller sits at full duty and the slip error only measures when it
 //! got there (`tests/dry_saturation.rs`), so slip RMSE does not rank controllers.
 
@@ -67,7 +68,13 @@ pub fn target_slip_reachability(scenario: &Scenario, target_slip: f64) -> Reacha
     for alpha in alphas {
         for i in 0..SPEED_POINTS {
             let v = v_lo + (v_hi - v_lo) * i as f64 / (SPEED_POINTS - 1) as f64;
-            let mu = lugre::steady_state_mu(&plant.friction.lugre, alpha, target_slip, v);
+            // the plant's own friction structure: the lumped model's steady state is the
+            // distributed one, the point-contact model's is not (ERRATA 3)
+            let mu =
+                plant
+                    .friction
+                    .model
+                    .steady_state_mu(&plant.friction.lugre, alpha, target_slip, v);
             let tau = equilibrium_torque_nm(&plant.rig, target_slip, mu);
             verdict.min_equilibrium_torque_nm = verdict.min_equilibrium_torque_nm.min(tau);
             if tau.is_nan() || tau > verdict.max_equilibrium_torque_nm {

@@ -1,0 +1,116 @@
+"""Robustness campaigns from Python, on one machine or on a Dask cluster.
+
+The engine is the Rust ``campaign`` crate (as ``absrig campaign`` runs it): run ``k``'s draw
+is a function of ``(seed, k)`` and the spec alone, and a row holds no wall-clock figure, so
+the rows do not depend on where a run happened. :func:`campaign` therefore splits the run
+indices into chunks, maps them over a ``distributed.Client`` (each chunk runs in Rust with
+the GIL released) and gathers the rows; the summary is computed from the rows in Rust, as
+the command line computes it. Without a client the chunks run here, one after the other.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from dataclasses import dataclass, field
+from typing import Any, Union
+
+from . import _native
+
+#: A spec: ``None`` (the built-in ``campaigns/default.toml``) or the path of a spec file.
+SpecLike = Union[None, str, "os.PathLike[str]"]
+
+
+@dataclass
+class CampaignResult:
+    """What :func:`campaign` returns.
+
+    ``rows``: one dict per run, in run order, each ``json.loads`` of the run's line of
+    ``absrig campaign --out DIR``'s ``rows.jsonl`` (the draw, its scenario file
+    ``scenario_toml``, each controller's figures under ``results``, the bound).
+    ``summary``: the dict of ``absrig campaign --json`` for the same spec, seed and runs
+    (``controllers.<name>`` with the counts and the ``{median, p95, max, count}``
+    distributions).
+    """
+
+    rows: list[dict[str, Any]]
+    summary: dict[str, Any]
+    #: The rows' JSON lines as Rust wrote them (for a bit-for-bit comparison).
+    rows_jsonl: str = field(repr=False, default="")
+
+
+def _spec(spec: SpecLike) -> tuple[str, str]:
+    if spec is None:
+        return _native.campaign_spec(None)
+    if isinstance(spec, os.PathLike):
+        spec = os.fspath(spec)
+    if not isinstance(spec, str):
+        raise TypeError(
+            f"spec = {spec!r} ({type(spec).__name__}): expected None (the default spec) or "
+            "the path of a spec file"
+        )
+    return _native.campaign_spec(spec)
+
+
+def _whole(name: str, value: object, lo: int, hi: int) -> int:
+    if isinstance(value, bool) or not isinstance(value, int):
+        raise TypeError(f"{name} = {value!r} ({type(value).__name__}): expected an integer")
+    if not lo <= value <= hi:
+        raise ValueError(f"{name} = {value}: must be in [{lo}, {hi}]")
+    return value
+
+
+def _run_chunk(spec_text: str, origin: str, seed: int, indices: list[int], jobs: int) -> str:
+    """One chunk of run indices, in Rust (the GIL released): its rows as JSON lines. A
+    module-level function, so that Dask ships it to the workers by reference."""
+    return _native.campaign_rows(spec_text, origin, seed, indices, jobs)
+
+
+def campaign(
+    spec: SpecLike = None,
+    runs: int = 100,
+    seed: int = 1,
+    client: Any = None,
+    *,
+    chunk_size: int | None = None,
+    jobs: int = 1,
+) -> CampaignResult:
+    """Run ``runs`` randomized closed-loop stops (run indices ``0 .. runs - 1``) of the
+    campaign ``spec`` with seed ``seed``; the same rows and summary as
+    ``absrig campaign --spec FILE --runs N --seed S``.
+
+    ``spec``: ``None`` for the built-in default spec (``campaigns/default.toml``), or the
+    path of a spec file (read here: the workers get its text). ``client``: a
+    ``distributed.Client``; the indices go to it in chunks of ``chunk_size`` runs (default:
+    about four chunks per worker thread, at most 1000 runs each), each chunk one task.
+    ``None`` runs the chunks in this process. ``jobs``: threads per chunk (Rust's own pool,
+    1 by default: Dask gives the parallelism).
+    """
+    runs = _whole("runs", runs, 1, 10**9)
+    seed = _whole("seed", seed, 0, 2**64 - 1)
+    jobs = _whole("jobs", jobs, 1, 1024)
+    text, origin = _spec(spec)
+    if chunk_size is None:
+        threads = 1
+        if client is not None:
+            threads = max(1, sum(client.nthreads().values()))
+        chunk_size = min(1000, max(1, -(-runs // (4 * threads))))
+    chunk_size = _whole("chunk_size", chunk_size, 1, 10**9)
+    chunks = [list(range(i, min(i + chunk_size, runs))) for i in range(0, runs, chunk_size)]
+    if client is None:
+        parts = [_run_chunk(text, origin, seed, c, jobs) for c in chunks]
+    else:
+        futures = client.map(
+            _run_chunk,
+            [text] * len(chunks),
+            [origin] * len(chunks),
+            [seed] * len(chunks),
+            chunks,
+            [jobs] * len(chunks),
+            pure=False,
+        )
+        parts = client.gather(futures)
+    rows_jsonl = "".join(parts)
+    summary = json.loads(_native.campaign_summary(text, origin, seed, rows_jsonl))
+    rows = [json.loads(line) for line in rows_jsonl.splitlines() if line.strip()]
+    return CampaignResult(rows=rows, summary=summary, rows_jsonl=rows_jsonl)
