@@ -61,7 +61,7 @@ pub struct CampaignArgs {
     #[arg(long, default_value_t = 100, allow_hyphen_values = true, value_parser = parse_runs)]
     pub runs: u32,
     /// Seed of the draws: run K's draw is a function of (seed, K) alone.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, allow_hyphen_values = true)]
     pub seed: u64,
     /// Threads, in [1, 1024] (default: the machine's parallelism). The results do not depend
     /// on it.

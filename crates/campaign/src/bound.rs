@@ -71,7 +71,7 @@ pub fn release_at_changes(target: f64) -> (ReleaseAtChanges, ReleaseWatch) {
 
 impl ReleaseWatch {
     /// Ticks during which the brake was released over the run.
-    pub fn released_ticks(&self) -> u64 {
+    pub fn total_released_ticks(&self) -> u64 {
         self.state.borrow().total_ticks
     }
 }

@@ -256,7 +256,7 @@ fn run_bound(scenario: &Scenario) -> BoundResult {
             status: Status::Ok,
             wheel_lock_s: finite(summary.wheel_lock_s),
             max_slip: finite(summary.max_slip),
-            released_s: Some(watch.released_ticks() as f64 * scenario.plant.period_s),
+            released_s: Some(watch.total_released_ticks() as f64 * scenario.plant.period_s),
         })
     }));
     let status = match outcome {
