@@ -10,16 +10,22 @@ step "toolchain: rustfmt, clippy, thumbv7em-none-eabihf"
 rustup component add rustfmt clippy >/dev/null
 rustup target add thumbv7em-none-eabihf >/dev/null
 
-step "system libraries: OpenBLAS for lmi_offline's Clarabel SDP solver"
-# the -dev package provides the unversioned libopenblas.so that build.rs links against
-if ! dpkg -s libopenblas-dev >/dev/null 2>&1; then
-    apt_install libopenblas-dev
+step "system packages: OpenBLAS for lmi_offline's Clarabel SDP solver, CSDP for its check"
+# the -dev package provides the unversioned libopenblas.so that build.rs links against;
+# coinor-csdp solves lmi_offline's exported SDP a second way (crates/lmi_offline/tests/csdp.rs)
+missing=()
+for package in libopenblas-dev coinor-csdp; do
+    dpkg -s "$package" >/dev/null 2>&1 || missing+=("$package")
+done
+if [ "${#missing[@]}" -gt 0 ]; then
+    apt_install "${missing[@]}"
 fi
 
 # One build job at a time shares the single target directory (two cores on CI).
 export CARGO_TERM_COLOR=never
-# Single-threaded BLAS: the gain synthesis is reproducible bit for bit.
-export OPENBLAS_NUM_THREADS=1
+# lmi_offline sets OpenBLAS's threads itself (README of crates/lmi_offline); its CSDP check
+# must run here, not be skipped.
+export LMI_OFFLINE_REQUIRE_CSDP=1
 
 step "cargo fmt --check"
 cargo fmt --all --check

@@ -11,19 +11,23 @@
 //! [`verify`] -> [`GainTable`] (JSON export and the Rust source that `abs_rt` includes).
 #![deny(missing_docs)]
 
+mod blas;
 mod descriptor;
 mod model;
+mod rescale;
+mod sdpa;
 mod solve;
 pub mod svec;
 mod table;
 mod verify;
 
+pub use blas::{blas_threads, set_blas_threads};
 pub use descriptor::{Descriptor, N_ALG, N_DESC, N_PHYS};
 pub use model::{
     DesignConfig, DesignModel, DesignRig, N_PARAMS, ParameterBox, PolytopeSpec, SlipConstants,
-    SolverOptions, VERTICES, Weights,
+    SolveMethod, SolverOptions, VERTICES, Weights,
 };
-pub use solve::{Decision, Mode, Synthesis, synthesize};
+pub use solve::{Decision, LmiBlock, Mode, N_VARS, SdpProblem, Synthesis, sdp_problem, synthesize};
 pub use table::{GainTable, TABLE_FORMAT_VERSION, config_hash};
 pub use verify::{Verification, physical_decision, verify};
 

@@ -1,15 +1,19 @@
-//! `cargo run --release -p lmi_offline -- [--config FILE] [--out FILE] [--json-out FILE] [--json]`
+//! `cargo run --release -p lmi_offline -- [--config FILE] [--out FILE] [--json-out FILE] [--json]
+//! [--export-sdp FILE] [--blas-threads N]`
 //!
 //! Solves the scheduled and the quadratic-stability LMI, verifies the result, writes the
 //! Rust gain table for `abs_rt` (`--out`) and the JSON export (`--json-out`), and prints a
-//! summary (or one JSON object with `--json`).
+//! summary (or one JSON object with `--json`). `--export-sdp` also writes the scheduled
+//! design's SDP in SDPA sparse format for an independent solver.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
 
 use clap::Parser;
-use lmi_offline::{DesignConfig, GainTable, Mode, VERTICES, load_config, synthesize, verify};
+use lmi_offline::{
+    DesignConfig, GainTable, Mode, VERTICES, load_config, sdp_problem, synthesize, verify,
+};
 use serde::Serialize;
 
 /// Offline gain synthesis for the ABS rig (LMI over 64 vertices, Clarabel).
@@ -28,6 +32,15 @@ struct Args {
     /// Print one JSON object on stdout instead of the text summary.
     #[arg(long)]
     json: bool,
+    /// Also write the scheduled design's SDP, exactly as Clarabel receives it, in SDPA
+    /// sparse format (`.dat-s`, read by CSDP, SDPA and most SDP solvers).
+    #[arg(long = "export-sdp", value_name = "FILE")]
+    export_sdp: Option<PathBuf>,
+    /// OpenBLAS threads for the solves. The program sets them itself (OPENBLAS_NUM_THREADS
+    /// is overridden); 1 makes the table reproducible bit for bit.
+    #[arg(long = "blas-threads", value_name = "N", default_value_t = 1,
+          value_parser = clap::value_parser!(u16).range(1..))]
+    blas_threads: u16,
 }
 
 /// `--json` keys.
@@ -43,6 +56,8 @@ struct Summary {
     solve_s: f64,
     wall_s: f64,
     vertices: usize,
+    method: lmi_offline::SolveMethod,
+    blas_threads: usize,
     eps: f64,
     min_vertex_margin: f64,
     grid_points: usize,
@@ -70,6 +85,17 @@ fn run(args: &Args) -> anyhow::Result<()> {
     let start = Instant::now();
     let default_config = PathBuf::from(WORKSPACE).join("crates/lmi_offline/config/default.toml");
     let config: DesignConfig = load_config(args.config.as_ref().unwrap_or(&default_config))?;
+    if let Some(path) = &args.export_sdp {
+        let comment = format!(
+            "lmi_offline {}: gain-scheduled LQ LMI (scheduled mode), config hash {}; minimize gamma = trace(W) = c'x",
+            env!("CARGO_PKG_VERSION"),
+            lmi_offline::config_hash(&config)
+        );
+        let text = sdp_problem(&config, Mode::Scheduled)?.to_sdpa(&comment);
+        std::fs::write(path, text)
+            .map_err(|e| anyhow::anyhow!("--export-sdp {}: {e}", path.display()))?;
+    }
+    lmi_offline::set_blas_threads(usize::from(args.blas_threads));
     let scheduled = synthesize(&config, Mode::Scheduled)?;
     let quadratic = synthesize(&config, Mode::Quadratic).ok();
     let check = verify(&config, &scheduled)?;
@@ -101,6 +127,8 @@ fn run(args: &Args) -> anyhow::Result<()> {
         solve_s: scheduled.solve_s,
         wall_s: start.elapsed().as_secs_f64(),
         vertices: VERTICES,
+        method: config.solver.method,
+        blas_threads: lmi_offline::blas_threads(),
         eps: config.weights.eps,
         min_vertex_margin: check.min_vertex_margin,
         grid_points: check.grid_points,
@@ -114,8 +142,8 @@ fn run(args: &Args) -> anyhow::Result<()> {
         println!("{}", serde_json::to_string(&summary)?);
     } else {
         println!(
-            "gain-scheduled LQ synthesis, {} vertices, Clarabel {}",
-            summary.vertices, summary.status
+            "gain-scheduled LQ synthesis, {} vertices, Clarabel {} ({:?} method, {} BLAS thread(s))",
+            summary.vertices, summary.status, summary.method, summary.blas_threads
         );
         println!("  gamma (scheduled)        {:.6e}", summary.gamma);
         match summary.gamma_quadratic {

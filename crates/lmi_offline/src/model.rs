@@ -129,8 +129,13 @@ impl Default for Weights {
 pub struct SolverOptions {
     /// Accept Clarabel's `AlmostSolved` status (the solution is still verified).
     pub accept_almost_solved: bool,
-    /// Iteration limit.
+    /// Iteration limit (of each Clarabel solve).
     pub max_iter: u32,
+    /// How the SDP is handed to Clarabel ([`SolveMethod`]). Left out of the parsed config's
+    /// JSON (and so of [`crate::config_hash`]) while it is the default, so that the configs
+    /// written before this key existed keep their hash.
+    #[serde(skip_serializing_if = "SolveMethod::is_direct")]
+    pub method: SolveMethod,
 }
 
 impl Default for SolverOptions {
@@ -138,7 +143,36 @@ impl Default for SolverOptions {
         Self {
             accept_almost_solved: false,
             max_iter: 200,
+            method: SolveMethod::Direct,
         }
+    }
+}
+
+/// How the synthesis SDP is solved (`solver.method`). Both solve the same mathematical
+/// problem (the one `--export-sdp` writes); they differ in what Clarabel is given.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SolveMethod {
+    /// One Clarabel solve of the assembled problem with Clarabel's default settings, as the
+    /// checked-in table was made. Clarabel reports `Solved` there long before the optimum:
+    /// its stopping tests are relative to the norms of the iterate (the LMI slacks reach
+    /// 9e5), so `Solved` allowed an absolute dual residual of 5e-4 against an objective of
+    /// 0.04. The answer is 2x the optimum and depends on the arithmetic (6.5 % between 1 and
+    /// 2 BLAS threads); crate README "Solver".
+    #[default]
+    Direct,
+    /// The conditioned solve of the crate's `rescale` module: duplicate vertex LMIs removed,
+    /// a rough first point, then one solve with every variable and every LMI rescaled at that
+    /// point (a change of variables and a congruence, which leave the feasible set and the
+    /// optimum unchanged). It reaches the optimum CSDP finds to 1e-6 relative, whatever the
+    /// BLAS threads.
+    Rescaled,
+}
+
+impl SolveMethod {
+    /// `true` for [`SolveMethod::Direct`] (the serde default, not serialized).
+    pub fn is_direct(&self) -> bool {
+        *self == Self::Direct
     }
 }
 

@@ -21,7 +21,7 @@
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
-    DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
+    DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
     SupportedConeT::PSDTriangleConeT, SupportedConeT::ZeroConeT,
 };
 use nalgebra::{DMatrix, Matrix2, Matrix2x3, Matrix3, RowVector3};
@@ -29,7 +29,7 @@ use serde::Serialize;
 
 use crate::SynthesisError;
 use crate::descriptor::{Descriptor, INPUT_SCALE, N_ALG, N_DESC, N_PHYS, STATE_SCALE};
-use crate::model::{DesignConfig, DesignModel, N_PARAMS, VERTICES, Weights, param};
+use crate::model::{DesignConfig, DesignModel, N_PARAMS, SolveMethod, VERTICES, Weights, param};
 use crate::svec::{svec_into, svec_len};
 
 /// Scheduled (parameter-dependent) or quadratic (constant) design.
@@ -365,9 +365,10 @@ struct ConicConstraints {
 }
 
 impl ConicConstraints {
-    fn new() -> Self {
+    /// No rows yet, `n` variables.
+    fn new(n: usize) -> Self {
         Self {
-            columns: vec![Vec::new(); N_VARS],
+            columns: vec![Vec::new(); n],
             b: Vec::new(),
             cones: Vec::new(),
         }
@@ -383,20 +384,16 @@ impl ConicConstraints {
         self.cones.push(ZeroConeT(self.b.len() - first));
     }
 
-    /// `F(v) = f0 + sum_k v_k (f_k - f0) >= 0`, where `f_k` is `F` at the `k`-th unit vector:
-    /// one PSD cone, `s = svec(F(v)) = b - A v`, so `b = svec(f0)` and column `k` of `A`
-    /// gets `-svec(f_k - f0)`.
-    fn push_affine_psd<'a>(
-        &mut self,
-        f0: &DMatrix<f64>,
-        f_unit: impl IntoIterator<Item = &'a DMatrix<f64>>,
-    ) {
-        let n = f0.nrows();
+    /// `F(v) = constant + sum_k v_k coefficients[k] >= 0`: one PSD cone,
+    /// `s = svec(F(v)) = b - A v`, so `b = svec(constant)` and column `k` of `A` gets
+    /// `-svec(coefficients[k])`.
+    fn push_psd(&mut self, lmi: &LmiBlock) {
+        let n = lmi.constant.nrows();
         let row0 = self.b.len();
-        svec_into(f0, &mut self.b);
-        for (column, fk) in self.columns.iter_mut().zip(f_unit) {
+        svec_into(&lmi.constant, &mut self.b);
+        for (column, fk) in self.columns.iter_mut().zip(&lmi.coefficients) {
             let mut packed = Vec::with_capacity(svec_len(n));
-            svec_into(&(fk - f0), &mut packed);
+            svec_into(fk, &mut packed);
             for (i, v) in packed.into_iter().enumerate() {
                 if v != 0.0 {
                     column.push((row0 + i, -v));
@@ -404,6 +401,19 @@ impl ConicConstraints {
             }
         }
         self.cones.push(PSDTriangleConeT(n));
+    }
+
+    /// The problem in Clarabel's form: the zero rows of the fixed variables first, then one
+    /// PSD cone per LMI block.
+    fn of(problem: &SdpProblem) -> Self {
+        let mut constraints = Self::new(problem.cost.len());
+        if !problem.fixed.is_empty() {
+            constraints.fix_to_zero(problem.fixed.iter().copied());
+        }
+        for lmi in &problem.blocks {
+            constraints.push_psd(lmi);
+        }
+        constraints
     }
 
     /// `A` as Clarabel's CSC matrix.
@@ -418,21 +428,48 @@ impl ConicConstraints {
             }
             colptr.push(rowval.len());
         }
-        CscMatrix::new(self.b.len(), N_VARS, colptr, rowval, nzval)
+        CscMatrix::new(self.b.len(), self.columns.len(), colptr, rowval, nzval)
     }
 }
 
-/// The LMIs of every vertex (and, in quadratic mode, the zero rows of the scheduled blocks).
-/// The LMIs are affine in the decision vector, so evaluating them at zero and at each unit
-/// vector gives their constant term and coefficients.
-fn assemble(model: &DesignModel, config: &DesignConfig, mode: Mode, eps: f64) -> ConicConstraints {
-    let mut constraints = ConicConstraints::new();
-    // Quadratic mode: Xd = Ya = Yb = Yab = 0 as equality rows (Clarabel's zero cone).
-    if mode == Mode::Quadratic {
-        constraints.fix_to_zero(layout::SCHEDULED.iter().flat_map(|b| b.range()));
-    }
+/// One linear matrix inequality `F(v) = constant + sum_k v_k coefficients[k] >= 0` (symmetric
+/// matrices, `coefficients[k]` for decision variable `k`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct LmiBlock {
+    /// `F(0)`.
+    pub constant: DMatrix<f64>,
+    /// `F(e_k) - F(0)` for each variable `k`.
+    pub coefficients: Vec<DMatrix<f64>>,
+}
+
+/// A semidefinite program in the form every SDP solver reads: minimize `cost' v` subject to
+/// `F_j(v) >= 0` for every block `j` and `v_k = 0` for every `k` in `fixed`.
+///
+/// From [`sdp_problem`], `v` is the decision vector (the [`N_VARS`] entries of [`Decision`],
+/// packed as [`Decision::unpack`] reads them), the blocks are (31), (30) and (32) of each
+/// vertex in vertex order, and the margins (`-eps I`) are inside the blocks' constant terms,
+/// in the scaled coordinates of the crate README.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SdpProblem {
+    /// Linear cost, one entry per variable (`trace(W)`: ones on the diagonal entries of `W`).
+    pub cost: Vec<f64>,
+    /// The LMIs.
+    pub blocks: Vec<LmiBlock>,
+    /// Variables fixed to zero ([`Mode::Quadratic`]: the parameter-dependent blocks).
+    pub fixed: Vec<usize>,
+}
+
+/// The LMIs of every vertex (and, in quadratic mode, the fixed variables of the scheduled
+/// blocks). The LMIs are affine in the decision vector, so evaluating them at zero and at
+/// each unit vector gives their constant term and coefficients.
+fn assemble(model: &DesignModel, config: &DesignConfig, mode: Mode, eps: f64) -> SdpProblem {
+    let fixed = match mode {
+        Mode::Quadratic => layout::SCHEDULED.iter().flat_map(|b| b.range()).collect(),
+        Mode::Scheduled => Vec::new(),
+    };
     let zero = vec![0.0; N_VARS];
     let weights = &config.weights;
+    let mut blocks = Vec::with_capacity(3 * VERTICES);
     for p in 0..VERTICES {
         let frame = VertexFrame::new(model, &model.bounds.vertex(p));
         let base = frame.lmis(weights, &Decision::unpack(&zero), eps);
@@ -443,28 +480,66 @@ fn assemble(model: &DesignModel, config: &DesignConfig, mode: Mode, eps: f64) ->
             per_var.push(frame.lmis(weights, &Decision::unpack(&unit), eps));
             unit[k] = 0.0;
         }
-        for (which, f0) in base.iter().enumerate() {
-            constraints.push_affine_psd(f0, per_var.iter().map(|fk| &fk[which]));
+        for (which, f0) in base.into_iter().enumerate() {
+            let coefficients = per_var.iter().map(|fk| &fk[which] - &f0).collect();
+            blocks.push(LmiBlock {
+                constant: f0,
+                coefficients,
+            });
         }
     }
-    constraints
+    SdpProblem {
+        cost: trace_w_cost(),
+        blocks,
+        fixed,
+    }
 }
 
-/// Solve the LMI for `mode`. The config must be valid (`DesignConfig::model`).
-pub fn synthesize(config: &DesignConfig, mode: Mode) -> Result<Synthesis, SynthesisError> {
+/// The semidefinite program that [`synthesize`] solves for `mode` (for export, e.g.
+/// [`SdpProblem::to_sdpa`]). The config must be valid.
+pub fn sdp_problem(config: &DesignConfig, mode: Mode) -> Result<SdpProblem, SynthesisError> {
     let model = config.model()?;
-    let eps = imposed_margin(config.weights.eps);
-    let constraints = assemble(&model, config, mode, eps);
-    let p = CscMatrix::zeros((N_VARS, N_VARS));
-    let q = trace_w_cost();
-    let settings = DefaultSettingsBuilder::default()
-        .verbose(false)
-        .max_iter(config.solver.max_iter)
-        .build()
-        .map_err(|e| SynthesisError::Setup(e.to_string()))?;
+    Ok(assemble(
+        &model,
+        config,
+        mode,
+        imposed_margin(config.weights.eps),
+    ))
+}
+
+/// The result of one Clarabel solve.
+#[derive(Debug, Clone)]
+pub(crate) struct ClarabelRun {
+    /// Primal solution (the problem's variables).
+    pub(crate) x: Vec<f64>,
+    /// Clarabel's status.
+    pub(crate) status: SolverStatus,
+    /// Interior-point iterations.
+    pub(crate) iterations: u32,
+    /// Solver time (s).
+    pub(crate) solve_s: f64,
+}
+
+impl ClarabelRun {
+    /// `Solved`, or `AlmostSolved` when the config accepts it.
+    pub(crate) fn accepted(&self, config: &DesignConfig) -> bool {
+        matches!(self.status, SolverStatus::Solved)
+            || (config.solver.accept_almost_solved
+                && matches!(self.status, SolverStatus::AlmostSolved))
+    }
+}
+
+/// Solve `problem` (minimize `cost' v`) with Clarabel.
+pub(crate) fn run_clarabel(
+    problem: &SdpProblem,
+    settings: DefaultSettings<f64>,
+) -> Result<ClarabelRun, SynthesisError> {
+    let n = problem.cost.len();
+    let constraints = ConicConstraints::of(problem);
+    let p = CscMatrix::zeros((n, n));
     let mut solver = DefaultSolver::new(
         &p,
-        &q,
+        &problem.cost,
         &constraints.a_matrix(),
         &constraints.b,
         &constraints.cones,
@@ -472,24 +547,53 @@ pub fn synthesize(config: &DesignConfig, mode: Mode) -> Result<Synthesis, Synthe
     )
     .map_err(|e| SynthesisError::Setup(e.to_string()))?;
     solver.solve();
-    let status = solver.solution.status;
-    let iterations = solver.solution.iterations;
-    let accepted = matches!(status, SolverStatus::Solved)
-        || (config.solver.accept_almost_solved && matches!(status, SolverStatus::AlmostSolved));
-    if !accepted {
+    Ok(ClarabelRun {
+        x: solver.solution.x.clone(),
+        status: solver.solution.status,
+        iterations: solver.solution.iterations,
+        solve_s: solver.solution.solve_time,
+    })
+}
+
+/// Clarabel's default settings, quiet, with the config's iteration limit: what
+/// [`SolveMethod::Direct`] uses, unchanged since the checked-in table was made.
+pub(crate) fn default_settings(
+    config: &DesignConfig,
+) -> Result<DefaultSettings<f64>, SynthesisError> {
+    DefaultSettingsBuilder::default()
+        .verbose(false)
+        .max_iter(config.solver.max_iter)
+        .build()
+        .map_err(|e| SynthesisError::Setup(e.to_string()))
+}
+
+/// Solve the LMI for `mode` with `config.solver.method`. The config must be valid
+/// (`DesignConfig::model`).
+///
+/// OpenBLAS's thread count is set first ([`crate::set_blas_threads`], default 1), so the
+/// answer does not depend on `OPENBLAS_NUM_THREADS`.
+pub fn synthesize(config: &DesignConfig, mode: Mode) -> Result<Synthesis, SynthesisError> {
+    crate::blas::apply_threads();
+    let eps = imposed_margin(config.weights.eps);
+    let problem = sdp_problem(config, mode)?;
+    let run = match config.solver.method {
+        SolveMethod::Direct => run_clarabel(&problem, default_settings(config)?)?,
+        SolveMethod::Rescaled => crate::rescale::solve(&problem, config)?,
+    };
+    if !run.accepted(config) {
         return Err(SynthesisError::NotSolved {
-            status: status.to_string(),
-            iterations,
+            status: run.status.to_string(),
+            iterations: run.iterations,
         });
     }
-    let decision = Decision::unpack(&solver.solution.x);
+    let decision = Decision::unpack(&run.x);
     Ok(Synthesis {
         mode,
         gamma: decision.w.trace(),
         decision,
-        status: status.to_string(),
-        iterations,
-        solve_s: solver.solution.solve_time,
+        status: run.status.to_string(),
+        iterations: run.iterations,
+        solve_s: run.solve_s,
         eps_imposed: eps,
     })
 }

@@ -1,7 +1,7 @@
 //! Regenerating the gain table from the checked-in config reproduces the checked-in export
 //! (gamma to 1e-6 relative, the verification figures), and the generated Rust table matches.
-//! Run with single-threaded BLAS (`OPENBLAS_NUM_THREADS=1`, set by scripts/test.sh); the
-//! problem is small enough that OpenBLAS does not thread it anyway.
+//! The synthesis sets OpenBLAS to one thread itself (`lmi_offline::set_blas_threads`), so
+//! `OPENBLAS_NUM_THREADS` does not matter; tests/threads.rs checks that, byte for byte.
 
 use lmi_offline::{Mode, config_hash, load_config, synthesize, verify};
 use std::path::Path;

@@ -1,0 +1,46 @@
+//! OpenBLAS's thread count, set by the program instead of the environment.
+//!
+//! Clarabel's PSD cones call BLAS/LAPACK (system OpenBLAS). On two or more cores OpenBLAS
+//! threads the dense kernels of this problem, which changes the order of floating-point
+//! sums; with [`crate::SolveMethod::Direct`] that moved gamma by 6.5 % (crate README
+//! "Solver"), and with any method it moves the last digits of the gain table. OpenBLAS
+//! reads `OPENBLAS_NUM_THREADS` once, when the library loads, so a program that must not
+//! depend on a variable its user may forget sets the count through OpenBLAS's own API:
+//! [`crate::synthesize`] calls `openblas_set_num_threads` with [`blas_threads`] (1 unless
+//! [`set_blas_threads`] said otherwise) before every solve.
+
+use core::ffi::c_int;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+/// The thread count [`crate::synthesize`] gives OpenBLAS.
+static THREADS: AtomicUsize = AtomicUsize::new(1);
+
+/// Set the OpenBLAS thread count for the following syntheses (at least 1). The default, 1,
+/// makes the gain table reproducible bit for bit; more threads are for checking that the
+/// answer does not depend on them (`lmi_offline --blas-threads N`).
+pub fn set_blas_threads(threads: usize) {
+    THREADS.store(threads.max(1), Ordering::Relaxed);
+}
+
+/// The thread count [`crate::synthesize`] gives OpenBLAS.
+pub fn blas_threads() -> usize {
+    THREADS.load(Ordering::Relaxed)
+}
+
+/// Give OpenBLAS [`blas_threads`] threads (a process-wide setting). `unsafe_code` is denied
+/// in the workspace; it is allowed for this one foreign call.
+#[allow(unsafe_code)]
+pub(crate) fn apply_threads() {
+    let threads = c_int::try_from(blas_threads()).unwrap_or(c_int::MAX);
+    // SAFETY: `openblas_set_num_threads` (OpenBLAS's cblas.h, in the libopenblas the build
+    // script links) takes one integer by value and touches no memory of ours. OpenBLAS
+    // clamps the count to what it was built for, takes its own lock to start threads, and
+    // a call while another thread is inside BLAS only affects the calls that start later.
+    unsafe { openblas_set_num_threads(threads) }
+}
+
+#[allow(unsafe_code)]
+unsafe extern "C" {
+    /// `void openblas_set_num_threads(int num_threads)`.
+    fn openblas_set_num_threads(num_threads: c_int);
+}
