@@ -33,10 +33,11 @@
 //!
 //! Measured (crate README "Solver"): on the checked-in config gamma is 0.04153076 for 1, 2
 //! and 4 BLAS threads (2e-7 apart) and 2e-7 to 4e-7 above CSDP's bound; on 16 other configs
-//! (weights and box) within 3e-6 of CSDP and of each other. The decision matrices are determined less well than gamma (the
-//! gain `Y1` differs by up to 1e-4 of its size between thread counts), so the last digits of
-//! the table are reproducible only because the BLAS threads are fixed
-//! ([`crate::set_blas_threads`]).
+//! (weights and box) within 3e-6 of CSDP and of each other. The decision matrices are
+//! determined less well than gamma: between 1 and 2 threads `X11` differs by 3e-7 of its
+//! size and the gain block `Y1` by up to 1e-2 (the optimum is shallow in those directions),
+//! so the last digits of the table are reproducible only because the BLAS threads are
+//! fixed ([`crate::set_blas_threads`]).
 //!
 //! [`SolveMethod::Rescaled`]: crate::SolveMethod::Rescaled
 
