@@ -1,8 +1,8 @@
-//! The exported SDP (`--export-sdp`, SDPA sparse format) solved by an independent solver,
-//! CSDP (Debian `coinor-csdp`, installed by scripts/test.sh), gives the same gamma as
-//! Clarabel with `solver.method = "rescaled"`, to 1e-6 relative; CSDP's solution, read back,
-//! passes this crate's own vertex-LMI check; and the checked-in table (the direct solve) is
-//! feasible but above that optimum.
+//! The exported SDP (what `--export-sdp` writes, SDPA sparse format) solved by an
+//! independent solver, CSDP (Debian `coinor-csdp`, installed by scripts/test.sh), gives the
+//! same gamma as Clarabel with `solver.method = "rescaled"`, to 1e-6 relative; CSDP's
+//! solution, read back, passes this crate's own vertex-LMI check; and the checked-in table
+//! (the direct solve) is feasible but above that optimum.
 //!
 //! Without `csdp` on PATH the test is skipped with a message, unless `CI` or
 //! `LMI_OFFLINE_REQUIRE_CSDP` is set (scripts/test.sh sets the latter): then it fails.
@@ -58,19 +58,12 @@ fn csdp_finds_the_same_gamma() {
     let Some(csdp) = csdp() else { return };
     let dir = std::env::temp_dir().join(format!("lmi-csdp-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let sdp = dir.join("gain_lmi.dat-s");
+    // the problem --export-sdp writes (tests/cli.rs checks the flag and the file's layout)
     let config_path = crate_dir().join("config/default.toml");
-    let out = Command::new(env!("CARGO_BIN_EXE_lmi_offline"))
-        .args(["--config", config_path.to_str().unwrap()])
-        .args(["--out", "-", "--json-out", "-", "--export-sdp"])
-        .arg(&sdp)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let config = load_config(&config_path).unwrap();
+    let problem = sdp_problem(&config, Mode::Scheduled).unwrap();
+    let sdp = dir.join("gain_lmi.dat-s");
+    std::fs::write(&sdp, problem.to_sdpa("lmi_offline: tests/csdp.rs")).unwrap();
 
     // CSDP in an empty directory, so that no stray param.csdp changes its defaults
     let solution = dir.join("gain_lmi.sol");
@@ -89,7 +82,6 @@ fn csdp_finds_the_same_gamma() {
     let ours = objective(&stdout, "Dual objective value:");
     let bound = objective(&stdout, "Primal objective value:");
 
-    let config = load_config(&config_path).unwrap();
     let mut rescaled = config.clone();
     rescaled.solver.method = SolveMethod::Rescaled;
     let s = synthesize(&rescaled, Mode::Scheduled).unwrap();
@@ -103,7 +95,6 @@ fn csdp_finds_the_same_gamma() {
 
     // CSDP's solution, read back as decision matrices, passes the crate's own check of the
     // 64 x 3 vertex LMIs (so the export is the same problem, not just the same number)
-    let problem = sdp_problem(&config, Mode::Scheduled).unwrap();
     let text = std::fs::read_to_string(&solution).unwrap();
     let y: Vec<f64> = text
         .lines()
