@@ -28,7 +28,7 @@ pub struct RunOptions {
 impl RunOptions {
     /// The run the scenario describes, as the command line resolves it: its `controller`
     /// key (else `gs`), the controller configured for the rig and the scenario's
-    /// `[estimator]` overrides ([`crate::config`]), braking from the first tick, as fast as
+    /// `[estimator]` overrides ([`crate::config`]), braking after its `free_rolling_s`, as fast as
     /// possible.
     pub fn new(scenario: Scenario) -> Result<Self, SetupError> {
         Self::from_scenario(scenario, None)
@@ -45,10 +45,12 @@ impl RunOptions {
     /// `scenario` run by a controller with exactly these parameters (nothing of the
     /// scenario's `controller` key or `[estimator]` table is applied).
     pub fn with_controller(scenario: Scenario, controller: ControllerParams) -> Self {
+        // the scenario's free rolling, in whole ticks
+        let preroll_ticks = (scenario.free_rolling_s / scenario.plant.period_s).round() as u64;
         Self {
             scenario,
             controller,
-            brake: BrakeSchedule::from_start(),
+            brake: BrakeSchedule::after_free_rolling(preroll_ticks),
             pacing: Pacing::AsFastAsPossible,
             stop: None,
         }

@@ -177,6 +177,8 @@ pub mod ranges {
     pub const TIME_LIMIT_S: Range = Range::above(0.0, 600.0);
     /// `stop.locked_for_s` (s): within the longest time limit.
     pub const LOCKED_FOR_S: Range = Range::closed(0.0, 600.0);
+    /// Driven free rolling before brake onset (s): up to 10 s (a rig spins up for seconds).
+    pub const FREE_ROLLING_S: Range = Range::closed(0.0, 10.0);
 }
 
 /// The numeric keys of `[rig]` (of `[plant.rig]` and `[estimator.rig]`), with their values

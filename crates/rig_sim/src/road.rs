@@ -183,6 +183,10 @@ pub(crate) struct RoadState {
     last_entry_m: f64,
     /// Length over which a change blends (m); 0 for [`RoadTransition::Step`].
     blend_length_m: f64,
+    /// Time (s) and road distance (m) from which the changes' triggers count: the end of
+    /// the last driven tick (free rolling before brake onset), else 0.
+    origin_t_s: f64,
+    origin_m: f64,
 }
 
 impl RoadState {
@@ -216,7 +220,16 @@ impl RoadState {
                 RoadTransition::Blend => patch_length_m,
                 RoadTransition::Step => 0.0,
             },
+            origin_t_s: 0.0,
+            origin_m: 0.0,
         }
+    }
+
+    /// The road wheel is driven (free rolling before brake onset): no change is registered,
+    /// and the triggers count from time `t_s` and distance `s_m`.
+    pub(crate) fn hold_at(&mut self, t_s: f64, s_m: f64) {
+        self.origin_t_s = t_s;
+        self.origin_m = s_m;
     }
 
     /// Register the boundaries reached at time `t_s` and distance `s_m`.
@@ -224,11 +237,11 @@ impl RoadState {
         loop {
             // the next change of each kind, if its trigger is reached: (list index, entry)
             let time = self.by_time.get(self.next_time).and_then(|&i| {
-                let at = self.changes[i].at_time_s?;
+                let at = self.changes[i].at_time_s? + self.origin_t_s;
                 (t_s >= at).then_some((i, s_m))
             });
             let distance = self.by_distance.get(self.next_distance).and_then(|&i| {
-                let at = self.changes[i].at_distance_m?;
+                let at = self.changes[i].at_distance_m? + self.origin_m;
                 (s_m >= at).then_some((i, at))
             });
             let (i, entry) = match (time, distance) {

@@ -10,6 +10,10 @@
 //! ```toml
 //! name = "my-run"                 # label for reports (default: the file stem)
 //! initial_speed_kmh = 50.0        # road speed at brake onset (km/h), (stop.speed_kmh, 200]
+//! free_rolling_s = 0.0            # driven free rolling before brake onset (s), [0, 10]:
+//!                                 # the motor holds the road wheel at initial_speed_kmh,
+//!                                 # no brake request (the controller can calibrate the
+//!                                 # wheels' radius ratio); road changes count from onset
 //! rig_file = "my_rig.toml"        # optional plant parameter file (the [plant] keys below,
 //!                                 # without "plant."), relative to this file; excludes [plant]
 //! controller = "gs"               # optional, for the application: the controller to run:
@@ -118,6 +122,7 @@
 //! | `noise.brake_torque_std_nm` | 0 | [0, 1] | up to a ninth of the brake's 9.03 N m |
 //! | `noise.encoder_angle_std_rad` | 0 | [0, 0.01] | up to 6.5 counts of the 4096-count encoder |
 //! | `initial_speed_kmh` | 50 | (stop.speed_kmh, 200] | the rig runs to 64 km/h; the controller's envelope refuses above 143 |
+//! | `free_rolling_s` | 0 | [0, 10] | seconds of spin-up, as on the rig |
 //! | `stop.speed_kmh` | 10 | [0.5, 200] | walking pace up, below the initial speed |
 //! | `stop.time_limit_s`, `stop.locked_for_s` | 10, none | (0, 600], [0, 600] | up to 10 minutes |
 //! | `road.*alpha` | 0.11 / 0.5 / 1.0 | [0.05, 2] | `lugre`'s range: very grippy to twice frozen; the grippiest road also needs `mu_static / alpha + sigma2 v0 <= 0.9 tan(phi)` (the lever of Eq. 8), `alpha >= 0.0545` on the documented rig from 50 km/h |
@@ -128,7 +133,10 @@
 //! (omitted when absent); everything else is validated by [`Scenario::validate`].
 //!
 //! Time 0 is brake onset: the run starts from the free-rolling equilibrium at
-//! `initial_speed_kmh`, and the drive motor is released.
+//! `initial_speed_kmh`, and the drive motor is released. With `free_rolling_s` the run
+//! starts that long before onset, the drive motor holding the road wheel at the initial
+//! speed (the application's driver, `rig_loop::BrakeSchedule`); road-change times and
+//! distances count from onset (the simulator holds the road's clock while it is driven).
 
 use std::path::Path;
 
@@ -176,6 +184,9 @@ pub struct Scenario {
     /// Road speed at brake onset (km/h). Default 50.
     #[serde(default = "default_speed_kmh")]
     pub initial_speed_kmh: f64,
+    /// Driven free rolling before brake onset (s), for the driver (`rig_loop`). Default 0.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub free_rolling_s: f64,
     /// Road parameter along the run.
     pub road: RoadProfile,
     /// Stop conditions.
@@ -198,6 +209,10 @@ pub struct Scenario {
     pub estimator: Option<toml::Table>,
 }
 
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
+}
+
 fn default_speed_kmh() -> f64 {
     50.0
 }
@@ -208,6 +223,7 @@ impl Scenario {
         Self {
             name: name.to_string(),
             initial_speed_kmh: default_speed_kmh(),
+            free_rolling_s: 0.0,
             road,
             stop: StopSpec::default(),
             rig_file: None,
@@ -311,6 +327,7 @@ impl Scenario {
                 other => other,
             })?;
         ranges::TIME_LIMIT_S.check("stop.time_limit_s", self.stop.time_limit_s)?;
+        ranges::FREE_ROLLING_S.check("free_rolling_s", self.free_rolling_s)?;
         if let Some(t) = self.stop.locked_for_s {
             ranges::LOCKED_FOR_S.check("stop.locked_for_s", t)?;
         }

@@ -43,12 +43,25 @@ impl Controller {
             return false;
         }
         self.road_prior_pending = false;
+        self.apply_radius_calibration(est.normal_force_n);
         match self.estimator.reset_road_prior() {
             Ok(()) => {
                 *est = *self.estimator.last_output();
                 false
             }
             Err(_) => true,
+        }
+    }
+
+    /// At brake onset, the upper radius measured while rolling free, if there was enough
+    /// rolling (`radius_calibration`), goes into the estimator's model (which rebuilds its
+    /// output with it, so the reset below reports the calibrated slip).
+    fn apply_radius_calibration(&mut self, normal_force_n: f64) {
+        let params = self.estimator.params();
+        if let Some(radius_m) = self.calibration.upper_radius_m(params, normal_force_n) {
+            // refused only for a non-finite or non-positive radius, which `upper_radius_m`
+            // does not return: the model then keeps its radius
+            let _ = self.estimator.set_upper_radius_m(radius_m);
         }
     }
 

@@ -50,6 +50,7 @@ mod input_check;
 mod laws;
 mod outputs;
 mod params;
+mod radius_calibration;
 mod scheduling;
 
 pub use input_check::Inputs;
@@ -58,6 +59,7 @@ pub use params::{ControllerError, ControllerKind, ControllerParams, PiParams};
 
 use engagement::{Engagement, estimate_usable};
 use input_check::TickCheck;
+use radius_calibration::RadiusCalibration;
 
 use crate::gain_table;
 use crate::road_estimator::{EstimatorInput, EstimatorOutput, RoadEstimator};
@@ -80,6 +82,8 @@ pub struct Controller {
     last_theta3: f64,
     gain: [f64; 3],
     fixed_gain: [f64; 3],
+    /// The wheels' radius ratio measured while rolling free (`radius_calibration`).
+    calibration: RadiusCalibration,
     last: Outputs,
 }
 
@@ -110,6 +114,7 @@ impl Controller {
             last_theta3: 0.0,
             gain: fixed_gain,
             fixed_gain,
+            calibration: RadiusCalibration::default(),
             last: Outputs::IDLE,
         })
     }
@@ -137,6 +142,11 @@ impl Controller {
             TickCheck::Stale => return self.hold_stale(),
             TickCheck::Advanced { elapsed } => elapsed,
         };
+        self.calibration.update(
+            !inputs.brake_request,
+            inputs.upper_counts,
+            inputs.lower_counts,
+        );
         let mut est = self.run_estimator(inputs, elapsed);
         let prior_reset_failed = self.reset_road_prior_at_onset(inputs.brake_request, &mut est);
         let mut out = self.estimate_outputs(

@@ -349,6 +349,21 @@ impl RoadEstimator {
         *self.filter.get().covariance()
     }
 
+    /// Sets the upper wheel's rolling radius of the model (m), for a calibration of the
+    /// radius ratio (the controller's `radius_calibration`): the process model is rebuilt
+    /// with it, the state and covariance are kept (the angle states are wheel angles, which do
+    /// not depend on the radius). Refused, nothing changed, if the radius is not finite and
+    /// positive.
+    pub fn set_upper_radius_m(&mut self, radius_m: f64) -> Result<(), EstimatorError> {
+        let mut params = *self.params();
+        params.rig.upper_radius_m = radius_m;
+        params.validate()?;
+        self.model = ProcessModel::new(&params);
+        let health = self.last_output.health;
+        self.last_output = self.output(self.last_output.nis, health);
+        Ok(())
+    }
+
     /// Puts the road parameter back to its prior: `alpha_hat = initial_alpha` with standard
     /// deviation `initial_alpha_std`, uncorrelated with the other states, which keep their
     /// estimates. For the start of a brake application: before it the slip is near zero,

@@ -257,8 +257,13 @@ impl Simulator {
         let h = period / f64::from(self.p.substeps);
         let t0 = self.tick as f64 * period;
         self.ideal_engaged = false;
+        // while the motor drives the road wheel (free rolling before brake onset) the road's
+        // changes wait: their triggers count from the end of the last driven tick
+        let driven = matches!(drive, Drive::HoldSpeed { .. });
         for k in 0..self.p.substeps {
-            self.road.advance_to(t0 + f64::from(k) * h, self.st.s_road);
+            if !driven {
+                self.road.advance_to(t0 + f64::from(k) * h, self.st.s_road);
+            }
             match self.ideal_slip {
                 Some(slip) => self.integrate_ideal(h, target_nm, drive, slip),
                 None => self.integrate(h, target_nm, drive, false),
@@ -266,7 +271,11 @@ impl Simulator {
         }
         self.tick += 1;
         let time_s = self.tick as f64 * period;
-        self.road.advance_to(time_s, self.st.s_road);
+        if driven {
+            self.road.hold_at(time_s, self.st.s_road);
+        } else {
+            self.road.advance_to(time_s, self.st.s_road);
+        }
         self.sample(time_s, command_rejected, drive)
     }
 }
