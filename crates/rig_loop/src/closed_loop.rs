@@ -12,13 +12,13 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 use abs_rt::controller::{Controller, Flags, Inputs, Outputs, Phase};
-use rig_sim::{Command, InitialState, Sample, Simulator};
+use rig_sim::{Command, Sample};
 
 use crate::clock::{Pacing, WallClock};
 use crate::envelope;
 use crate::error::SetupError;
 use crate::events::EventTracker;
-use crate::link::{Direct, Link};
+use crate::link::{Direct, Fault, Link};
 use crate::metrics::{RunMetrics, StepTiming};
 use crate::observer::{Observer, RunFinish, RunStart};
 use crate::options::RunOptions;
@@ -35,6 +35,9 @@ pub struct ClosedLoop<L = Direct> {
     /// The controller as the last run left it.
     controller: Controller,
     link: L,
+    /// The scenario's encoder faults ([`crate::config::sensor_faults`]), next to the rig
+    /// (before `link`); its plant faults are the simulator's.
+    sensor_faults: Vec<Fault>,
     /// Found before the run (see [`crate::envelope`]).
     warnings: Vec<String>,
     /// Set from outside (a Ctrl-C handler) to end the run after the current tick.
@@ -59,11 +62,13 @@ impl ClosedLoop<Direct> {
             &stop,
             envelope::CONTROLLER_STEP_COST_S,
         )?);
+        let sensor_faults = crate::config::sensor_faults(&options.scenario);
         Ok(Self {
             options,
             fresh: controller,
             controller,
             link: Direct,
+            sensor_faults,
             warnings,
             interrupt: None,
         })
@@ -78,6 +83,7 @@ impl<L: Link> ClosedLoop<L> {
             fresh: self.fresh,
             controller: self.controller,
             link,
+            sensor_faults: self.sensor_faults,
             warnings: self.warnings,
             interrupt: self.interrupt,
         }
@@ -117,14 +123,8 @@ impl<L: Link> ClosedLoop<L> {
         let opts = &self.options;
         let scenario = &opts.scenario;
         let period_s = scenario.plant.period_s;
-        let mut sim = Simulator::new(
-            scenario.plant,
-            &scenario.road,
-            InitialState::FreeRolling {
-                road_speed_m_s: scenario.initial_speed_m_s(),
-            },
-            opts.stop(),
-        );
+        // with the scenario's plant faults
+        let mut sim = scenario.simulator_until(opts.stop());
         let controller = &mut self.controller;
         *controller = self.fresh;
         let lugre = scenario.plant.friction.lugre;
@@ -135,6 +135,7 @@ impl<L: Link> ClosedLoop<L> {
         let mut events = EventTracker::new(scenario.road.initial_alpha);
         let stop = opts.stop();
         self.link.reset();
+        self.sensor_faults.reset();
         observer.on_start(&RunStart {
             scenario: Some(scenario),
             options: Some(opts),
@@ -150,7 +151,9 @@ impl<L: Link> ClosedLoop<L> {
         loop {
             let tick = sim.tick() + 1;
             let action = opts.brake.action(tick, scenario);
-            let duty_applied = self.link.to_plant(tick, duty);
+            let duty_applied = self
+                .sensor_faults
+                .to_plant(tick, self.link.to_plant(tick, duty));
             let sample = sim.step(&Command {
                 brake_duty: duty_applied,
                 drive: action.drive,
@@ -159,7 +162,8 @@ impl<L: Link> ClosedLoop<L> {
             let t = sample.truth;
             let true_mu = lugre::steady_state_mu(&lugre, t.road_alpha, target, t.road_speed_m_s);
             let inputs = controller_inputs(&sample, action.brake_request, true_mu);
-            let delivered = self.link.to_controller(tick, Some(inputs));
+            let sampled = self.sensor_faults.to_controller(tick, Some(inputs));
+            let delivered = self.link.to_controller(tick, sampled);
             let late_ns = clock
                 .as_mut()
                 .map_or(0, |c| c.wait_until(t.time_s - period_s));

@@ -25,9 +25,10 @@ use abs_rt::EstimatorParams;
 use abs_rt::controller::{ControllerKind, ControllerParams};
 use abs_rt::road_estimator::MeasurementMode;
 use lugre::DynamicModel;
-use rig_sim::{Scenario, ranges};
+use rig_sim::{FaultKindName, Scenario, Wheel, ranges};
 
 use crate::error::SetupError;
+use crate::link::{Fault, FaultKind};
 
 /// The controller named by `flag` (e.g. `--controller`), else by the scenario's
 /// `controller` key, else `gs`.
@@ -224,6 +225,43 @@ fn apply_rig_overrides(
         *slot = number(&full, v)?;
     }
     Ok(())
+}
+
+/// The encoder faults of a scenario's `[[faults]]` (`encoder-bias`, `encoder-scale`,
+/// `encoder-stopped`; `rig_sim::faults`) as links, in file order, with their ticks at the
+/// plant's control period. `encoder-bias`'s `offset_rad` is rounded to whole counts of the
+/// plant's encoder. The plant-side faults are the simulator's
+/// (`rig_sim::Scenario::plant_faults`). [`crate::ClosedLoop`] puts these next to the rig.
+pub fn sensor_faults(scenario: &Scenario) -> Vec<Fault> {
+    let period_s = scenario.plant.period_s;
+    let cpr = f64::from(scenario.plant.sensors.encoder_counts_per_rev);
+    scenario
+        .faults
+        .iter()
+        .filter_map(|f| {
+            let wheel = f.wheel?;
+            let kind = match f.kind {
+                FaultKindName::EncoderBias => {
+                    let counts = f.offset_counts.unwrap_or_else(|| {
+                        (f.offset_rad.unwrap_or(0.0) * cpr / core::f64::consts::TAU).round() as i64
+                    });
+                    let (upper, lower) = match wheel {
+                        Wheel::Upper => (counts, 0),
+                        Wheel::Lower => (0, counts),
+                    };
+                    FaultKind::CountOffset { upper, lower }
+                }
+                FaultKindName::EncoderScale => FaultKind::CountScale {
+                    wheel,
+                    scale: f.scale?,
+                },
+                FaultKindName::EncoderStopped => FaultKind::CountStopped { wheel },
+                _ => return None,
+            };
+            let (start, ticks) = f.ticks(period_s);
+            Some(Fault::new(kind, start, ticks))
+        })
+        .collect()
 }
 
 #[cfg(test)]

@@ -7,6 +7,7 @@
 //! rig). Windows count the rig's ticks (the sample's `tick`, 1 after the first step).
 
 use abs_rt::controller::Inputs;
+pub use rig_sim::Wheel;
 
 /// What sits between the rig and the controller.
 pub trait Link {
@@ -119,6 +120,21 @@ pub enum FaultKind {
     TrueMu(f64),
     /// The brake receives duty 0 whatever the controller commands.
     BrakeReleased,
+    /// One encoder counts `scale` times its true increments from the fault's start: its
+    /// count reads `c0 + round(scale (c - c0))`, `c0` the count of the last sample before
+    /// the fault (a scenario's `encoder-scale`).
+    CountScale {
+        /// Which encoder.
+        wheel: Wheel,
+        /// Factor on the increments.
+        scale: f64,
+    },
+    /// One encoder's count stops changing: it reads the count of the last sample before the
+    /// fault (a scenario's `encoder-stopped`).
+    CountStopped {
+        /// Which encoder.
+        wheel: Wheel,
+    },
 }
 
 /// One fault over the rig ticks `[start_tick, start_tick + ticks)`.
@@ -132,6 +148,9 @@ pub struct Fault {
     pub ticks: u64,
     /// The last sample that passed while the fault was not repeating (for `Repeated`).
     last_passed: Option<Inputs>,
+    /// The last sample that arrived while the fault was not active, as it arrived (the
+    /// anchor of `CountScale` and `CountStopped`).
+    before: Option<Inputs>,
 }
 
 impl Fault {
@@ -142,6 +161,7 @@ impl Fault {
             start_tick,
             ticks,
             last_passed: None,
+            before: None,
         }
     }
 
@@ -155,6 +175,10 @@ impl Link for Fault {
     fn to_controller(&mut self, tick: u64, inputs: Option<Inputs>) -> Option<Inputs> {
         let active = self.active(tick);
         let mut inputs = inputs?;
+        if !active {
+            self.before = Some(inputs);
+        }
+        let anchor = self.before.unwrap_or(inputs);
         if active {
             match self.kind {
                 FaultKind::CountOffset { upper, lower } => {
@@ -168,6 +192,14 @@ impl Link for Fault {
                 FaultKind::Repeated => return Some(self.last_passed.unwrap_or(inputs)),
                 FaultKind::TrueMu(mu) => inputs.true_mu = mu,
                 FaultKind::BrakeReleased => {}
+                FaultKind::CountScale { wheel, scale } => {
+                    let (count, c0) = counts(&mut inputs, &anchor, wheel);
+                    *count = c0 + (scale * (*count - c0) as f64).round() as i64;
+                }
+                FaultKind::CountStopped { wheel } => {
+                    let (count, c0) = counts(&mut inputs, &anchor, wheel);
+                    *count = c0;
+                }
             }
         }
         self.last_passed = Some(inputs);
@@ -184,6 +216,34 @@ impl Link for Fault {
 
     fn reset(&mut self) {
         self.last_passed = None;
+        self.before = None;
+    }
+}
+
+/// `wheel`'s count in `inputs` (to change) and in `anchor`.
+fn counts<'a>(inputs: &'a mut Inputs, anchor: &Inputs, wheel: Wheel) -> (&'a mut i64, i64) {
+    match wheel {
+        Wheel::Upper => (&mut inputs.upper_counts, anchor.upper_counts),
+        Wheel::Lower => (&mut inputs.lower_counts, anchor.lower_counts),
+    }
+}
+
+/// Links in a row, the first next to the rig (a scenario's encoder faults, in file order).
+/// Empty: everything passes unchanged.
+impl<L: Link> Link for Vec<L> {
+    fn to_controller(&mut self, tick: u64, inputs: Option<Inputs>) -> Option<Inputs> {
+        self.iter_mut()
+            .fold(inputs, |inputs, link| link.to_controller(tick, inputs))
+    }
+    fn to_plant(&mut self, tick: u64, duty: f64) -> f64 {
+        self.iter_mut()
+            .rev()
+            .fold(duty, |duty, link| link.to_plant(tick, duty))
+    }
+    fn reset(&mut self) {
+        for link in self.iter_mut() {
+            link.reset();
+        }
     }
 }
 
@@ -239,6 +299,48 @@ mod tests {
             (release.to_plant(9, 0.7), release.to_plant(10, 0.7)),
             (0.7, 0.0)
         );
+    }
+
+    #[test]
+    fn encoder_faults_scale_or_hold_the_count_from_the_last_sample_before() {
+        let mut scale = Fault::new(
+            FaultKind::CountScale {
+                wheel: Wheel::Upper,
+                scale: 0.5,
+            },
+            3,
+            2,
+        );
+        let got: Vec<(i64, i64)> = (1..=5)
+            .map(|k| {
+                let i = scale.to_controller(k, inputs(k)).unwrap();
+                (i.upper_counts, i.lower_counts)
+            })
+            .collect();
+        // anchored at tick 2's 20 counts: 20 + 0.5 * 10, 20 + 0.5 * 20; then true again
+        assert_eq!(got, [(10, 11), (20, 22), (25, 33), (30, 44), (50, 55)]);
+
+        let mut stopped = Fault::new(
+            FaultKind::CountStopped {
+                wheel: Wheel::Lower,
+            },
+            2,
+            u64::MAX,
+        );
+        let lower: Vec<i64> = (1..=4)
+            .map(|k| stopped.to_controller(k, inputs(k)).unwrap().lower_counts)
+            .collect();
+        assert_eq!(lower, [11, 11, 11, 11]);
+        stopped.reset();
+        assert_eq!(stopped.to_controller(3, inputs(3)).unwrap().lower_counts, 33);
+
+        let mut row = vec![
+            Fault::new(FaultKind::BrakeReleased, 1, 1),
+            Fault::new(FaultKind::Lost, 2, 1),
+        ];
+        assert_eq!((row.to_plant(1, 0.7), row.to_plant(2, 0.7)), (0.0, 0.7));
+        assert!(row.to_controller(2, inputs(2)).is_none());
+        assert_eq!(Vec::<Fault>::new().to_controller(2, inputs(2)), inputs(2));
     }
 
     #[test]

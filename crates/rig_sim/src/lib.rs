@@ -30,6 +30,7 @@
 //! same run on every machine, which the replay tests rely on.
 #![deny(missing_docs)]
 
+pub mod faults;
 pub mod fmt;
 mod params;
 mod rng;
@@ -41,6 +42,7 @@ pub use params::{
     ActuatorParams, DEFAULT_PERIOD_S, DEFAULT_SUBSTEPS, ENCODER_NOISE_STREAM, FrictionParams,
     NoiseParams, PlantParams, Range, RigParams, SensorParams, plant_ranges, ranges, validate_rig,
 };
+pub use faults::{FaultKindName, FaultSpec, PlantFault, PlantFaultKind, Wheel};
 pub use rng::SplitMix64;
 pub use road::{RoadChange, RoadProfile, RoadTransition};
 pub use scenario::{BUILTIN_SCENARIOS, Scenario, StopSpec};

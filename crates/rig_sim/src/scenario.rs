@@ -77,6 +77,11 @@
 //! encoder_angle_std_rad = 0.0     # (rad), [0, 0.01]: Gaussian angle noise before the
 //!                                 # encoders' quantization (NoiseParams)
 //!
+//! [[faults]]                      # zero or more plant faults (crate::faults): kind,
+//! kind = "brake-fraction"         # start after brake onset (s) [0, 600], optional
+//! at_time_s = 0.5                 # duration_s (0, 600] (default: to the end), and the
+//! fraction = 0.5                  # kind's parameters; see the table below
+//!
 //! [estimator]                     # optional, for the application: overrides of the road
 //! initial_alpha = 0.3             # estimator's parameters, kept as an opaque table (the
 //! measurement = "both"            # simulator does not read it; the application validates
@@ -123,6 +128,19 @@
 //! | `road.*alpha` | 0.11 / 0.5 / 1.0 | [0.05, 2] | `lugre`'s range: very grippy to twice frozen; the grippiest road also needs `mu_static / alpha + sigma2 v0 <= 0.9 tan(phi)` (the lever of Eq. 8), `alpha >= 0.0545` on the documented rig from 50 km/h |
 //! | `road.changes[].at_time_s` | 0.5 | [0, 600] | within the longest time limit |
 //! | `road.changes[].at_distance_m` | | [0, 40000] | within the longest run (600 s at 200 km/h is 33.3 km) |
+//! | `faults[].at_time_s` | | [0, 600] | within the longest time limit |
+//! | `faults[].duration_s` | | (0, 600] | up to the longest time limit |
+//! | `faults[].lag_factor` (`actuator-slow`) | 1 | [1, 20] | the 49 ms lag up to about 1 s, the slowest `actuator.rate_per_s` allows |
+//! | `faults[].fraction` (`brake-fraction`) | 1 | [0, 1] | none of the brake's torque to all of it |
+//! | `faults[].torque_nm` (`road-wheel-standstill`) | 0 | (0, 10] | up to about the brake's 9.03 N m |
+//! | `faults[].offset_counts`, `offset_rad` (`encoder-bias`) | 0 | [-1048576, 1048576], [-6.2832, 6.2832] | up to one revolution (of the finest encoder allowed) |
+//! | `faults[].scale` (`encoder-scale`) | 1 | [0.25, 4] | X1 read as X4, and back |
+//!
+//! The fault kinds (`actuator-stuck`, `actuator-slow`, `brake-fraction`,
+//! `road-wheel-standstill`, `encoder-bias`, `encoder-scale`, `encoder-stopped`), their
+//! parameters and when they act: [`crate::faults`]. The simulator applies the plant-side
+//! ones ([`Scenario::simulator`], [`Scenario::plant_faults`]); the encoder faults act between
+//! the rig and the controller (the `rig_loop` crate's links, built from the same entries).
 //!
 //! `controller` and `estimator` are carried through parsing and serialization unchanged
 //! (omitted when absent); everything else is validated by [`Scenario::validate`].
@@ -135,6 +153,7 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 
 use crate::ConfigError;
+use crate::faults::{FaultSpec, PlantFault, validate_all};
 use crate::fmt::toml_error;
 use crate::params::{PlantParams, Range, ranges};
 use crate::road::RoadProfile;
@@ -196,6 +215,9 @@ pub struct Scenario {
     /// estimator's own rig model; see the module docs). Not read by the simulator.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub estimator: Option<toml::Table>,
+    /// Plant faults (`[[faults]]`, [`crate::faults`]); empty for a sound rig.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub faults: Vec<FaultSpec>,
 }
 
 fn default_speed_kmh() -> f64 {
@@ -214,6 +236,7 @@ impl Scenario {
             plant: PlantParams::default(),
             controller: None,
             estimator: None,
+            faults: Vec::new(),
         }
     }
 
@@ -295,6 +318,7 @@ impl Scenario {
     /// the file's name for a `rig_file`.
     pub fn validate(&self) -> Result<(), ConfigError> {
         self.road.validate("road")?;
+        validate_all(&self.faults)?;
         ranges::STOP_SPEED_KMH.check("stop.speed_kmh", self.stop.speed_kmh)?;
         Range::above(self.stop.speed_kmh, ranges::INITIAL_SPEED_KMH_MAX)
             .check("initial_speed_kmh", self.initial_speed_kmh)
@@ -374,16 +398,32 @@ impl Scenario {
         self.initial_speed_kmh / 3.6
     }
 
-    /// A simulator at brake onset: the free-rolling equilibrium at the initial speed.
+    /// A simulator at brake onset: the free-rolling equilibrium at the initial speed, with
+    /// the scenario's plant faults.
     pub fn simulator(&self) -> Simulator {
+        self.simulator_until(self.stop_conditions())
+    }
+
+    /// [`Scenario::simulator`] with these stop conditions.
+    pub fn simulator_until(&self, stop: StopConditions) -> Simulator {
         Simulator::new(
             self.plant,
             &self.road,
             InitialState::FreeRolling {
                 road_speed_m_s: self.initial_speed_m_s(),
             },
-            self.stop_conditions(),
+            stop,
         )
+        .with_faults(self.plant_faults())
+    }
+
+    /// The plant-side faults of `[[faults]]` (actuator, brake, road wheel), with their ticks
+    /// at the plant's control period; the encoder faults are left to the link.
+    pub fn plant_faults(&self) -> Vec<PlantFault> {
+        self.faults
+            .iter()
+            .filter_map(|f| f.plant_fault(self.plant.period_s))
+            .collect()
     }
 
     /// The simulator's stop conditions.

@@ -146,7 +146,9 @@ impl Simulator {
         let cap_nm = if released {
             0.0
         } else {
-            (actuator.capacity_mean(s0.brake_m, target_nm) + self.brake_noise_nm).max(0.0)
+            self.transmitted(
+                (actuator.capacity_mean(s0.brake_m, target_nm) + self.brake_noise_nm).max(0.0),
+            )
         };
         let Some(iv) = self.predictor_corrector(h, Mode::Free { cap_nm, locked }, drive) else {
             return false;

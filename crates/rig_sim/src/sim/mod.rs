@@ -72,6 +72,7 @@ pub use records::{
     Truth,
 };
 
+use crate::faults::{PlantFault, PlantFaultKind};
 use crate::params::PlantParams;
 use crate::rng::SplitMix64;
 use crate::road::{RoadProfile, RoadState};
@@ -122,6 +123,36 @@ pub struct Simulator {
     ideal_slip: Option<f64>,
     /// The last sub-step of the tick held the ideal-slip constraint (not released).
     ideal_engaged: bool,
+    /// Plant faults ([`Simulator::with_faults`]); empty for a sound rig.
+    faults: Vec<PlantFault>,
+    /// The parameters without faults (restored when the faults end).
+    nominal: PlantParams,
+    /// What the active faults do during the current tick.
+    fault_effect: FaultEffect,
+}
+
+/// The combined effect of the plant faults active during a tick. `Default`: none.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct FaultEffect {
+    /// The actuator's capacity is frozen.
+    pub(crate) stuck: bool,
+    /// Factor on the actuator's time constant.
+    pub(crate) lag_factor: f64,
+    /// The fraction of the capacity the brake transmits (`None`: all of it).
+    pub(crate) brake_fraction: Option<f64>,
+    /// Extra Coulomb torque on the road wheel (N m).
+    pub(crate) road_drag_nm: f64,
+}
+
+impl Default for FaultEffect {
+    fn default() -> Self {
+        Self {
+            stuck: false,
+            lag_factor: 1.0,
+            brake_fraction: None,
+            road_drag_nm: 0.0,
+        }
+    }
 }
 
 impl Simulator {
@@ -149,6 +180,9 @@ impl Simulator {
             actuator_cache: ActuatorFactors::NONE,
             ideal_slip: None,
             ideal_engaged: false,
+            faults: Vec::new(),
+            nominal: params,
+            fault_effect: FaultEffect::default(),
         };
         sim.road.advance_to(0.0, 0.0);
         match initial {
@@ -169,9 +203,59 @@ impl Simulator {
         sim
     }
 
-    /// The plant parameters.
+    /// The same simulator with these plant faults (`crate::faults`): each acts on its
+    /// ticks, and the parameters return to the sound rig's when it ends.
+    pub fn with_faults(mut self, faults: impl IntoIterator<Item = PlantFault>) -> Self {
+        self.faults = faults.into_iter().collect();
+        self
+    }
+
+    /// The plant faults.
+    pub fn faults(&self) -> &[PlantFault] {
+        &self.faults
+    }
+
+    /// The plant parameters in force (those of the sound rig, or as the faults active in
+    /// the last tick changed them).
     pub fn params(&self) -> &PlantParams {
         &self.p
+    }
+
+    /// Set the effect of the faults active during `tick`: the actuator's rate and the road
+    /// wheel's bearing torque (with the rig model rebuilt) when they change.
+    fn apply_faults(&mut self, tick: u64) {
+        let mut effect = FaultEffect::default();
+        for f in self.faults.iter().filter(|f| f.active(tick)) {
+            match f.kind {
+                PlantFaultKind::ActuatorStuck => effect.stuck = true,
+                PlantFaultKind::ActuatorSlow { lag_factor } => effect.lag_factor *= lag_factor,
+                PlantFaultKind::BrakeFraction { fraction } => {
+                    effect.brake_fraction = Some(effect.brake_fraction.unwrap_or(1.0) * fraction);
+                }
+                PlantFaultKind::RoadWheelDrag { torque_nm } => effect.road_drag_nm += torque_nm,
+            }
+        }
+        if effect == self.fault_effect {
+            return;
+        }
+        let (old, nominal) = (self.fault_effect, self.nominal);
+        if effect.lag_factor != old.lag_factor {
+            self.p.actuator.rate_per_s = nominal.actuator.rate_per_s / effect.lag_factor;
+            self.actuator_cache = ActuatorFactors::NONE;
+        }
+        if effect.road_drag_nm != old.road_drag_nm {
+            self.p.rig.lower_static_nm = nominal.rig.lower_static_nm + effect.road_drag_nm;
+            self.model = RigModel::new(&self.p.rig);
+        }
+        self.fault_effect = effect;
+    }
+
+    /// The brake's capacity `cap_nm` as transmitted (a `brake-fraction` fault scales it).
+    pub(crate) fn transmitted(&self, cap_nm: f64) -> f64 {
+        match self.fault_effect.brake_fraction {
+            Some(f) => cap_nm * f,
+            None => cap_nm,
+        }
     }
 
     /// Kinetic energy of both wheels now (J).
@@ -246,7 +330,15 @@ impl Simulator {
             },
             _ => Drive::Released,
         };
-        let target_nm = self.p.actuator.static_torque_nm(duty);
+        if !self.faults.is_empty() {
+            self.apply_faults(self.tick + 1);
+        }
+        // a stuck actuator stays where it is (the exact lag keeps m0 towards m0)
+        let target_nm = if self.fault_effect.stuck {
+            self.st.brake_m
+        } else {
+            self.p.actuator.static_torque_nm(duty)
+        };
         self.brake_noise_nm = if self.p.noise.brake_torque_std_nm > 0.0 {
             self.p.noise.brake_torque_std_nm * self.rng.next_gaussian()
         } else {

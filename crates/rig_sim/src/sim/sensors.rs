@@ -45,7 +45,7 @@ impl Simulator {
         let cap = if self.ideal_slip.is_some() {
             0.0
         } else {
-            (s.brake_m + self.brake_noise_nm).max(0.0)
+            self.transmitted((s.brake_m + self.brake_noise_nm).max(0.0))
         };
         let held = if s.locked {
             self.model.locked_loads(mu, s.w2, cap)

@@ -1,0 +1,354 @@
+//! Plant faults as a scenario writes them (`[[faults]]`), and the plant-side ones as the
+//! simulator applies them.
+//!
+//! ```toml
+//! [[faults]]
+//! kind = "brake-fraction"   # required: one of the kinds below
+//! at_time_s = 0.5           # required: start, after brake onset (s), [0, 600]
+//! duration_s = 0.3          # optional: how long (s), (0, 600]; default: to the end of the run
+//! fraction = 0.5            # the kind's parameters (below)
+//! ```
+//!
+//! Time 0 is brake onset, as for `road.changes[].at_time_s` (with the default driver the
+//! run brakes from its first tick; with a free-rolling pre-roll both count from the start
+//! of the run). A fault starting at `t` acts on the control ticks that begin at or after
+//! `t` (ticks `round(t / T) + 1` on, counting the first tick as 1): the plant from time `t`
+//! on, the encoders from the first sample taken after `t`. A duration covers
+//! `max(1, round(duration_s / T))` ticks. Faults may overlap; their effects compose
+//! (fractions and lag factors multiply, drag torques add, encoder faults act in file order).
+//!
+//! | kind | what fails | parameters | where |
+//! |---|---|---|---|
+//! | `actuator-stuck` | the brake actuator's torque capacity freezes at its value (a seized valve or piston): the duty no longer moves it | none | plant (`rig_sim`) |
+//! | `actuator-slow` | the actuator's time constant `1 / c31` is multiplied by `lag_factor` (a clogged line) | `lag_factor`, [1, 20] | plant |
+//! | `brake-fraction` | the brake transmits `fraction` of its capacity (glazed or wet pads): turning, and as the most it can hold a locked wheel with | `fraction`, [0, 1] | plant |
+//! | `road-wheel-standstill` | the road wheel's bearing seizes: an extra Coulomb torque `torque_nm` against its rotation (added to `M20` of Eq. 6), which brings it to standstill; it never turns it backwards | `torque_nm`, (0, 10] N m | plant |
+//! | `encoder-bias` | one encoder's count jumps by a fixed offset (a missed index or a slipped disc) | `wheel`; exactly one of `offset_counts` (integer, [-1048576, 1048576]) and `offset_rad` ([-6.2832, 6.2832] rad, rounded to whole counts of the plant's encoder) | link (`rig_loop`) |
+//! | `encoder-scale` | one encoder counts `scale` times its true increments from the fault's start (X1/X2/X4 decoding mixed up, lost pulses) | `wheel`, `scale` [0.25, 4] | link |
+//! | `encoder-stopped` | one encoder's count stops changing (a cut wire, a dead sensor): it holds the last count read before the fault | `wheel` | link |
+//!
+//! `wheel` is `"upper"` (the braked car wheel) or `"lower"` (the road wheel). A key that is
+//! not a parameter of the fault's kind is refused, as is a missing parameter.
+//!
+//! Ranges (reasons): `lag_factor` up to 20 makes the rig's 49 ms lag about 1 s, the slowest
+//! brake `actuator.rate_per_s` allows; `torque_nm` up to 10 N m is about the brake's
+//! 9.03 N m (the road wheel alone, from 50 km/h, would stop in 0.36 s); an offset of up to
+//! one revolution (the finest encoder allowed has 1048576 counts); a scale from a quarter
+//! (X1 read as X4) to four times.
+
+use serde::{Deserialize, Serialize};
+
+use crate::ConfigError;
+use crate::params::Range;
+
+/// The plausible range of every numeric fault key (see the module docs for the reasons).
+pub mod fault_ranges {
+    use crate::params::Range;
+
+    /// `faults[].at_time_s` (s): within the longest time limit.
+    pub const AT_TIME_S: Range = Range::closed(0.0, 600.0);
+    /// `faults[].duration_s` (s): up to the longest time limit.
+    pub const DURATION_S: Range = Range::above(0.0, 600.0);
+    /// `faults[].lag_factor` (`actuator-slow`): the time constant times 1 to 20.
+    pub const LAG_FACTOR: Range = Range::closed(1.0, 20.0);
+    /// `faults[].fraction` (`brake-fraction`): a fraction of the brake's torque.
+    pub const FRACTION: Range = Range::closed(0.0, 1.0);
+    /// `faults[].torque_nm` (`road-wheel-standstill`, N m): up to about the brake's 9.03 N m.
+    pub const TORQUE_NM: Range = Range::above(0.0, 10.0);
+    /// `faults[].offset_counts` (`encoder-bias`): up to one revolution of the finest encoder.
+    pub const OFFSET_COUNTS: Range = Range::closed(-1_048_576.0, 1_048_576.0);
+    /// `faults[].offset_rad` (`encoder-bias`, rad): up to one revolution.
+    pub const OFFSET_RAD: Range = Range::closed(-6.2832, 6.2832);
+    /// `faults[].scale` (`encoder-scale`): X1 read as X4 to X4 read as X1.
+    pub const SCALE: Range = Range::closed(0.25, 4.0);
+}
+
+/// Which encoder (or wheel).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Wheel {
+    /// The upper (car) wheel, the braked one.
+    Upper,
+    /// The lower (road) wheel.
+    Lower,
+}
+
+/// The kinds of fault a scenario can inject (module docs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum FaultKindName {
+    /// The actuator's capacity freezes.
+    ActuatorStuck,
+    /// The actuator's time constant is multiplied by `lag_factor`.
+    ActuatorSlow,
+    /// The brake transmits `fraction` of its capacity.
+    BrakeFraction,
+    /// An extra torque `torque_nm` brakes the road wheel to standstill.
+    RoadWheelStandstill,
+    /// One encoder's count is offset.
+    EncoderBias,
+    /// One encoder counts `scale` times its increments.
+    EncoderScale,
+    /// One encoder's count stops changing.
+    EncoderStopped,
+}
+
+impl FaultKindName {
+    /// Every kind, in the order of the module docs.
+    pub const ALL: [Self; 7] = [
+        Self::ActuatorStuck,
+        Self::ActuatorSlow,
+        Self::BrakeFraction,
+        Self::RoadWheelStandstill,
+        Self::EncoderBias,
+        Self::EncoderScale,
+        Self::EncoderStopped,
+    ];
+
+    /// The name in a scenario file (`actuator-stuck`, ...).
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::ActuatorStuck => "actuator-stuck",
+            Self::ActuatorSlow => "actuator-slow",
+            Self::BrakeFraction => "brake-fraction",
+            Self::RoadWheelStandstill => "road-wheel-standstill",
+            Self::EncoderBias => "encoder-bias",
+            Self::EncoderScale => "encoder-scale",
+            Self::EncoderStopped => "encoder-stopped",
+        }
+    }
+
+    /// The parameters this kind takes (besides `kind`, `at_time_s`, `duration_s`).
+    pub fn parameters(self) -> &'static [&'static str] {
+        match self {
+            Self::ActuatorStuck => &[],
+            Self::ActuatorSlow => &["lag_factor"],
+            Self::BrakeFraction => &["fraction"],
+            Self::RoadWheelStandstill => &["torque_nm"],
+            Self::EncoderBias => &["wheel", "offset_counts", "offset_rad"],
+            Self::EncoderScale => &["wheel", "scale"],
+            Self::EncoderStopped => &["wheel"],
+        }
+    }
+
+    /// Acts in the plant (`rig_sim`) rather than between the rig and the controller.
+    pub fn is_plant_side(self) -> bool {
+        matches!(
+            self,
+            Self::ActuatorStuck | Self::ActuatorSlow | Self::BrakeFraction | Self::RoadWheelStandstill
+        )
+    }
+}
+
+/// One `[[faults]]` entry as written.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FaultSpec {
+    /// What fails.
+    pub kind: FaultKindName,
+    /// Start, after brake onset (s).
+    pub at_time_s: f64,
+    /// How long (s); `None`: to the end of the run.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub duration_s: Option<f64>,
+    /// `actuator-slow`: the time constant's factor.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lag_factor: Option<f64>,
+    /// `brake-fraction`: the fraction of the capacity transmitted.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fraction: Option<f64>,
+    /// `road-wheel-standstill`: the extra torque on the road wheel (N m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub torque_nm: Option<f64>,
+    /// Encoder faults: which encoder.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wheel: Option<Wheel>,
+    /// `encoder-bias`: the offset in counts.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub offset_counts: Option<i64>,
+    /// `encoder-bias`: the offset in radians (rounded to whole counts).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub offset_rad: Option<f64>,
+    /// `encoder-scale`: the factor on the count's increments.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub scale: Option<f64>,
+}
+
+impl FaultSpec {
+    /// A fault of `kind` from `at_time_s` to the end, without parameters (set them).
+    pub fn new(kind: FaultKindName, at_time_s: f64) -> Self {
+        Self {
+            kind,
+            at_time_s,
+            duration_s: None,
+            lag_factor: None,
+            fraction: None,
+            torque_nm: None,
+            wheel: None,
+            offset_counts: None,
+            offset_rad: None,
+            scale: None,
+        }
+    }
+
+    /// The parameters that are given, by name.
+    fn given(&self) -> [(&'static str, bool); 7] {
+        [
+            ("lag_factor", self.lag_factor.is_some()),
+            ("fraction", self.fraction.is_some()),
+            ("torque_nm", self.torque_nm.is_some()),
+            ("wheel", self.wheel.is_some()),
+            ("offset_counts", self.offset_counts.is_some()),
+            ("offset_rad", self.offset_rad.is_some()),
+            ("scale", self.scale.is_some()),
+        ]
+    }
+
+    /// Check the fault `faults[index]`: its times and parameters against their ranges
+    /// ([`fault_ranges`]), no parameter of another kind, none missing.
+    pub fn validate(&self, key: &str) -> Result<(), ConfigError> {
+        use fault_ranges as r;
+        r::AT_TIME_S.check(&format!("{key}.at_time_s"), self.at_time_s)?;
+        if let Some(d) = self.duration_s {
+            r::DURATION_S.check(&format!("{key}.duration_s"), d)?;
+        }
+        let kind = self.kind;
+        let takes = kind.parameters();
+        for (name, given) in self.given() {
+            if given && !takes.contains(&name) {
+                let allowed = if takes.is_empty() {
+                    "none".to_string()
+                } else {
+                    takes.join(", ")
+                };
+                return Err(ConfigError::Invalid {
+                    key: format!("{key}.{name}"),
+                    message: format!(
+                        "not a parameter of kind '{}' (its parameters: {allowed})",
+                        kind.name()
+                    ),
+                });
+            }
+        }
+        let missing = |name: &str| ConfigError::Invalid {
+            key: format!("{key}.{name}"),
+            message: format!("missing: kind '{}' needs it", kind.name()),
+        };
+        let need = |value: Option<f64>, name: &str, range: Range| -> Result<(), ConfigError> {
+            let v = value.ok_or_else(|| missing(name))?;
+            range.check(&format!("{key}.{name}"), v)
+        };
+        match kind {
+            FaultKindName::ActuatorStuck => {}
+            FaultKindName::ActuatorSlow => need(self.lag_factor, "lag_factor", r::LAG_FACTOR)?,
+            FaultKindName::BrakeFraction => need(self.fraction, "fraction", r::FRACTION)?,
+            FaultKindName::RoadWheelStandstill => {
+                need(self.torque_nm, "torque_nm", r::TORQUE_NM)?;
+            }
+            FaultKindName::EncoderBias => {
+                self.wheel.ok_or_else(|| missing("wheel"))?;
+                match (self.offset_counts, self.offset_rad) {
+                    (Some(c), None) => {
+                        r::OFFSET_COUNTS.check(&format!("{key}.offset_counts"), c as f64)?;
+                    }
+                    (None, Some(rad)) => r::OFFSET_RAD.check(&format!("{key}.offset_rad"), rad)?,
+                    _ => {
+                        return Err(ConfigError::Invalid {
+                            key: key.to_string(),
+                            message: "give exactly one of offset_counts and offset_rad".into(),
+                        });
+                    }
+                }
+            }
+            FaultKindName::EncoderScale => {
+                self.wheel.ok_or_else(|| missing("wheel"))?;
+                need(self.scale, "scale", r::SCALE)?;
+            }
+            FaultKindName::EncoderStopped => {
+                self.wheel.ok_or_else(|| missing("wheel"))?;
+            }
+        }
+        Ok(())
+    }
+
+    /// The ticks it acts on at control period `period_s`: `(first, count)`, the first tick
+    /// counted as 1; `count` is `u64::MAX` for a fault to the end of the run.
+    pub fn ticks(&self, period_s: f64) -> (u64, u64) {
+        let first = (self.at_time_s / period_s).round() as u64 + 1;
+        let count = self
+            .duration_s
+            .map_or(u64::MAX, |d| ((d / period_s).round() as u64).max(1));
+        (first, count)
+    }
+
+    /// The plant-side fault, if this is one (with its ticks at `period_s`).
+    pub fn plant_fault(&self, period_s: f64) -> Option<PlantFault> {
+        let kind = match self.kind {
+            FaultKindName::ActuatorStuck => PlantFaultKind::ActuatorStuck,
+            FaultKindName::ActuatorSlow => PlantFaultKind::ActuatorSlow {
+                lag_factor: self.lag_factor?,
+            },
+            FaultKindName::BrakeFraction => PlantFaultKind::BrakeFraction {
+                fraction: self.fraction?,
+            },
+            FaultKindName::RoadWheelStandstill => PlantFaultKind::RoadWheelDrag {
+                torque_nm: self.torque_nm?,
+            },
+            _ => return None,
+        };
+        let (start_tick, ticks) = self.ticks(period_s);
+        Some(PlantFault {
+            kind,
+            start_tick,
+            ticks,
+        })
+    }
+}
+
+/// What a plant fault does while it is active.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum PlantFaultKind {
+    /// The actuator's capacity stays where it is.
+    ActuatorStuck,
+    /// The actuator's time constant times `lag_factor` (its rate `c31` divided by it).
+    ActuatorSlow {
+        /// Factor on the time constant.
+        lag_factor: f64,
+    },
+    /// The brake transmits `fraction` of its capacity.
+    BrakeFraction {
+        /// Fraction transmitted.
+        fraction: f64,
+    },
+    /// An extra Coulomb torque against the road wheel's rotation (N m).
+    RoadWheelDrag {
+        /// The torque (N m).
+        torque_nm: f64,
+    },
+}
+
+/// One plant fault over the ticks `[start_tick, start_tick + ticks)` (the first tick is 1).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlantFault {
+    /// What it does.
+    pub kind: PlantFaultKind,
+    /// The first tick it acts on.
+    pub start_tick: u64,
+    /// How many ticks (`u64::MAX`: to the end).
+    pub ticks: u64,
+}
+
+impl PlantFault {
+    /// It acts on tick `tick`.
+    pub fn active(&self, tick: u64) -> bool {
+        tick >= self.start_tick && tick - self.start_tick < self.ticks
+    }
+}
+
+/// Check every fault of a scenario, naming `faults[i]`.
+pub(crate) fn validate_all(faults: &[FaultSpec]) -> Result<(), ConfigError> {
+    for (i, f) in faults.iter().enumerate() {
+        f.validate(&format!("faults[{i}]"))?;
+    }
+    Ok(())
+}
