@@ -5,7 +5,7 @@
 //! * the wheel is not locked (true slip > 0.9) for more than 0.1 s beyond what the same fault
 //!   does to `oracle` (`RunSummary::wheel_lock_s`);
 //! * no coasting: while braking is requested above the controller's cut-off speed, the
-//!   commanded duty is not below the brake's dead zone (no torque) for longer than the
+//!   brake does not transmit less than [`COAST_TORQUE_NM`] for longer than the
 //!   fault-free run's start-up plus [`COAST_MARGIN_S`], unless the kind is listed as
 //!   releasing the brake in [`EXPECTED`];
 //! * the stop distance, against the documented figure and the fault-free run;
@@ -16,11 +16,15 @@
 //! works around, the truth it is about), so every check here fails if the fault is not
 //! injected.
 //!
-//! Run `cargo test --test plant_faults -- --nocapture` to print the measured table.
+//! `cargo test --test plant_faults print_measurements -- --ignored --nocapture` prints the
+//! measured table.
 
-use abs_rt::controller::Outputs;
 use rig_loop::{ClosedLoop, Observer, RunOptions, RunSummary, TickRecord};
 use rig_sim::Scenario;
+
+/// A brake transmitting less than this coasts (N m; the rig's brake gives up to 9.03 N m,
+/// and about 1 N m holds slip 0.2 on wet).
+const COAST_TORQUE_NM: f64 = 0.01;
 
 /// How much longer than the fault-free run's start-up a run may coast while braking is
 /// requested (s).
@@ -30,35 +34,135 @@ const COAST_MARGIN_S: f64 = 0.1;
 /// with the same fault (s).
 const LOCK_MARGIN_S: f64 = 0.1;
 
-/// What a fault kind does to `gs` and `oracle` today, as documented in the README.
+/// What a scenario file's fault does to `gs` and `oracle` today, as documented in the
+/// README ("Plant faults").
 #[derive(Debug, Clone, Copy)]
 struct Expected {
-    /// The scenario file's stem (`scenarios/faults/<kind>.toml`).
-    kind: &'static str,
-    /// `gs`'s stop distance (m), and `oracle`'s, within 0.5 %.
-    gs_stop_m: f64,
-    oracle_stop_m: f64,
+    /// The scenario file's stem (`scenarios/faults/<file>.toml`).
+    file: &'static str,
+    /// Stop distances (m) of `gs` and `oracle`, within [`STOP_TOLERANCE`].
+    stop_m: [f64; 2],
+    /// Largest true slip of `gs` and `oracle`, within [`MAX_SLIP_TOLERANCE`].
+    max_slip: [f64; 2],
     /// The controller flags it today (`RunSummary::faults > 0`), `gs` and `oracle`.
-    flagged: bool,
-    /// The controller releases the brake (coasts while braking is requested) today.
+    flagged: [bool; 2],
+    /// The brake coasts (transmits nothing) today while braking is requested above the
+    /// cut-off, longer than the fault-free run plus [`COAST_MARGIN_S`] (`gs` and `oracle`
+    /// alike).
     coasts: bool,
+    /// `gs` stays within [`LOCK_MARGIN_S`] of `oracle`'s lock today. `false` is a known
+    /// violation of issue 13's bound, listed in [`LOCK_BOUND_VIOLATED_TODAY`].
+    lock_bound_holds: bool,
 }
 
-/// The kinds that today's controller tolerates without flagging and that are expected to
-/// become "detected" (flagged) once the controller's run-time supervision lands (a
-/// brake-work check, an encoder-stop check, speed plausibility): the integrator sets their
-/// `flagged` in [`EXPECTED`] to true then.
-const EXPECTED_DETECTED_AFTER_SUPERVISION: [&str; 0] = [];
+/// Relative tolerance on the documented stop distances.
+const STOP_TOLERANCE: f64 = 5e-3;
+/// Absolute tolerance on the documented largest slips.
+const MAX_SLIP_TOLERANCE: f64 = 0.01;
 
-/// The measured outcomes (README, "Plant faults").
-const EXPECTED: [Expected; 0] = [];
+/// The files whose fault today's controller does not flag, and which are expected to become
+/// "detected" (`RunSummary::faults > 0`) once the controller's run-time supervision lands
+/// (in `abs_rt`, by another change): the integrator sets their `flagged` in [`EXPECTED`] to
+/// true then (and `coasts` / `lock_bound_holds` as the fallback law makes them). The check
+/// expected to see each:
+/// * brake-work check (the deceleration does not follow the commanded torque):
+///   `actuator-stuck`, `actuator-slow`, `brake-fraction`;
+/// * speed plausibility (the road wheel decelerates faster than the tire's friction allows,
+///   or a wheel speed that does not fit the other): `road-wheel-standstill`,
+///   `encoder-scale`, `encoder-scale-lower`;
+/// * encoder-stop check: `encoder-stopped`.
+const EXPECTED_DETECTED_AFTER_SUPERVISION: [&str; 7] = [
+    "actuator-stuck",
+    "actuator-slow",
+    "brake-fraction",
+    "road-wheel-standstill",
+    "encoder-scale",
+    "encoder-scale-lower",
+    "encoder-stopped",
+];
+
+/// Where `gs` locks more than [`LOCK_MARGIN_S`] beyond `oracle` today (issue 13's bound is
+/// not met): the road wheel's encoder counting half makes the estimated road speed half the
+/// true one, so the slip estimate reads `2 lambda - 1` and `gs` drives the true slip to
+/// about 0.6 and, near 20 km/h (the estimate crossing the 10 km/h cut-off), into a lock of
+/// 0.14 s that `oracle` (scheduled on the true friction) does not have. Both then coast to
+/// the stop: the cut-off releases the brake at an estimated 10 km/h.
+const LOCK_BOUND_VIOLATED_TODAY: [&str; 1] = ["encoder-scale-lower"];
+
+/// The measured outcomes (README, "Plant faults"); `[gs, oracle]`.
+const EXPECTED: [Expected; 8] = [
+    Expected {
+        file: "actuator-stuck",
+        stop_m: [25.970, 25.961],
+        max_slip: [1.0, 1.0],
+        flagged: [false, false],
+        coasts: false,
+        lock_bound_holds: true,
+    },
+    Expected {
+        file: "actuator-slow",
+        stop_m: [25.302, 25.286],
+        max_slip: [0.410, 0.399],
+        flagged: [false, false],
+        coasts: false,
+        lock_bound_holds: true,
+    },
+    Expected {
+        file: "brake-fraction",
+        stop_m: [22.718, 22.736],
+        max_slip: [0.224, 0.225],
+        flagged: [false, false],
+        coasts: false,
+        lock_bound_holds: true,
+    },
+    Expected {
+        file: "road-wheel-standstill",
+        stop_m: [18.345, 18.347],
+        max_slip: [0.252, 0.255],
+        flagged: [false, false],
+        coasts: false,
+        lock_bound_holds: true,
+    },
+    Expected {
+        file: "encoder-bias",
+        stop_m: [18.561, 18.559],
+        max_slip: [0.267, 0.289],
+        flagged: [true, false],
+        coasts: false,
+        lock_bound_holds: true,
+    },
+    Expected {
+        file: "encoder-scale",
+        stop_m: [18.723, 18.723],
+        max_slip: [0.776, 0.795],
+        flagged: [false, false],
+        coasts: false,
+        lock_bound_holds: true,
+    },
+    Expected {
+        file: "encoder-scale-lower",
+        stop_m: [37.456, 37.449],
+        max_slip: [0.980, 0.818],
+        flagged: [false, false],
+        coasts: true,
+        lock_bound_holds: false,
+    },
+    Expected {
+        file: "encoder-stopped",
+        stop_m: [71.990, 71.973],
+        max_slip: [0.224, 0.225],
+        flagged: [false, false],
+        coasts: true,
+        lock_bound_holds: true,
+    },
+];
 
 /// The figures of one run.
 #[derive(Debug, Clone)]
 struct Outcome {
     summary: RunSummary,
-    /// Longest stretch of ticks with braking requested above the cut-off speed and a duty
-    /// below the brake's dead zone (s).
+    /// Longest stretch of ticks with braking requested above the cut-off speed and the
+    /// brake transmitting less than [`COAST_TORQUE_NM`] (s).
     longest_coast_s: f64,
     /// Longest stretch with the true slip > 0.9 (s).
     longest_lock_s: f64,
@@ -67,7 +171,6 @@ struct Outcome {
 /// Watches the coasting and locking stretches.
 struct Watch {
     cutoff_m_s: f64,
-    threshold_duty: f64,
     period_s: f64,
     coast: u64,
     longest_coast: u64,
@@ -80,7 +183,7 @@ impl Observer for Watch {
         let t = r.sample.truth;
         let coasting = r.brake_request
             && t.road_speed_m_s > self.cutoff_m_s
-            && r.duty_applied < self.threshold_duty;
+            && t.brake_torque_nm < COAST_TORQUE_NM;
         self.coast = if coasting { self.coast + 1 } else { 0 };
         self.longest_coast = self.longest_coast.max(self.coast);
         self.lock = if t.slip > 0.9 { self.lock + 1 } else { 0 };
@@ -97,7 +200,6 @@ fn run(scenario: &Scenario, controller: &str) -> Outcome {
     let options = RunOptions::from_scenario(scenario.clone(), Some(controller)).unwrap();
     let mut watch = Watch {
         cutoff_m_s: options.controller.cutoff_speed_m_s,
-        threshold_duty: scenario.plant.actuator.threshold_duty,
         period_s: scenario.plant.period_s,
         coast: 0,
         longest_coast: 0,
@@ -135,6 +237,7 @@ fn line(kind: &str, controller: &str, o: &Outcome) -> String {
     )
 }
 
+/// The fault kinds of `rig_sim::faults`, each with its file.
 const KINDS: [&str; 7] = [
     "actuator-stuck",
     "actuator-slow",
@@ -146,17 +249,160 @@ const KINDS: [&str; 7] = [
 ];
 
 #[test]
-fn print_measurements() {
-    let clean = sound(&scenario(KINDS[0]));
-    for c in ["gs", "oracle"] {
-        println!("{}", line("(no fault)", c, &run(&clean, c)));
-    }
+fn every_fault_kind_has_a_scenario_file_with_a_documented_outcome() {
+    let names: Vec<&str> = rig_sim::FaultKindName::ALL
+        .iter()
+        .map(|k| k.name())
+        .collect();
+    assert_eq!(names, KINDS);
     for kind in KINDS {
         let s = scenario(kind);
-        for c in ["gs", "oracle"] {
-            println!("{}", line(kind, c, &run(&s, c)));
-        }
+        assert_eq!(s.faults.len(), 1, "{kind}");
+        assert_eq!(s.faults[0].kind.name(), kind);
+        assert!(EXPECTED.iter().any(|e| e.file == kind), "{kind}");
     }
-    let _ = (&EXPECTED, &EXPECTED_DETECTED_AFTER_SUPERVISION, COAST_MARGIN_S, LOCK_MARGIN_S);
-    let _: Option<Outputs> = None;
+    for file in LOCK_BOUND_VIOLATED_TODAY
+        .iter()
+        .chain(&EXPECTED_DETECTED_AFTER_SUPERVISION)
+    {
+        assert!(EXPECTED.iter().any(|e| e.file == *file), "{file}");
+    }
+}
+
+#[track_caller]
+fn close(what: &str, got: f64, documented: f64, tolerance: f64) {
+    assert!(
+        (got - documented).abs() <= tolerance,
+        "{what}: {got:.4} (documented {documented})"
+    );
+}
+
+/// One file's documented outcome, `gs` against `oracle` with the same fault.
+fn check(e: &Expected) {
+    let file = e.file;
+    let s = scenario(file);
+    let sound_gs = run(&sound(&s), "gs");
+    let [gs, oracle] = ["gs", "oracle"].map(|c| run(&s, c));
+    // the fault is there: the run is not the sound one
+    let (d_stop, d_slip) = (
+        gs.summary.stop_distance_m / sound_gs.summary.stop_distance_m - 1.0,
+        gs.summary.max_slip - sound_gs.summary.max_slip,
+    );
+    assert!(
+        d_stop.abs() > STOP_TOLERANCE || d_slip.abs() > MAX_SLIP_TOLERANCE,
+        "{file}: the fault changes nothing (stop {d_stop:+.2e}, max slip {d_slip:+.4})"
+    );
+    for (i, (name, o)) in [("gs", &gs), ("oracle", &oracle)].into_iter().enumerate() {
+        let what = format!("{file} {name}");
+        let stop = o.summary.stop_distance_m;
+        close(
+            &format!("{what} stop distance (m)"),
+            stop,
+            e.stop_m[i],
+            STOP_TOLERANCE * e.stop_m[i],
+        );
+        close(
+            &format!("{what} max slip"),
+            o.summary.max_slip,
+            e.max_slip[i],
+            MAX_SLIP_TOLERANCE,
+        );
+        assert_eq!(
+            o.summary.faults > 0,
+            e.flagged[i],
+            "{what}: {} steps flagged",
+            o.summary.faults
+        );
+        let coast_limit = sound_gs.longest_coast_s + COAST_MARGIN_S;
+        assert_eq!(
+            o.longest_coast_s > coast_limit,
+            e.coasts,
+            "{what}: coasts for {:.3} s while braking is requested (sound run {:.3} s)",
+            o.longest_coast_s,
+            sound_gs.longest_coast_s
+        );
+        // the longest lock is part of the total
+        assert!(o.longest_lock_s <= o.summary.wheel_lock_s + 1e-9, "{what}");
+    }
+    let (lock_gs, lock_oracle) = (gs.summary.wheel_lock_s, oracle.summary.wheel_lock_s);
+    assert_eq!(
+        lock_gs <= lock_oracle + LOCK_MARGIN_S,
+        e.lock_bound_holds,
+        "{file}: gs locked {lock_gs:.3} s, oracle {lock_oracle:.3} s"
+    );
+    assert_eq!(
+        e.lock_bound_holds,
+        !LOCK_BOUND_VIOLATED_TODAY.contains(&file),
+        "{file}"
+    );
+    if !e.flagged[0] {
+        assert!(
+            EXPECTED_DETECTED_AFTER_SUPERVISION.contains(&file),
+            "{file}: not flagged today, and not listed as expected to become detected"
+        );
+    }
+}
+
+#[test]
+fn actuator_faults_are_tolerated_within_the_oracles_lock() {
+    for e in EXPECTED.iter().filter(|e| e.file.starts_with("actuator")) {
+        check(e);
+    }
+}
+
+#[test]
+fn brake_and_road_wheel_faults_are_tolerated() {
+    for e in EXPECTED
+        .iter()
+        .filter(|e| ["brake-fraction", "road-wheel-standstill"].contains(&e.file))
+    {
+        check(e);
+    }
+}
+
+#[test]
+fn encoder_faults_have_their_documented_outcome() {
+    for e in EXPECTED.iter().filter(|e| e.file.starts_with("encoder")) {
+        check(e);
+    }
+}
+
+/// The command line builds the same faults from the file: `absrig run --scenario FILE
+/// --json` gives the library's stop, for a plant-side and an encoder fault.
+#[test]
+fn the_command_line_runs_the_files_faults() {
+    for file in ["brake-fraction", "encoder-stopped"] {
+        let path = format!("{}/scenarios/faults/{file}.toml", env!("CARGO_MANIFEST_DIR"));
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_absrig"))
+            .args(["run", "--scenario", &path, "--json", "--no-log"])
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        let library = run(&scenario(file), "gs").summary;
+        assert_eq!(
+            json["stop_distance_m"].as_f64(),
+            Some(library.stop_distance_m),
+            "{file}"
+        );
+        assert_eq!(json["faults"].as_u64(), Some(library.faults), "{file}");
+    }
+}
+
+/// `cargo test --test plant_faults print_measurements -- --ignored --nocapture`: the table
+/// the README's figures come from.
+#[test]
+#[ignore = "prints the measured table"]
+fn print_measurements() {
+    for e in EXPECTED {
+        let s = scenario(e.file);
+        for c in ["gs", "oracle"] {
+            println!("{}", line(e.file, c, &run(&s, c)));
+        }
+        println!("{}", line("  (without the fault)", "gs", &run(&sound(&s), "gs")));
+    }
 }
