@@ -352,3 +352,195 @@ pub(crate) fn validate_all(faults: &[FaultSpec]) -> Result<(), ConfigError> {
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Scenario;
+
+    const ROAD: &str = "[road]\ninitial_alpha = 0.5\n";
+
+    fn parse(faults: &str) -> Result<Scenario, ConfigError> {
+        Scenario::from_toml_str(&format!("{ROAD}{faults}"), "t.toml", true)
+    }
+
+    fn err(faults: &str) -> String {
+        parse(faults).unwrap_err().to_string()
+    }
+
+    #[test]
+    fn every_kind_parses_with_its_parameters_and_round_trips() {
+        let text = "[[faults]]\nkind = \"actuator-stuck\"\nat_time_s = 0.5\nduration_s = 0.2\n\
+                    [[faults]]\nkind = \"actuator-slow\"\nat_time_s = 0.5\nlag_factor = 10\n\
+                    [[faults]]\nkind = \"brake-fraction\"\nat_time_s = 1\nfraction = 0\n\
+                    [[faults]]\nkind = \"road-wheel-standstill\"\nat_time_s = 1\ntorque_nm = 2\n\
+                    [[faults]]\nkind = \"encoder-bias\"\nat_time_s = 1\nwheel = \"lower\"\noffset_counts = -200\n\
+                    [[faults]]\nkind = \"encoder-bias\"\nat_time_s = 1\nwheel = \"upper\"\noffset_rad = 0.5\n\
+                    [[faults]]\nkind = \"encoder-scale\"\nat_time_s = 1\nwheel = \"upper\"\nscale = 2\n\
+                    [[faults]]\nkind = \"encoder-stopped\"\nat_time_s = 1\nwheel = \"upper\"\n";
+        let s = parse(text).unwrap();
+        assert_eq!(s.faults.len(), 8);
+        assert_eq!(s.faults[1].lag_factor, Some(10.0));
+        assert_eq!(s.faults[4].offset_counts, Some(-200));
+        assert_eq!(s.faults[5].wheel, Some(Wheel::Upper));
+        // four plant-side ones, at 1 ms: from tick round(t / T) + 1
+        let plant = s.plant_faults();
+        assert_eq!(plant.len(), 4);
+        assert_eq!(plant[0].kind, PlantFaultKind::ActuatorStuck);
+        assert_eq!((plant[0].start_tick, plant[0].ticks), (501, 200));
+        assert_eq!((plant[3].start_tick, plant[3].ticks), (1001, u64::MAX));
+        assert!(!plant[0].active(500) && plant[0].active(501) && plant[0].active(700));
+        assert!(!plant[0].active(701));
+        let back = Scenario::from_toml_str(&toml::to_string(&s).unwrap(), "t", true).unwrap();
+        assert_eq!(back, s);
+        // no faults: nothing written
+        let plain = toml::to_string(&parse("").unwrap()).unwrap();
+        assert!(!plain.contains("faults"), "{plain}");
+    }
+
+    #[test]
+    fn errors_name_the_key_as_written_and_the_value() {
+        let f = "[[faults]]\nkind = \"actuator-stuck\"\nat_time_s = 0.5\n";
+        assert_eq!(
+            err(&format!(
+                "{f}[[faults]]\nkind = \"brake-fraction\"\nat_time_s = 1\nfraction = 1.5\n"
+            )),
+            "faults[1].fraction = 1.5: outside the allowed range [0, 1]"
+        );
+        assert_eq!(
+            err("[[faults]]\nkind = \"actuator-stuck\"\nat_time_s = -1\n"),
+            "faults[0].at_time_s = -1: outside the allowed range [0, 600]"
+        );
+        assert_eq!(
+            err("[[faults]]\nkind = \"actuator-stuck\"\nat_time_s = 1\nduration_s = 0\n"),
+            "faults[0].duration_s = 0: outside the allowed range (0, 600]"
+        );
+        assert_eq!(
+            err("[[faults]]\nkind = \"actuator-slow\"\nat_time_s = 1\nlag_factor = nan\n"),
+            "faults[0].lag_factor = NaN: outside the allowed range [1, 20]"
+        );
+        assert_eq!(
+            err("[[faults]]\nkind = \"road-wheel-standstill\"\nat_time_s = 1\ntorque_nm = 0\n"),
+            "faults[0].torque_nm = 0: outside the allowed range (0, 10]"
+        );
+        assert_eq!(
+            err("[[faults]]\nkind = \"encoder-scale\"\nat_time_s = 1\nwheel = \"upper\"\nscale = 5\n"),
+            "faults[0].scale = 5: outside the allowed range [0.25, 4]"
+        );
+        assert_eq!(
+            err("[[faults]]\nkind = \"encoder-bias\"\nat_time_s = 1\nwheel = \"upper\"\noffset_counts = 2000000\n"),
+            "faults[0].offset_counts = 2000000: outside the allowed range [-1048576, 1048576]"
+        );
+        assert_eq!(
+            err("[[faults]]\nkind = \"encoder-bias\"\nat_time_s = 1\nwheel = \"upper\"\noffset_rad = 7\n"),
+            "faults[0].offset_rad = 7: outside the allowed range [-6.2832, 6.2832]"
+        );
+        // a parameter of another kind, a missing one, both offsets
+        assert_eq!(
+            err("[[faults]]\nkind = \"actuator-stuck\"\nat_time_s = 1\nfraction = 0.5\n"),
+            "faults[0].fraction: not a parameter of kind 'actuator-stuck' (its parameters: none)"
+        );
+        assert_eq!(
+            err("[[faults]]\nkind = \"brake-fraction\"\nat_time_s = 1\nwheel = \"upper\"\nfraction = 0.5\n"),
+            "faults[0].wheel: not a parameter of kind 'brake-fraction' (its parameters: fraction)"
+        );
+        assert_eq!(
+            err("[[faults]]\nkind = \"brake-fraction\"\nat_time_s = 1\n"),
+            "faults[0].fraction: missing: kind 'brake-fraction' needs it"
+        );
+        assert_eq!(
+            err("[[faults]]\nkind = \"encoder-stopped\"\nat_time_s = 1\n"),
+            "faults[0].wheel: missing: kind 'encoder-stopped' needs it"
+        );
+        assert_eq!(
+            err("[[faults]]\nkind = \"encoder-bias\"\nat_time_s = 1\nwheel = \"upper\"\n"),
+            "faults[0]: give exactly one of offset_counts and offset_rad"
+        );
+        // unknown keys and kinds, wrong types, a missing start: the TOML parser names them
+        for (text, needle) in [
+            ("kind = \"actuator-stuck\"\nat_time_s = 1\nfractoin = 0.5\n", "unknown field `fractoin`"),
+            ("kind = \"brake-failure\"\nat_time_s = 1\n", "unknown variant `brake-failure`"),
+            ("kind = \"encoder-stopped\"\nat_time_s = 1\nwheel = \"middle\"\n", "unknown variant `middle`"),
+            ("kind = \"encoder-bias\"\nat_time_s = 1\nwheel = \"upper\"\noffset_counts = 1.5\n", "offset_counts"),
+            ("kind = \"actuator-stuck\"\n", "missing field `at_time_s`"),
+            ("at_time_s = 1\n", "missing field `kind`"),
+        ] {
+            let e = err(&format!("[[faults]]\n{text}"));
+            assert!(e.starts_with("t.toml: TOML parse error"), "{e}");
+            assert!(e.contains(needle), "{needle}: {e}");
+        }
+        assert!(err("faults = 3\n").contains("faults"));
+    }
+
+    #[test]
+    fn the_simulator_applies_plant_faults_on_their_ticks_only() {
+        use crate::{Command, Drive};
+        let run = |faults: &str, duty: fn(u64) -> f64| {
+            let s = parse(faults).unwrap();
+            let mut sim = s.simulator();
+            (1..=600u64)
+                .map(|k| {
+                    sim.step(&Command {
+                        brake_duty: duty(k),
+                        drive: Drive::Released,
+                        ideal_slip: None,
+                    })
+                    .truth
+                })
+                .collect::<Vec<_>>()
+        };
+        let step_up = |k: u64| if k < 300 { 0.5 } else { 0.6 };
+        let sound = run("", step_up);
+        // stuck from 0.3 s: the capacity stays at tick 300's start value
+        let stuck = run(
+            "[[faults]]\nkind = \"actuator-stuck\"\nat_time_s = 0.299\n",
+            step_up,
+        );
+        assert_eq!(stuck[..299], sound[..299]);
+        assert!(stuck[299..].iter().all(|t| t.brake_capacity_nm == sound[298].brake_capacity_nm));
+        assert!(sound[599].brake_capacity_nm > sound[298].brake_capacity_nm + 1.0);
+        // a fifth of the torque while the fault lasts (0.1 s), then the whole again
+        let fraction = run(
+            "[[faults]]\nkind = \"brake-fraction\"\nat_time_s = 0.2\nduration_s = 0.1\nfraction = 0.2\n",
+            |_| 0.45,
+        );
+        let sound_45 = run("", |_| 0.45);
+        assert_eq!(fraction[..200], sound_45[..200]);
+        let t = fraction[250];
+        assert!((t.brake_torque_nm - 0.2 * t.brake_capacity_nm).abs() < 1e-12, "{t:?}");
+        assert!((fraction[350].brake_torque_nm - fraction[350].brake_capacity_nm).abs() < 1e-12);
+        // slower actuator: the step up of the duty takes longer
+        let slow = run(
+            "[[faults]]\nkind = \"actuator-slow\"\nat_time_s = 0.299\nlag_factor = 10\n",
+            step_up,
+        );
+        assert_eq!(slow[..299], sound[..299]);
+        let rise = |ts: &[crate::Truth]| ts[349].brake_capacity_nm - ts[298].brake_capacity_nm;
+        assert!(rise(&slow) < 0.2 * rise(&sound), "{} {}", rise(&slow), rise(&sound));
+        // the road wheel's drag: it decelerates faster, and never turns backwards
+        let drag = run(
+            "[[faults]]\nkind = \"road-wheel-standstill\"\nat_time_s = 0\ntorque_nm = 10\n",
+            |_| 0.0,
+        );
+        assert!(drag[300].lower_omega_rad_s < sound_coast_w2(&parse("").unwrap()) - 50.0);
+        assert!(drag[599].lower_omega_rad_s < 1.0, "{:?}", drag[599]);
+        assert!(drag.iter().all(|t| t.lower_omega_rad_s >= 0.0));
+    }
+
+    /// The road wheel's speed after 0.3 s with the brake released and no fault.
+    fn sound_coast_w2(s: &Scenario) -> f64 {
+        let mut sim = s.simulator();
+        let mut w2 = 0.0;
+        for _ in 0..301 {
+            w2 = sim
+                .step(&crate::Command {
+                    brake_duty: 0.0,
+                    drive: crate::Drive::Released,
+                    ideal_slip: None,
+                })
+                .truth
+                .lower_omega_rad_s;
+        }
+        w2
+    }
+}
