@@ -83,10 +83,11 @@ const EXPECTED_DETECTED_AFTER_SUPERVISION: [&str; 7] = [
 
 /// Where `gs` locks more than [`LOCK_MARGIN_S`] beyond `oracle` today (issue 13's bound is
 /// not met): the road wheel's encoder counting half makes the estimated road speed half the
-/// true one, so the slip estimate reads `2 lambda - 1` and `gs` drives the true slip to
-/// about 0.6 and, near 20 km/h (the estimate crossing the 10 km/h cut-off), into a lock of
-/// 0.14 s that `oracle` (scheduled on the true friction) does not have. Both then coast to
-/// the stop: the cut-off releases the brake at an estimated 10 km/h.
+/// true one, so the slip estimate reads about `2 lambda - 1` and both controllers drive the
+/// true slip from 0.2 towards 0.6. `gs` overshoots into a lock of 0.14 s (1.12 to 1.26 s,
+/// about 30 km/h) that `oracle` (scheduled on the true friction, largest slip 0.82) does not
+/// have. Both then coast from an estimated 10 km/h (the cut-off; about 20 km/h true) to the
+/// stop.
 const LOCK_BOUND_VIOLATED_TODAY: [&str; 1] = ["encoder-scale-lower"];
 
 /// The measured outcomes (README, "Plant faults"); `[gs, oracle]`.
