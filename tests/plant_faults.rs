@@ -19,6 +19,8 @@
 //! `cargo test --test plant_faults print_measurements -- --ignored --nocapture` prints the
 //! measured table.
 
+mod common;
+
 use rig_loop::{ClosedLoop, Observer, RunOptions, RunSummary, TickRecord};
 use rig_sim::Scenario;
 
@@ -368,30 +370,74 @@ fn encoder_faults_have_their_documented_outcome() {
     }
 }
 
+fn absrig_json(args: &[&str]) -> serde_json::Value {
+    let out = common::absrig_ok(args);
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
 /// The command line builds the same faults from the file: `absrig run --scenario FILE
-/// --json` gives the library's stop, for a plant-side and an encoder fault.
+/// --json` and `absrig compare --scenario FILE --json` give the library's stop, for a
+/// plant-side and an encoder fault; a campaign whose base scenario has `[[base.faults]]`
+/// runs them too.
 #[test]
-fn the_command_line_runs_the_files_faults() {
+fn the_command_line_and_the_campaign_run_the_files_faults() {
     for file in ["brake-fraction", "encoder-stopped"] {
         let path = format!("{}/scenarios/faults/{file}.toml", env!("CARGO_MANIFEST_DIR"));
-        let out = std::process::Command::new(env!("CARGO_BIN_EXE_absrig"))
-            .args(["run", "--scenario", &path, "--json", "--no-log"])
-            .output()
-            .unwrap();
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
         let library = run(&scenario(file), "gs").summary;
+        let json = absrig_json(&["run", "--scenario", &path, "--json", "--no-log"]);
         assert_eq!(
             json["stop_distance_m"].as_f64(),
             Some(library.stop_distance_m),
             "{file}"
         );
         assert_eq!(json["faults"].as_u64(), Some(library.faults), "{file}");
+        let compare = absrig_json(&["compare", "--scenario", &path, "--json"]);
+        let gs = compare["scenarios"][0]["runs"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|r| r["controller"] == "gs")
+            .unwrap();
+        assert_eq!(gs["stop_distance_m"].as_f64(), Some(library.stop_distance_m));
     }
+    let dir = common::Scratch::new("plant-faults-campaign");
+    let spec = dir.join("spec.toml");
+    std::fs::write(
+        &spec,
+        "name = \"faults\"\ncontrollers = [\"gs\"]\n[base]\ninitial_speed_kmh = 50.0\n\
+         [base.road]\ninitial_alpha = 0.5\n[base.stop]\nspeed_kmh = 10.0\ntime_limit_s = 10.0\n\
+         [[base.faults]]\nkind = \"brake-fraction\"\nat_time_s = 1.0\nfraction = 0.1\n\
+         [vary]\n\"plant.noise.seed\" = { choice = [1] }\n",
+    )
+    .unwrap();
+    let out = dir.join("out");
+    common::absrig_ok(&[
+        "campaign",
+        "--spec",
+        spec.to_str().unwrap(),
+        "--runs",
+        "1",
+        "--seed",
+        "1",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let rows = std::fs::read_to_string(out.join("rows.jsonl")).unwrap();
+    let row: serde_json::Value = serde_json::from_str(rows.lines().next().unwrap()).unwrap();
+    let stop = |c: &str| {
+        row["results"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|r| r["controller"] == c)
+            .and_then(|r| r["stop_distance_m"].as_f64())
+            .unwrap()
+    };
+    // the fault file's documented stops (the campaign's draw has its own noise seed, and no
+    // noise)
+    let e = EXPECTED.iter().find(|e| e.file == "brake-fraction").unwrap();
+    close("campaign gs stop (m)", stop("gs"), e.stop_m[0], STOP_TOLERANCE * e.stop_m[0]);
+    close("campaign oracle stop (m)", stop("oracle"), e.stop_m[1], STOP_TOLERANCE * e.stop_m[1]);
 }
 
 /// `cargo test --test plant_faults print_measurements -- --ignored --nocapture`: the table
