@@ -195,7 +195,10 @@ impl Observer for Watch {
 }
 
 fn scenario(kind: &str) -> Scenario {
-    let path = format!("{}/scenarios/faults/{kind}.toml", env!("CARGO_MANIFEST_DIR"));
+    let path = format!(
+        "{}/scenarios/faults/{kind}.toml",
+        env!("CARGO_MANIFEST_DIR")
+    );
     Scenario::resolve(&path).unwrap_or_else(|e| panic!("{path}: {e}"))
 }
 
@@ -382,7 +385,10 @@ fn absrig_json(args: &[&str]) -> serde_json::Value {
 #[test]
 fn the_command_line_and_the_campaign_run_the_files_faults() {
     for file in ["brake-fraction", "encoder-stopped"] {
-        let path = format!("{}/scenarios/faults/{file}.toml", env!("CARGO_MANIFEST_DIR"));
+        let path = format!(
+            "{}/scenarios/faults/{file}.toml",
+            env!("CARGO_MANIFEST_DIR")
+        );
         let library = run(&scenario(file), "gs").summary;
         let json = absrig_json(&["run", "--scenario", &path, "--json", "--no-log"]);
         assert_eq!(
@@ -398,7 +404,10 @@ fn the_command_line_and_the_campaign_run_the_files_faults() {
             .iter()
             .find(|r| r["controller"] == "gs")
             .unwrap();
-        assert_eq!(gs["stop_distance_m"].as_f64(), Some(library.stop_distance_m));
+        assert_eq!(
+            gs["stop_distance_m"].as_f64(),
+            Some(library.stop_distance_m)
+        );
     }
     let dir = common::Scratch::new("plant-faults-campaign");
     let spec = dir.join("spec.toml");
@@ -435,9 +444,22 @@ fn the_command_line_and_the_campaign_run_the_files_faults() {
     };
     // the fault file's documented stops (the campaign's draw has its own noise seed, and no
     // noise)
-    let e = EXPECTED.iter().find(|e| e.file == "brake-fraction").unwrap();
-    close("campaign gs stop (m)", stop("gs"), e.stop_m[0], STOP_TOLERANCE * e.stop_m[0]);
-    close("campaign oracle stop (m)", stop("oracle"), e.stop_m[1], STOP_TOLERANCE * e.stop_m[1]);
+    let e = EXPECTED
+        .iter()
+        .find(|e| e.file == "brake-fraction")
+        .unwrap();
+    close(
+        "campaign gs stop (m)",
+        stop("gs"),
+        e.stop_m[0],
+        STOP_TOLERANCE * e.stop_m[0],
+    );
+    close(
+        "campaign oracle stop (m)",
+        stop("oracle"),
+        e.stop_m[1],
+        STOP_TOLERANCE * e.stop_m[1],
+    );
 }
 
 /// `cargo test --test plant_faults print_measurements -- --ignored --nocapture`: the table
@@ -450,6 +472,9 @@ fn print_measurements() {
         for c in ["gs", "oracle"] {
             println!("{}", line(e.file, c, &run(&s, c)));
         }
-        println!("{}", line("  (without the fault)", "gs", &run(&sound(&s), "gs")));
+        println!(
+            "{}",
+            line("  (without the fault)", "gs", &run(&sound(&s), "gs"))
+        );
     }
 }

@@ -326,6 +326,51 @@ mod tests {
     }
 
     #[test]
+    fn a_scenarios_encoder_faults_become_links_and_its_plant_faults_do_not() {
+        let s = rig_sim::Scenario::from_toml_str(
+            "[road]\ninitial_alpha = 0.5\n\
+             [[faults]]\nkind = \"brake-fraction\"\nat_time_s = 0.5\nfraction = 0.5\n\
+             [[faults]]\nkind = \"encoder-bias\"\nat_time_s = 1\nwheel = \"lower\"\noffset_rad = -0.3068\n\
+             [[faults]]\nkind = \"encoder-scale\"\nat_time_s = 1\nduration_s = 0.0004\nwheel = \"upper\"\nscale = 2\n\
+             [[faults]]\nkind = \"encoder-stopped\"\nat_time_s = 0\nwheel = \"upper\"\n",
+            "t",
+            true,
+        )
+        .unwrap();
+        let links = sensor_faults(&s);
+        // -0.3068 rad of a 4096-count encoder: -200.0 counts
+        assert_eq!(
+            links,
+            [
+                Fault::new(
+                    FaultKind::CountOffset {
+                        upper: 0,
+                        lower: -200
+                    },
+                    1001,
+                    u64::MAX
+                ),
+                Fault::new(
+                    FaultKind::CountScale {
+                        wheel: Wheel::Upper,
+                        scale: 2.0
+                    },
+                    1001,
+                    1
+                ),
+                Fault::new(
+                    FaultKind::CountStopped {
+                        wheel: Wheel::Upper
+                    },
+                    1,
+                    u64::MAX
+                ),
+            ]
+        );
+        assert_eq!(s.plant_faults().len(), 1);
+    }
+
+    #[test]
     fn overrides_apply_and_bad_keys_are_named() {
         let p = apply(
             "initial_alpha = 0.3\nmeasurement = \"upper\"\n[rig]\nupper_inertia_kg_m2 = 0.008\n",

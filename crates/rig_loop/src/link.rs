@@ -332,7 +332,10 @@ mod tests {
             .collect();
         assert_eq!(lower, [11, 11, 11, 11]);
         stopped.reset();
-        assert_eq!(stopped.to_controller(3, inputs(3)).unwrap().lower_counts, 33);
+        assert_eq!(
+            stopped.to_controller(3, inputs(3)).unwrap().lower_counts,
+            33
+        );
 
         let mut row = vec![
             Fault::new(FaultKind::BrakeReleased, 1, 1),

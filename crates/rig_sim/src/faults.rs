@@ -23,7 +23,7 @@
 //! | `actuator-slow` | the actuator's time constant `1 / c31` is multiplied by `lag_factor` (a clogged line) | `lag_factor`, [1, 20] | plant |
 //! | `brake-fraction` | the brake transmits `fraction` of its capacity (glazed or wet pads): turning, and as the most it can hold a locked wheel with | `fraction`, [0, 1] | plant |
 //! | `road-wheel-standstill` | the road wheel's bearing seizes: an extra Coulomb torque `torque_nm` against its rotation (added to `M20` of Eq. 6), which brings it to standstill; it never turns it backwards | `torque_nm`, (0, 10] N m | plant |
-//! | `encoder-bias` | one encoder's count jumps by a fixed offset (a missed index or a slipped disc) | `wheel`; exactly one of `offset_counts` (integer, [-1048576, 1048576]) and `offset_rad` ([-6.2832, 6.2832] rad, rounded to whole counts of the plant's encoder) | link (`rig_loop`) |
+//! | `encoder-bias` | one encoder's count jumps by a fixed offset (a missed index or a slipped disc) | `wheel`; exactly one of `offset_counts` (integer, [-1048576, 1048576]) and `offset_rad` ([-2 pi, 2 pi] rad, rounded to whole counts of the plant's encoder) | link (`rig_loop`) |
 //! | `encoder-scale` | one encoder counts `scale` times its true increments from the fault's start (X1/X2/X4 decoding mixed up, lost pulses) | `wheel`, `scale` [0.25, 4] | link |
 //! | `encoder-stopped` | one encoder's count stops changing (a cut wire, a dead sensor): it holds the last count read before the fault | `wheel` | link |
 //!
@@ -58,7 +58,7 @@ pub mod fault_ranges {
     /// `faults[].offset_counts` (`encoder-bias`): up to one revolution of the finest encoder.
     pub const OFFSET_COUNTS: Range = Range::closed(-1_048_576.0, 1_048_576.0);
     /// `faults[].offset_rad` (`encoder-bias`, rad): up to one revolution.
-    pub const OFFSET_RAD: Range = Range::closed(-6.2832, 6.2832);
+    pub const OFFSET_RAD: Range = Range::closed(-core::f64::consts::TAU, core::f64::consts::TAU);
     /// `faults[].scale` (`encoder-scale`): X1 read as X4 to X4 read as X1.
     pub const SCALE: Range = Range::closed(0.25, 4.0);
 }
@@ -135,7 +135,10 @@ impl FaultKindName {
     pub fn is_plant_side(self) -> bool {
         matches!(
             self,
-            Self::ActuatorStuck | Self::ActuatorSlow | Self::BrakeFraction | Self::RoadWheelStandstill
+            Self::ActuatorStuck
+                | Self::ActuatorSlow
+                | Self::BrakeFraction
+                | Self::RoadWheelStandstill
         )
     }
 }
@@ -424,16 +427,22 @@ mod tests {
             "faults[0].torque_nm = 0: outside the allowed range (0, 10]"
         );
         assert_eq!(
-            err("[[faults]]\nkind = \"encoder-scale\"\nat_time_s = 1\nwheel = \"upper\"\nscale = 5\n"),
+            err(
+                "[[faults]]\nkind = \"encoder-scale\"\nat_time_s = 1\nwheel = \"upper\"\nscale = 5\n"
+            ),
             "faults[0].scale = 5: outside the allowed range [0.25, 4]"
         );
         assert_eq!(
-            err("[[faults]]\nkind = \"encoder-bias\"\nat_time_s = 1\nwheel = \"upper\"\noffset_counts = 2000000\n"),
+            err(
+                "[[faults]]\nkind = \"encoder-bias\"\nat_time_s = 1\nwheel = \"upper\"\noffset_counts = 2000000\n"
+            ),
             "faults[0].offset_counts = 2000000: outside the allowed range [-1048576, 1048576]"
         );
         assert_eq!(
-            err("[[faults]]\nkind = \"encoder-bias\"\nat_time_s = 1\nwheel = \"upper\"\noffset_rad = 7\n"),
-            "faults[0].offset_rad = 7: outside the allowed range [-6.2832, 6.2832]"
+            err(
+                "[[faults]]\nkind = \"encoder-bias\"\nat_time_s = 1\nwheel = \"upper\"\noffset_rad = 7\n"
+            ),
+            "faults[0].offset_rad = 7: outside the allowed range [-6.283185307179586, 6.283185307179586]"
         );
         // a parameter of another kind, a missing one, both offsets
         assert_eq!(
@@ -441,7 +450,9 @@ mod tests {
             "faults[0].fraction: not a parameter of kind 'actuator-stuck' (its parameters: none)"
         );
         assert_eq!(
-            err("[[faults]]\nkind = \"brake-fraction\"\nat_time_s = 1\nwheel = \"upper\"\nfraction = 0.5\n"),
+            err(
+                "[[faults]]\nkind = \"brake-fraction\"\nat_time_s = 1\nwheel = \"upper\"\nfraction = 0.5\n"
+            ),
             "faults[0].wheel: not a parameter of kind 'brake-fraction' (its parameters: fraction)"
         );
         assert_eq!(
@@ -458,10 +469,22 @@ mod tests {
         );
         // unknown keys and kinds, wrong types, a missing start: the TOML parser names them
         for (text, needle) in [
-            ("kind = \"actuator-stuck\"\nat_time_s = 1\nfractoin = 0.5\n", "unknown field `fractoin`"),
-            ("kind = \"brake-failure\"\nat_time_s = 1\n", "unknown variant `brake-failure`"),
-            ("kind = \"encoder-stopped\"\nat_time_s = 1\nwheel = \"middle\"\n", "unknown variant `middle`"),
-            ("kind = \"encoder-bias\"\nat_time_s = 1\nwheel = \"upper\"\noffset_counts = 1.5\n", "offset_counts"),
+            (
+                "kind = \"actuator-stuck\"\nat_time_s = 1\nfractoin = 0.5\n",
+                "unknown field `fractoin`",
+            ),
+            (
+                "kind = \"brake-failure\"\nat_time_s = 1\n",
+                "unknown variant `brake-failure`",
+            ),
+            (
+                "kind = \"encoder-stopped\"\nat_time_s = 1\nwheel = \"middle\"\n",
+                "unknown variant `middle`",
+            ),
+            (
+                "kind = \"encoder-bias\"\nat_time_s = 1\nwheel = \"upper\"\noffset_counts = 1.5\n",
+                "offset_counts",
+            ),
             ("kind = \"actuator-stuck\"\n", "missing field `at_time_s`"),
             ("at_time_s = 1\n", "missing field `kind`"),
         ] {
@@ -497,7 +520,11 @@ mod tests {
             step_up,
         );
         assert_eq!(stuck[..299], sound[..299]);
-        assert!(stuck[299..].iter().all(|t| t.brake_capacity_nm == sound[298].brake_capacity_nm));
+        assert!(
+            stuck[299..]
+                .iter()
+                .all(|t| t.brake_capacity_nm == sound[298].brake_capacity_nm)
+        );
         assert!(sound[599].brake_capacity_nm > sound[298].brake_capacity_nm + 1.0);
         // a fifth of the torque while the fault lasts (0.1 s), then the whole again
         let fraction = run(
@@ -507,7 +534,10 @@ mod tests {
         let sound_45 = run("", |_| 0.45);
         assert_eq!(fraction[..200], sound_45[..200]);
         let t = fraction[250];
-        assert!((t.brake_torque_nm - 0.2 * t.brake_capacity_nm).abs() < 1e-12, "{t:?}");
+        assert!(
+            (t.brake_torque_nm - 0.2 * t.brake_capacity_nm).abs() < 1e-12,
+            "{t:?}"
+        );
         assert!((fraction[350].brake_torque_nm - fraction[350].brake_capacity_nm).abs() < 1e-12);
         // slower actuator: the step up of the duty takes longer
         let slow = run(
@@ -516,7 +546,12 @@ mod tests {
         );
         assert_eq!(slow[..299], sound[..299]);
         let rise = |ts: &[crate::Truth]| ts[349].brake_capacity_nm - ts[298].brake_capacity_nm;
-        assert!(rise(&slow) < 0.2 * rise(&sound), "{} {}", rise(&slow), rise(&sound));
+        assert!(
+            rise(&slow) < 0.2 * rise(&sound),
+            "{} {}",
+            rise(&slow),
+            rise(&sound)
+        );
         // the road wheel's drag: it decelerates faster, and never turns backwards
         let drag = run(
             "[[faults]]\nkind = \"road-wheel-standstill\"\nat_time_s = 0\ntorque_nm = 10\n",

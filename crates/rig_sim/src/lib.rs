@@ -38,11 +38,11 @@ mod road;
 mod scenario;
 mod sim;
 
+pub use faults::{FaultKindName, FaultSpec, PlantFault, PlantFaultKind, Wheel};
 pub use params::{
     ActuatorParams, DEFAULT_PERIOD_S, DEFAULT_SUBSTEPS, ENCODER_NOISE_STREAM, FrictionParams,
     NoiseParams, PlantParams, Range, RigParams, SensorParams, plant_ranges, ranges, validate_rig,
 };
-pub use faults::{FaultKindName, FaultSpec, PlantFault, PlantFaultKind, Wheel};
 pub use rng::SplitMix64;
 pub use road::{RoadChange, RoadProfile, RoadTransition};
 pub use scenario::{BUILTIN_SCENARIOS, Scenario, StopSpec};

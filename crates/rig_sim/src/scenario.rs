@@ -133,7 +133,7 @@
 //! | `faults[].lag_factor` (`actuator-slow`) | 1 | [1, 20] | the 49 ms lag up to about 1 s, the slowest `actuator.rate_per_s` allows |
 //! | `faults[].fraction` (`brake-fraction`) | 1 | [0, 1] | none of the brake's torque to all of it |
 //! | `faults[].torque_nm` (`road-wheel-standstill`) | 0 | (0, 10] | up to about the brake's 9.03 N m |
-//! | `faults[].offset_counts`, `offset_rad` (`encoder-bias`) | 0 | [-1048576, 1048576], [-6.2832, 6.2832] | up to one revolution (of the finest encoder allowed) |
+//! | `faults[].offset_counts`, `offset_rad` (`encoder-bias`) | 0 | [-1048576, 1048576], [-2 pi, 2 pi] | up to one revolution (of the finest encoder allowed) |
 //! | `faults[].scale` (`encoder-scale`) | 1 | [0.25, 4] | X1 read as X4, and back |
 //!
 //! The fault kinds (`actuator-stuck`, `actuator-slow`, `brake-fraction`,
