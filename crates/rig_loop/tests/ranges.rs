@@ -77,3 +77,65 @@ fn every_estimator_rig_key_at_both_ends_of_its_range_runs_or_is_refused_by_name(
         }
     }
 }
+
+/// Every `[[faults]]` parameter at both ends of its range (just inside an open end), on
+/// either wheel for the encoder faults, runs with finite figures: the fault ranges are what
+/// the plant and the controller handle.
+#[test]
+fn every_fault_parameter_at_both_ends_of_its_range_runs() {
+    use rig_sim::faults::fault_ranges as r;
+    let ends = |range: rig_sim::Range| {
+        let lo = if range.lo_open {
+            range.lo + 1e-9
+        } else {
+            range.lo
+        };
+        [lo, range.hi]
+    };
+    let mut faults = Vec::new();
+    for t in ends(r::AT_TIME_S) {
+        faults.push(format!("kind = \"actuator-stuck\"\nat_time_s = {t:e}\n"));
+    }
+    for d in ends(r::DURATION_S) {
+        faults.push(format!(
+            "kind = \"actuator-stuck\"\nat_time_s = 0.1\nduration_s = {d:e}\n"
+        ));
+    }
+    for (kind, key, range) in [
+        ("actuator-slow", "lag_factor", r::LAG_FACTOR),
+        ("brake-fraction", "fraction", r::FRACTION),
+        ("road-wheel-standstill", "torque_nm", r::TORQUE_NM),
+    ] {
+        for x in ends(range) {
+            faults.push(format!(
+                "kind = \"{kind}\"\nat_time_s = 0.1\n{key} = {x:e}\n"
+            ));
+        }
+    }
+    for wheel in ["upper", "lower"] {
+        let head =
+            |kind: &str| format!("kind = \"{kind}\"\nat_time_s = 0.1\nwheel = \"{wheel}\"\n");
+        for c in ends(r::OFFSET_COUNTS) {
+            faults.push(format!(
+                "{}offset_counts = {}\n",
+                head("encoder-bias"),
+                c as i64
+            ));
+        }
+        for x in ends(r::OFFSET_RAD) {
+            faults.push(format!("{}offset_rad = {x:e}\n", head("encoder-bias")));
+        }
+        for x in ends(r::SCALE) {
+            faults.push(format!("{}scale = {x:e}\n", head("encoder-scale")));
+        }
+        faults.push(head("encoder-stopped"));
+    }
+    for fault in &faults {
+        let text = format!(
+            "[road]\ninitial_alpha = 0.5\n[[road.changes]]\nat_time_s = 0.2\nalpha = 1.0\n\
+             [stop]\ntime_limit_s = 0.4\n[[faults]]\n{fault}"
+        );
+        assert!(runs_or_names(&text, "faults"), "{text}: refused");
+    }
+    assert_eq!(faults.len(), 24);
+}
