@@ -610,6 +610,24 @@ mod tests {
     }
 
     #[test]
+    fn a_scenario_tables_faults_are_kept() {
+        let path = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../scenarios/faults/encoder-stopped.toml"
+        );
+        let file = Scenario::resolve(path).unwrap();
+        let table = toml::Table::try_from(&file).unwrap();
+        let back = ScenarioSpec::Table(table).resolve().unwrap();
+        assert_eq!(back.faults, file.faults);
+        assert_eq!(back.faults.len(), 1);
+        // simulate's engine builds the encoder fault: the brake coasts to the time limit
+        let summary = ClosedLoop::new(RunOptions::new(back).unwrap())
+            .unwrap()
+            .run(&mut ());
+        assert_eq!(summary.stop_reason, "time-limit");
+    }
+
+    #[test]
     fn the_sink_gathers_every_field_of_every_tick() {
         let options = RunOptions::new(Scenario::builtin("wet").unwrap()).unwrap();
         let mut recorder = rig_loop::Recorder::default();
