@@ -560,6 +560,21 @@ mod tests {
         assert!(drag[300].lower_omega_rad_s < sound_coast_w2(&parse("").unwrap()) - 50.0);
         assert!(drag[599].lower_omega_rad_s < 1.0, "{:?}", drag[599]);
         assert!(drag.iter().all(|t| t.lower_omega_rad_s >= 0.0));
+        // the energy balance holds with the faults: the seized bearing's torque is bearing
+        // dissipation, the weaker brake's is brake dissipation
+        for run in [&drag, &fraction, &stuck, &slow] {
+            let (a, b) = (run[0], run[599]);
+            let dissipated = |t: &crate::Truth| {
+                t.tire_dissipated_j + t.brake_dissipated_j + t.bearing_dissipated_j
+                    - t.motor_work_j
+            };
+            let lost = a.kinetic_energy_j - b.kinetic_energy_j;
+            let booked = dissipated(&b) - dissipated(&a);
+            assert!(
+                (lost - booked).abs() <= 1e-4 * a.kinetic_energy_j,
+                "lost {lost} J, dissipated {booked} J"
+            );
+        }
     }
 
     /// The road wheel's speed after 0.3 s with the brake released and no fault.

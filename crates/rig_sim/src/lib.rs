@@ -11,7 +11,8 @@
 //!   from the simulator's truth ([`Truth`]).
 //! * [`PlantParams`] is the plant's own parameter set, kept apart from what estimators and
 //!   controllers carry. [`Scenario`] files (TOML) hold the initial speed, road profile, stop
-//!   conditions and plant overrides; [`Scenario::builtin`] gives `dry`, `wet`, `frozen`,
+//!   conditions, plant overrides and plant faults ([`faults`]: the actuator, brake and road
+//!   wheel ones act in the simulator, [`Simulator::with_faults`]); [`Scenario::builtin`] gives `dry`, `wet`, `frozen`,
 //!   `wet-to-frozen` and `frozen-to-wet`.
 //! * [`Command::ideal_slip`] and [`Simulator::engage_ideal_slip`] hold the slip at exactly a
 //!   given value with an ideal brake without lag or saturation (the tire still follows the
