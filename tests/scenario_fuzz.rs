@@ -2,7 +2,8 @@
 //! rejection names a key (issue "No silent failures", must-show).
 //!
 //! The base file is a scenario around `scenarios/rig-default.toml` (every plant key, under
-//! `[plant]`), with every scenario and estimator key and a short `[stop] time_limit_s`. Each
+//! `[plant]`), with every scenario and estimator key, three `[[faults]]` entries and a short
+//! `[stop] time_limit_s`. Each
 //! case applies one to three mutations: a random key's value replaced by an extreme or
 //! wrong-typed literal (`0`, `-1`, `1e300`, `5e-324`, `nan`, `inf`, `"NaN"`, huge integers,
 //! `true`, an array), a key deleted, or a table header duplicated. Through the library
@@ -75,6 +76,9 @@ fn base_scenario() -> String {
          upper_viscous_nm_s = 1.1874e-4\nlower_viscous_nm_s = 2.1468e-4\n\
          upper_static_nm = 0.0032\nlower_static_nm = 0.0925\nlever_torque_nm = 19.62\n\
          lever_length_m = 0.370\nlever_angle_deg = 65.61\n\
+         [[faults]]\nkind = \"brake-fraction\"\nat_time_s = 0.1\nduration_s = 0.05\nfraction = 0.5\n\
+         [[faults]]\nkind = \"encoder-bias\"\nat_time_s = 0.15\nwheel = \"upper\"\noffset_counts = 100\n\
+         [[faults]]\nkind = \"encoder-scale\"\nat_time_s = 0.2\nwheel = \"lower\"\nscale = 1.5\n\
          [plant]\n",
     );
     for line in rig.lines() {
@@ -237,6 +241,7 @@ fn the_base_scenario_runs() {
     assert!(keys.len() > 50, "{keys:?}");
     assert!(keys.contains(&"plant.friction.lugre.sigma2_s_per_m".to_string()));
     assert!(keys.contains(&"road.changes[1].at_distance_m".to_string()));
+    assert!(keys.contains(&"faults[2].scale".to_string()));
     assert!(
         check_library(&text).unwrap(),
         "the base scenario is refused"

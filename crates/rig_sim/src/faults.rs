@@ -233,9 +233,10 @@ impl FaultSpec {
                 });
             }
         }
+        // named by the kind's key, which is in the file (the missing one is not)
         let missing = |name: &str| ConfigError::Invalid {
-            key: format!("{key}.{name}"),
-            message: format!("missing: kind '{}' needs it", kind.name()),
+            key: format!("{key}.kind"),
+            message: format!("'{}' needs {name}, which is missing", kind.name()),
         };
         let need = |value: Option<f64>, name: &str, range: Range| -> Result<(), ConfigError> {
             let v = value.ok_or_else(|| missing(name))?;
@@ -257,8 +258,10 @@ impl FaultSpec {
                     (None, Some(rad)) => r::OFFSET_RAD.check(&format!("{key}.offset_rad"), rad)?,
                     _ => {
                         return Err(ConfigError::Invalid {
-                            key: key.to_string(),
-                            message: "give exactly one of offset_counts and offset_rad".into(),
+                            key: format!("{key}.kind"),
+                            message: "'encoder-bias' needs exactly one of offset_counts and \
+                                      offset_rad"
+                                .into(),
                         });
                     }
                 }
@@ -457,15 +460,15 @@ mod tests {
         );
         assert_eq!(
             err("[[faults]]\nkind = \"brake-fraction\"\nat_time_s = 1\n"),
-            "faults[0].fraction: missing: kind 'brake-fraction' needs it"
+            "faults[0].kind: 'brake-fraction' needs fraction, which is missing"
         );
         assert_eq!(
             err("[[faults]]\nkind = \"encoder-stopped\"\nat_time_s = 1\n"),
-            "faults[0].wheel: missing: kind 'encoder-stopped' needs it"
+            "faults[0].kind: 'encoder-stopped' needs wheel, which is missing"
         );
         assert_eq!(
             err("[[faults]]\nkind = \"encoder-bias\"\nat_time_s = 1\nwheel = \"upper\"\n"),
-            "faults[0]: give exactly one of offset_counts and offset_rad"
+            "faults[0].kind: 'encoder-bias' needs exactly one of offset_counts and offset_rad"
         );
         // unknown keys and kinds, wrong types, a missing start: the TOML parser names them
         for (text, needle) in [
@@ -565,8 +568,7 @@ mod tests {
         for run in [&drag, &fraction, &stuck, &slow] {
             let (a, b) = (run[0], run[599]);
             let dissipated = |t: &crate::Truth| {
-                t.tire_dissipated_j + t.brake_dissipated_j + t.bearing_dissipated_j
-                    - t.motor_work_j
+                t.tire_dissipated_j + t.brake_dissipated_j + t.bearing_dissipated_j - t.motor_work_j
             };
             let lost = a.kinetic_energy_j - b.kinetic_energy_j;
             let booked = dissipated(&b) - dissipated(&a);
