@@ -51,6 +51,16 @@
 //! `Fn r1 mu - M10`; that holding torque, not the capacity, loads the lever in Eq. (8). The
 //! wheel never turns backwards. It unlocks when the tire torque exceeds the capacity.
 //!
+//! ## Plant faults (`crate::faults`, [`Simulator::with_faults`])
+//!
+//! At the start of each tick the faults active during it set the plant: a stuck actuator
+//! keeps its capacity `M` (its target is `M` itself, which the exact lag leaves unchanged); a
+//! slow one has `c31` divided by `lag_factor`; a `brake-fraction` scales the torque the brake
+//! transmits, turning and at most when holding a lock (the capacity `M` itself follows the
+//! duty as before); a seized road-wheel bearing adds `torque_nm` to `M20`, so it is booked as
+//! bearing dissipation and the energy balance holds. When a fault ends the sound rig's
+//! parameters return. Without faults nothing of this runs.
+//!
 //! ## Numerics
 //!
 //! Each tick (period T) is split into `substeps` equal sub-steps. Over a sub-step the bristle
