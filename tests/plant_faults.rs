@@ -373,6 +373,30 @@ fn encoder_faults_have_their_documented_outcome() {
     }
 }
 
+/// Fault times count from brake onset, as road changes do: after 0.3 s of driven free
+/// rolling (`free_rolling_s`) the file's brake fault still starts 1.0 s after onset, and the
+/// stop is the documented one.
+#[test]
+fn fault_times_count_from_brake_onset() {
+    let mut s = scenario("brake-fraction");
+    s.free_rolling_s = 0.3;
+    let e = EXPECTED
+        .iter()
+        .find(|e| e.file == "brake-fraction")
+        .unwrap();
+    let stop = run(&s, "gs").summary.stop_distance_m;
+    close(
+        "stop after free rolling (m)",
+        stop,
+        e.stop_m[0],
+        STOP_TOLERANCE * e.stop_m[0],
+    );
+    // 0.3 s earlier it would have been a different stop
+    s.faults[0].at_time_s = 0.7;
+    let early = run(&s, "gs").summary.stop_distance_m;
+    assert!(early > stop * (1.0 + STOP_TOLERANCE), "{early} vs {stop}");
+}
+
 fn absrig_json(args: &[&str]) -> serde_json::Value {
     let out = common::absrig_ok(args);
     serde_json::from_slice(&out.stdout).unwrap()

@@ -229,7 +229,8 @@ fn apply_rig_overrides(
 
 /// The encoder faults of a scenario's `[[faults]]` (`encoder-bias`, `encoder-scale`,
 /// `encoder-stopped`; `rig_sim::faults`) as links, in file order, with their ticks at the
-/// plant's control period. `encoder-bias`'s `offset_rad` is rounded to whole counts of the
+/// plant's control period from brake onset (`Scenario::onset_tick`, after the scenario's
+/// free rolling). `encoder-bias`'s `offset_rad` is rounded to whole counts of the
 /// plant's encoder. The plant-side faults are the simulator's
 /// (`rig_sim::Scenario::plant_faults`). [`crate::ClosedLoop`] puts these next to the rig.
 pub fn sensor_faults(scenario: &Scenario) -> Vec<Fault> {
@@ -258,7 +259,7 @@ pub fn sensor_faults(scenario: &Scenario) -> Vec<Fault> {
                 FaultKindName::EncoderStopped => FaultKind::CountStopped { wheel },
                 _ => return None,
             };
-            let (start, ticks) = f.ticks(period_s);
+            let (start, ticks) = f.ticks(period_s, scenario.onset_tick());
             Some(Fault::new(kind, start, ticks))
         })
         .collect()

@@ -46,7 +46,7 @@ impl RunOptions {
     /// scenario's `controller` key or `[estimator]` table is applied).
     pub fn with_controller(scenario: Scenario, controller: ControllerParams) -> Self {
         // the scenario's free rolling, in whole ticks
-        let preroll_ticks = (scenario.free_rolling_s / scenario.plant.period_s).round() as u64;
+        let preroll_ticks = scenario.onset_tick();
         Self {
             scenario,
             controller,

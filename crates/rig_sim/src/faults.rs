@@ -9,11 +9,11 @@
 //! fraction = 0.5            # the kind's parameters (below)
 //! ```
 //!
-//! Time 0 is brake onset, as for `road.changes[].at_time_s` (with the default driver the
-//! run brakes from its first tick; with a free-rolling pre-roll both count from the start
-//! of the run). A fault starting at `t` acts on the control ticks that begin at or after
-//! `t` (ticks `round(t / T) + 1` on, counting the first tick as 1): the plant from time `t`
-//! on, the encoders from the first sample taken after `t`. A duration covers
+//! Time 0 is brake onset, as for `road.changes[].at_time_s`: after the scenario's
+//! `free_rolling_s` (`P = round(free_rolling_s / T)` driven ticks). A fault starting at `t`
+//! acts on the control ticks that begin at or after `t` (ticks `P + round(t / T) + 1` on,
+//! counting the run's first tick as 1): the plant from time `t` on, the encoders from the
+//! first sample taken after `t`. A duration covers
 //! `max(1, round(duration_s / T))` ticks. Faults may overlap; their effects compose
 //! (fractions and lag factors multiply, drag torques add, encoder faults act in file order).
 //!
@@ -277,18 +277,19 @@ impl FaultSpec {
         Ok(())
     }
 
-    /// The ticks it acts on at control period `period_s`: `(first, count)`, the first tick
-    /// counted as 1; `count` is `u64::MAX` for a fault to the end of the run.
-    pub fn ticks(&self, period_s: f64) -> (u64, u64) {
-        let first = (self.at_time_s / period_s).round() as u64 + 1;
+    /// The ticks it acts on at control period `period_s` when brake onset follows
+    /// `onset_tick` ticks of free rolling: `(first, count)`, the run's first tick counted as
+    /// 1; `count` is `u64::MAX` for a fault to the end of the run.
+    pub fn ticks(&self, period_s: f64, onset_tick: u64) -> (u64, u64) {
+        let first = onset_tick + (self.at_time_s / period_s).round() as u64 + 1;
         let count = self
             .duration_s
             .map_or(u64::MAX, |d| ((d / period_s).round() as u64).max(1));
         (first, count)
     }
 
-    /// The plant-side fault, if this is one (with its ticks at `period_s`).
-    pub fn plant_fault(&self, period_s: f64) -> Option<PlantFault> {
+    /// The plant-side fault, if this is one (with its ticks, [`FaultSpec::ticks`]).
+    pub fn plant_fault(&self, period_s: f64, onset_tick: u64) -> Option<PlantFault> {
         let kind = match self.kind {
             FaultKindName::ActuatorStuck => PlantFaultKind::ActuatorStuck,
             FaultKindName::ActuatorSlow => PlantFaultKind::ActuatorSlow {
@@ -302,7 +303,7 @@ impl FaultSpec {
             },
             _ => return None,
         };
-        let (start_tick, ticks) = self.ticks(period_s);
+        let (start_tick, ticks) = self.ticks(period_s, onset_tick);
         Some(PlantFault {
             kind,
             start_tick,
@@ -399,6 +400,11 @@ mod tests {
         assert!(!plant[0].active(701));
         let back = Scenario::from_toml_str(&toml::to_string(&s).unwrap(), "t", true).unwrap();
         assert_eq!(back, s);
+        // after 0.3 s of free rolling, the times count from brake onset
+        let mut rolled = s.clone();
+        rolled.free_rolling_s = 0.3;
+        assert_eq!(rolled.onset_tick(), 300);
+        assert_eq!(rolled.plant_faults()[0].start_tick, 801);
         // no faults: nothing written
         let plain = toml::to_string(&parse("").unwrap()).unwrap();
         assert!(!plain.contains("faults"), "{plain}");

@@ -435,12 +435,19 @@ impl Scenario {
     }
 
     /// The plant-side faults of `[[faults]]` (actuator, brake, road wheel), with their ticks
-    /// at the plant's control period; the encoder faults are left to the link.
+    /// at the plant's control period from brake onset ([`Scenario::onset_tick`]); the
+    /// encoder faults are left to the link.
     pub fn plant_faults(&self) -> Vec<PlantFault> {
         self.faults
             .iter()
-            .filter_map(|f| f.plant_fault(self.plant.period_s))
+            .filter_map(|f| f.plant_fault(self.plant.period_s, self.onset_tick()))
             .collect()
+    }
+
+    /// The ticks of free rolling before brake onset: `round(free_rolling_s / T)` (the
+    /// driver's pre-roll, `rig_loop::RunOptions`); fault times count from there.
+    pub fn onset_tick(&self) -> u64 {
+        (self.free_rolling_s / self.plant.period_s).round() as u64
     }
 
     /// The simulator's stop conditions.
