@@ -25,9 +25,10 @@ use abs_rt::EstimatorParams;
 use abs_rt::controller::{ControllerKind, ControllerParams};
 use abs_rt::road_estimator::MeasurementMode;
 use lugre::DynamicModel;
-use rig_sim::{Scenario, ranges};
+use rig_sim::{FaultKindName, Scenario, Wheel, ranges};
 
 use crate::error::SetupError;
+use crate::link::{Fault, FaultKind};
 
 /// The controller named by `flag` (e.g. `--controller`), else by the scenario's
 /// `controller` key, else `gs`.
@@ -226,6 +227,44 @@ fn apply_rig_overrides(
     Ok(())
 }
 
+/// The encoder faults of a scenario's `[[faults]]` (`encoder-bias`, `encoder-scale`,
+/// `encoder-stopped`; `rig_sim::faults`) as links, in file order, with their ticks at the
+/// plant's control period from brake onset (`Scenario::onset_tick`, after the scenario's
+/// free rolling). `encoder-bias`'s `offset_rad` is rounded to whole counts of the
+/// plant's encoder. The plant-side faults are the simulator's
+/// (`rig_sim::Scenario::plant_faults`). [`crate::ClosedLoop`] puts these next to the rig.
+pub fn sensor_faults(scenario: &Scenario) -> Vec<Fault> {
+    let period_s = scenario.plant.period_s;
+    let cpr = f64::from(scenario.plant.sensors.encoder_counts_per_rev);
+    scenario
+        .faults
+        .iter()
+        .filter_map(|f| {
+            let wheel = f.wheel?;
+            let kind = match f.kind {
+                FaultKindName::EncoderBias => {
+                    let counts = f.offset_counts.unwrap_or_else(|| {
+                        (f.offset_rad.unwrap_or(0.0) * cpr / core::f64::consts::TAU).round() as i64
+                    });
+                    let (upper, lower) = match wheel {
+                        Wheel::Upper => (counts, 0),
+                        Wheel::Lower => (0, counts),
+                    };
+                    FaultKind::CountOffset { upper, lower }
+                }
+                FaultKindName::EncoderScale => FaultKind::CountScale {
+                    wheel,
+                    scale: f.scale?,
+                },
+                FaultKindName::EncoderStopped => FaultKind::CountStopped { wheel },
+                _ => return None,
+            };
+            let (start, ticks) = f.ticks(period_s, scenario.onset_tick());
+            Some(Fault::new(kind, start, ticks))
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -285,6 +324,51 @@ mod tests {
         );
         assert!(msg("encoder_counts_per_rev = 1.5\n").contains("integer"));
         assert!(msg("period_s = 1.0\n").contains("estimator.period_s = 1:"));
+    }
+
+    #[test]
+    fn a_scenarios_encoder_faults_become_links_and_its_plant_faults_do_not() {
+        let s = rig_sim::Scenario::from_toml_str(
+            "[road]\ninitial_alpha = 0.5\n\
+             [[faults]]\nkind = \"brake-fraction\"\nat_time_s = 0.5\nfraction = 0.5\n\
+             [[faults]]\nkind = \"encoder-bias\"\nat_time_s = 1\nwheel = \"lower\"\noffset_rad = -0.3068\n\
+             [[faults]]\nkind = \"encoder-scale\"\nat_time_s = 1\nduration_s = 0.0004\nwheel = \"upper\"\nscale = 2\n\
+             [[faults]]\nkind = \"encoder-stopped\"\nat_time_s = 0\nwheel = \"upper\"\n",
+            "t",
+            true,
+        )
+        .unwrap();
+        let links = sensor_faults(&s);
+        // -0.3068 rad of a 4096-count encoder: -200.0 counts
+        assert_eq!(
+            links,
+            [
+                Fault::new(
+                    FaultKind::CountOffset {
+                        upper: 0,
+                        lower: -200
+                    },
+                    1001,
+                    u64::MAX
+                ),
+                Fault::new(
+                    FaultKind::CountScale {
+                        wheel: Wheel::Upper,
+                        scale: 2.0
+                    },
+                    1001,
+                    1
+                ),
+                Fault::new(
+                    FaultKind::CountStopped {
+                        wheel: Wheel::Upper
+                    },
+                    1,
+                    u64::MAX
+                ),
+            ]
+        );
+        assert_eq!(s.plant_faults().len(), 1);
     }
 
     #[test]
