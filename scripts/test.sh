@@ -17,6 +17,8 @@ missing=()
 for package in libopenblas-dev coinor-csdp; do
     dpkg -s "$package" >/dev/null 2>&1 || missing+=("$package")
 done
+# valgrind: the instruction-count guard (scripts/instruction_guard.sh)
+command -v valgrind >/dev/null 2>&1 || missing+=(valgrind)
 if [ "${#missing[@]}" -gt 0 ]; then
     apt_install "${missing[@]}"
 fi
@@ -46,6 +48,9 @@ step "no_std crates for the microcontroller (thumbv7em-none-eabihf, no default f
 for crate in $(scripts/no_std_crates.sh); do
     cargo build -p "$crate" --no-default-features --target thumbv7em-none-eabihf
 done
+
+step "instruction-count guard: Controller::step and one second of closed loop (callgrind, <= +10%)"
+scripts/instruction_guard.sh
 
 step "replay on an emulated Cortex-M7 (QEMU mps2-an500, both FPU configurations)"
 scripts/target_replay.sh both
