@@ -59,6 +59,17 @@ pub enum UpdateSigmas {
     /// filterpy 1.4.5: `update` reuses the propagated points `f(chi_i)` of `predict`. Their
     /// spread does not contain `Q`, so for a linear model `S` lacks `H Q H^T`.
     ReusePropagated,
+    /// [`UpdateSigmas::Redraw`] without the work a linear update does not need: `predict`
+    /// neither factors `P_prior` nor draws points from it. [`Ukf::update`] draws the
+    /// Redraw points itself (factoring `(n + lambda) P_prior` with the recovery policy,
+    /// errors then at [`Stage::SigmaPoints`]); [`Ukf::update_linear`] uses `P_prior` as it
+    /// is and needs no factor at all; a following `predict` (no update in between) factors
+    /// `P_prior` as its step 1. Results are bit-identical to `Redraw` whenever `P_prior`
+    /// factors without a repair (the normal case). When it would need one, `Redraw` repairs
+    /// it in `predict`; here `update_linear` works with the unrepaired `P_prior` and the
+    /// repair applies to the posterior it factors. One Cholesky factorization and one set of
+    /// points fewer per predict-update cycle with a linear measurement.
+    Deferred,
 }
 
 /// Automatic repair of a covariance whose Cholesky factorization fails.
@@ -168,6 +179,9 @@ pub struct Ukf<const N: usize, const M: usize> {
     /// exactly what factoring the current `p` would give, with no repair).
     factor: SMatrix<f64, N, N>,
     factor_valid: bool,
+    /// `P` is the prior of a [`UpdateSigmas::Deferred`] predict, not factored: a linear
+    /// update takes it as it is.
+    p_deferred: bool,
     y: SVector<f64, M>,
     s: SMatrix<f64, M, M>,
     k: SMatrix<f64, N, M>,
@@ -227,6 +241,7 @@ impl<const N: usize, const M: usize> Ukf<N, M> {
             sigmas_from_p: false,
             factor: SMatrix::zeros(),
             factor_valid: false,
+            p_deferred: false,
             y: SVector::zeros(),
             s: SMatrix::zeros(),
             k: SMatrix::zeros(),
@@ -440,6 +455,7 @@ impl<const N: usize, const M: usize> Ukf<N, M> {
         self.p = symmetrized(&self.p);
         self.sigmas_valid = false;
         self.factor_valid = false;
+        self.p_deferred = false;
     }
 
     /// Adds `eps I` to the current covariance (invalidates pending sigma points). Use after
@@ -455,6 +471,7 @@ impl<const N: usize, const M: usize> Ukf<N, M> {
         self.p += SMatrix::<f64, N, N>::identity() * eps;
         self.sigmas_valid = false;
         self.factor_valid = false;
+        self.p_deferred = false;
         Ok(())
     }
 
@@ -469,6 +486,7 @@ impl<const N: usize, const M: usize> Ukf<N, M> {
         self.p = p0;
         self.sigmas_valid = false;
         self.factor_valid = false;
+        self.p_deferred = false;
         Ok(())
     }
 
@@ -478,6 +496,7 @@ impl<const N: usize, const M: usize> Ukf<N, M> {
         self.p = p;
         self.sigmas_valid = false;
         self.factor_valid = false;
+        self.p_deferred = false;
     }
 
     /// Replaces the current state (clamped to the bounds, if any). Invalidates pending
@@ -502,7 +521,8 @@ impl<const N: usize, const M: usize> Ukf<N, M> {
     ///    `P_prior = sum Wc_i (f_i - x_prior)(f_i - x_prior)^T + Q`;
     /// 4. clamp `x_prior` to the bounds (if any);
     /// 5. [`UpdateSigmas::Redraw`]: redraw sigma points from `(x_prior, P_prior)` for
-    ///    `update`; [`UpdateSigmas::ReusePropagated`]: keep the `f_i`.
+    ///    `update`; [`UpdateSigmas::ReusePropagated`]: keep the `f_i`;
+    ///    [`UpdateSigmas::Deferred`]: nothing (the update draws what it needs).
     ///
     /// On success `x = x_prior`, `P = P_prior`.
     ///
@@ -552,6 +572,8 @@ impl<const N: usize, const M: usize> Ukf<N, M> {
         let x_prior = self.clamp(&x_prior);
         let mut rec_prior = Recovery::None;
         // commit (after the last fallible step)
+        let mut sigmas_valid = true;
+        let mut p_deferred = false;
         match self.update_sigmas {
             UpdateSigmas::Redraw => {
                 let (repaired, l2, rec) = self.factor(&p_prior, Stage::PriorSigmaPoints)?;
@@ -568,11 +590,18 @@ impl<const N: usize, const M: usize> Ukf<N, M> {
                 self.p = p_prior;
                 self.factor_valid = false;
             }
+            UpdateSigmas::Deferred => {
+                self.p = p_prior;
+                self.factor_valid = false;
+                sigmas_valid = false;
+                p_deferred = true;
+            }
         }
         self.x = x_prior;
         self.x_prior = x_prior;
         self.p_prior = self.p;
-        self.sigmas_valid = true;
+        self.sigmas_valid = sigmas_valid;
+        self.p_deferred = p_deferred;
         Ok(PredictReport {
             recovery: rec_post.max(rec_prior),
         })
@@ -682,7 +711,17 @@ impl<const N: usize, const M: usize> Ukf<N, M> {
         if self.sigmas_valid && !self.sigmas_from_p {
             return self.update(&LinearMeasurement(h), z);
         }
-        let (fresh, rec_base) = self.stale_base()?;
+        // a deferred prior is used as it is (no factor needed)
+        let (fresh, rec_base) = if self.p_deferred {
+            if !all_finite(&self.x) {
+                return Err(UkfError::NonFinite {
+                    stage: Stage::SigmaPoints,
+                });
+            }
+            (None, Recovery::None)
+        } else {
+            self.stale_base()?
+        };
         let z_pred = h * self.x;
         if !all_finite(h) || !all_finite(&z_pred) {
             return Err(UkfError::NonFinite {
@@ -759,6 +798,7 @@ impl<const N: usize, const M: usize> Ukf<N, M> {
                 self.p = p_base;
                 self.factor = l;
                 self.factor_valid = true;
+                self.p_deferred = false;
             }
             self.x_post = self.x;
             self.p_post = self.p;
@@ -796,6 +836,7 @@ impl<const N: usize, const M: usize> Ukf<N, M> {
         self.p = p_new;
         self.factor = l_new;
         self.factor_valid = true;
+        self.p_deferred = false;
         self.x_post = x_new;
         self.p_post = p_new;
         self.y = y;

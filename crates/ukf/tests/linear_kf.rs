@@ -285,3 +285,53 @@ fn update_linear_repairs_a_stale_covariance_like_update() {
     assert_rel(lin.x(), ukf.x(), 1e-12, 1.0, "posterior state");
     assert_rel(lin.p(), ukf.p(), 1e-12, 1.0, "posterior covariance");
 }
+
+/// `UpdateSigmas::Deferred` computes what `Redraw` does, bit for bit, on a covariance that
+/// needs no repair: with `update_linear`, with `update`, after two predicts in a row and
+/// after a gated-out measurement.
+#[test]
+fn deferred_mode_is_redraw_bit_for_bit() {
+    let model = Linear { damping: 0.05 };
+    let h = model.h_mat();
+    let x0 = Vector4::new(1.0, 0.5, -2.0, 0.0);
+    let p0 = Matrix4::from_diagonal(&Vector4::new(4.0, 1.0, 4.0, 1.0));
+    let mut redraw = Ukf::new(x0, p0, linear_q(), linear_r(), MerweParams::DEFAULT).unwrap();
+    redraw.set_nis_gate(Some(13.8)).unwrap();
+    let mut deferred = redraw;
+    deferred.set_update_sigmas(ukf::UpdateSigmas::Deferred);
+    let mut rng = Rng::new(7);
+    let mut rejected = 0;
+    for step in 0..600 {
+        let u = Vector2::new(rng.range(-2.0, 2.0), rng.range(-2.0, 2.0));
+        for _ in 0..(1 + usize::from(step % 11 == 3)) {
+            let a = redraw.predict(&model, &u, 0.02).unwrap();
+            let b = deferred.predict(&model, &u, 0.02).unwrap();
+            assert_eq!(a, b, "step {step}");
+            assert_eq!(redraw.x(), deferred.x(), "step {step}");
+            assert_eq!(redraw.p(), deferred.p(), "step {step}");
+        }
+        let mut z = h * redraw.x() + Vector2::new(rng.normal(), rng.normal()) * 0.2;
+        if step % 29 == 28 {
+            z += Vector2::new(8.0, -8.0);
+        }
+        let (a, b) = if step % 2 == 0 {
+            (
+                redraw.update_linear(&h, &z).unwrap(),
+                deferred.update_linear(&h, &z).unwrap(),
+            )
+        } else {
+            (
+                redraw.update(&model, &z).unwrap(),
+                deferred.update(&model, &z).unwrap(),
+            )
+        };
+        assert_eq!(a, b, "step {step}");
+        rejected += usize::from(!a.accepted);
+        assert_eq!(redraw.x(), deferred.x(), "step {step}");
+        assert_eq!(redraw.p(), deferred.p(), "step {step}");
+        assert_eq!(redraw.x_post(), deferred.x_post(), "step {step}");
+        assert_eq!(redraw.p_post(), deferred.p_post(), "step {step}");
+        assert_eq!(redraw.kalman_gain(), deferred.kalman_gain(), "step {step}");
+    }
+    assert!(rejected > 5, "the gate was exercised ({rejected})");
+}

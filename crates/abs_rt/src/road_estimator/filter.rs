@@ -3,7 +3,7 @@
 //! measurement itself ([`Encoders`]).
 
 use nalgebra::{SMatrix, SVector};
-use ukf::{RecoveryPolicy, Ukf, UkfError, UkfModel};
+use ukf::{RecoveryPolicy, Ukf, UkfError, UkfModel, UpdateSigmas};
 
 use super::model::{
     H_BOTH_ENCODERS, H_UPPER_ENCODER, IDX_TH1, IDX_TH2, ProcessModel, STATE_DIM, StateMatrix,
@@ -72,6 +72,8 @@ fn configured<const M: usize>(
         .map_err(EstimatorError::Filter)?;
     f.set_nis_gate(params.nis_gate)
         .map_err(EstimatorError::Filter)?;
+    // the update is linear (`update_linear`): the redraw's factor of the prior is not needed
+    f.set_update_sigmas(UpdateSigmas::Deferred);
     f.set_recovery_policy(RecoveryPolicy::SymmetrizeAndJitter {
         jitter: REPAIR_JITTER,
     })
