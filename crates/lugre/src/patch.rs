@@ -46,13 +46,14 @@ pub(crate) fn decay_terms(w: f64) -> (f64, f64, f64) {
     }
 }
 
-/// `exp(-w) - 1` for `w >= SERIES_BELOW` (the closed forms), through `exp` (about twice as
-/// fast as `expm1`): for `w <= ln 2` the subtraction is exact (Sterbenz, `exp(-w)` in
-/// `[1/2, 1]`) and the only error is that of `exp`, at most `2^-53` absolute, i.e. at most
-/// `2^-53 / (1 - exp(-0.05)) = 2.3e-15` relative at the switch; for larger `w` the result is
-/// below `-1/2` and correctly rounded from `exp`'s result.
+/// `exp(-w) - 1` for `w >= SERIES_BELOW` (the closed forms), through [`crate::exp::exp`]
+/// (about twice as fast as `expm1`, and without `libm::exp`'s division): for `w <= ln 2` the
+/// subtraction is exact (Sterbenz, `exp(-w)` in `[1/2, 1]`) and the only error is that of
+/// `exp`, at most 0.511 ulp of a number below 1, i.e. `0.511 * 2^-53` absolute, at most
+/// `0.511 * 2^-53 / (1 - exp(-0.05)) = 1.2e-15` relative at the switch; for larger `w` the
+/// result is below `-1/2` and correctly rounded from `exp`'s result.
 fn exp_minus_one_of_neg(w: f64) -> f64 {
-    libm::exp(-w) - 1.0
+    crate::exp::exp(-w) - 1.0
 }
 
 /// `patch_fill(w) / w` by its series: 1/2 - w/6 + w^2/24 - w^3/120 + ...

@@ -25,15 +25,14 @@ pub(crate) fn cholesky_lower_scaled<const D: usize>(
 ) -> Option<SMatrix<f64, D, D>> {
     // column-major storage: a[c][r] is entry (r, c)
     let a = &a.data.0;
-    // u[i][k] = L(i, k) (row i of L), which is column i of U = L^T: the storage of U
+    // u[i][k] = L(i, k) (row i of L), which is column i of U = L^T: the storage of U.
+    // Plain index loops over the const dimension (fully unrolled for small D); every entry
+    // is the same sequence of operations as the textbook column-by-column factorization.
     let mut u = [[0.0f64; D]; D];
     for j in 0..D {
         let mut d = a[j][j] * scale;
-        {
-            let lj = &u[j];
-            for v in lj.iter().take(j) {
-                d -= *v * *v;
-            }
+        for k in 0..j {
+            d -= u[j][k] * u[j][k];
         }
         // rejects d <= 0, NaN and +inf
         if !positive_finite(d) {
@@ -41,18 +40,23 @@ pub(crate) fn cholesky_lower_scaled<const D: usize>(
         }
         let ljj = libm::sqrt(d);
         u[j][j] = ljj;
-        let (head, tail) = u.split_at_mut(j + 1);
-        let lj = &head[j];
-        for (li, ai) in tail.iter_mut().zip(a.iter().skip(j + 1)) {
+        for i in (j + 1)..D {
             // entry (j, i) of the upper triangle
-            let mut s = ai[j] * scale;
-            for (x, y) in li.iter().zip(lj.iter()).take(j) {
-                s -= *x * *y;
+            let mut s = a[i][j] * scale;
+            for k in 0..j {
+                s -= u[i][k] * u[j][k];
             }
-            li[j] = s / ljj;
+            u[i][j] = s / ljj;
         }
     }
-    Some(SMatrix::from_data(nalgebra::ArrayStorage(u)).transpose())
+    // L = U^T, column-major: column k of L holds L(i, k) = u[i][k]
+    let mut l = [[0.0f64; D]; D];
+    for k in 0..D {
+        for i in k..D {
+            l[k][i] = u[i][k];
+        }
+    }
+    Some(SMatrix::from_data(nalgebra::ArrayStorage(l)))
 }
 
 /// Solves `L L^T X = B` for `X` given the lower Cholesky factor `L`.
@@ -105,7 +109,17 @@ pub(crate) fn positive_finite(v: f64) -> bool {
 
 /// All entries finite.
 pub(crate) fn all_finite<const R: usize, const C: usize>(a: &SMatrix<f64, R, C>) -> bool {
-    a.as_slice().iter().all(|v| v.is_finite())
+    all_finite_slice(a.as_slice())
+}
+
+/// All entries finite, without a branch per entry: `v * 0` is `0` for a finite `v` and NaN
+/// for an infinity or a NaN, and a NaN anywhere makes the sum NaN.
+pub(crate) fn all_finite_slice(v: &[f64]) -> bool {
+    let mut acc = 0.0;
+    for x in v {
+        acc += *x * 0.0;
+    }
+    acc == 0.0
 }
 
 /// Largest absolute entry (0 for an empty matrix).

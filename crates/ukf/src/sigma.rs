@@ -3,7 +3,7 @@
 use nalgebra::{SMatrix, SVector};
 
 use crate::error::{Param, Stage, UkfError};
-use crate::linalg::{cholesky_lower, positive_finite};
+use crate::linalg::{all_finite_slice, cholesky_lower, positive_finite};
 
 /// Parameters of the scaled sigma points of van der Merwe (filterpy
 /// `MerweScaledSigmaPoints(n, alpha, beta, kappa)`).
@@ -151,7 +151,7 @@ impl<const D: usize, const N: usize> SigmaPoints<D, N> {
 
     /// Every coordinate of every point is finite.
     pub(crate) fn all_finite(&self) -> bool {
-        let fin = |c: &[f64]| c.iter().all(|v| v.is_finite());
+        let fin = all_finite_slice;
         fin(self.center.as_slice()) && fin(self.plus.as_slice()) && fin(self.minus.as_slice())
     }
 
@@ -260,10 +260,13 @@ impl<const D: usize, const N: usize> SigmaPoints<D, N> {
     /// residual): `(mean, sum Wc_i (chi_i - mean)(chi_i - mean)^T + noise)`.
     ///
     /// The deviations are computed once and shared by both factors of the outer products.
-    /// Only the upper triangle of the sum is accumulated and then mirrored: entry `(i, j)`
-    /// and entry `(j, i)` are the same sum of the same products (`d_i d_j = d_j d_i` exactly
-    /// in IEEE arithmetic), so the result is bit-identical to accumulating the full square.
-    /// `noise` is added entry by entry (it need not be exactly symmetric).
+    /// All points but the centre have the same weight `Wi`, so their outer products are
+    /// summed first and weighted once: entry `(i, j)` is
+    /// `noise + (d0_i d0_j) Wc0 + (sum_k d_ki d_kj) Wi` (the sum in point order), one
+    /// multiplication per point and entry fewer than weighting every product (filterpy's
+    /// `Wc_i (d d^T)`); the two agree to rounding. Only the upper triangle is accumulated
+    /// and then mirrored (`d_i d_j = d_j d_i` exactly in IEEE arithmetic). `noise` is added
+    /// entry by entry (it need not be exactly symmetric).
     pub(crate) fn transform(
         &self,
         w: &MerweWeights,
@@ -271,29 +274,26 @@ impl<const D: usize, const N: usize> SigmaPoints<D, N> {
     ) -> (SVector<f64, D>, SMatrix<f64, D, D>) {
         let mean = self.mean(w);
         let (d0, dp, dm) = self.deviations(&mean);
-        // acc[j][i] = entry (i, j) for i <= j (column-major, upper triangle), each entry
-        // summed in point order
+        // acc[j][i] = sum over the points 1 ..= 2N of d_i d_j, for i <= j (column-major,
+        // upper triangle), summed in point order
         let mut acc = [[0.0; D]; D];
-        for (j, aj) in acc.iter_mut().enumerate() {
-            let dj = d0[j];
-            for (aij, di) in aj.iter_mut().zip(d0.iter()).take(j + 1) {
-                *aij = (*di * dj) * w.wc0;
-            }
-        }
         for d in dp.iter().chain(dm.iter()) {
             for (j, aj) in acc.iter_mut().enumerate() {
                 let dj = d[j];
                 for (aij, di) in aj.iter_mut().zip(d.iter()).take(j + 1) {
-                    *aij += (*di * dj) * w.wi;
+                    *aij += *di * dj;
                 }
             }
         }
         // c[j][i] = entry (i, j)
         let mut c = noise.data.0;
         for j in 0..D {
-            for i in 0..D {
-                let a = if i <= j { acc[j][i] } else { acc[i][j] };
-                c[j][i] += a;
+            for i in 0..=j {
+                let v = (d0[i] * d0[j]) * w.wc0 + acc[j][i] * w.wi;
+                c[j][i] += v;
+                if i != j {
+                    c[i][j] += v;
+                }
             }
         }
         (mean, SMatrix::from_data(nalgebra::ArrayStorage(c)))

@@ -190,7 +190,9 @@ impl ProcessModel {
             return sigmas.map(|x| self.transition(x, duty));
         }
         let xc = &sigmas.center;
-        let (center, first_c) = self.step_exact_with(xc, duty, None);
+        // the actuator's target torque is the same for every point
+        let target = self.p.actuator.static_torque_nm(duty);
+        let (center, first_c) = self.step_exact_with(xc, target, None);
         let key_c = first_c.key;
         let torque_c = xc[IDX_TORQUE].to_bits();
         let dt = self.p.period_s;
@@ -208,9 +210,9 @@ impl ProcessModel {
                     out[IDX_TH2] = x[IDX_TH2] + dt * 0.5 * (w2_0 + center[IDX_W2]);
                     return out.data.0[0];
                 }
-                return self.step_exact_with(&x, duty, Some(&first_c)).0.data.0[0];
+                return self.step_exact_with(&x, target, Some(&first_c)).0.data.0[0];
             }
-            self.step_exact_with(&x, duty, None).0.data.0[0]
+            self.step_exact_with(&x, target, None).0.data.0[0]
         };
         let mut plus = SMatrix::<f64, STATE_DIM, STATE_DIM>::zeros();
         let mut minus = SMatrix::<f64, STATE_DIM, STATE_DIM>::zeros();
@@ -238,16 +240,18 @@ impl ProcessModel {
     }
 
     fn step_exact(&self, x: &StateVector, duty: f64) -> StateVector {
-        self.step_exact_with(x, duty, None).0
+        let target = self.p.actuator.static_torque_nm(duty);
+        self.step_exact_with(x, target, None).0
     }
 
-    /// `step_exact`, optionally with the first bristle step already known (`reuse`, valid
-    /// if its key equals this state's), returning the first bristle step too.
+    /// `step_exact` with the actuator's target torque `b(duty)`, optionally with the first
+    /// bristle step already known (`reuse`, valid if its key equals this state's), returning
+    /// the first bristle step too.
     #[inline(always)]
     fn step_exact_with(
         &self,
         x: &StateVector,
-        duty: f64,
+        target: f64,
         reuse: Option<&FirstPass>,
     ) -> (StateVector, FirstPass) {
         let p = &self.p;
@@ -259,7 +263,6 @@ impl ProcessModel {
         let w1_0 = nonneg(x[IDX_W1]);
         let w2_0 = nonneg(x[IDX_W2]);
         // actuator, exact
-        let target = p.actuator.static_torque_nm(duty);
         let m0 = x[IDX_TORQUE];
         let m_end = self.act_lag.capacity_end(m0, target);
         let cap_mean = nonneg(self.act_lag.capacity_mean(m0, target));
