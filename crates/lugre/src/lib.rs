@@ -1,10 +1,11 @@
 //! # LuGre tire/road friction for the ABS laboratory rig
 //!
 //! `#![no_std]`, no `alloc`, `f64` throughout. Every transcendental function goes through
-//! [`libm`] explicitly, or, for the `exp` of the bristle step's hot path (Stribeck curve,
-//! patch and bristle decays), through the table-driven [`exp::exp`] (at most 0.511 ulp,
-//! plain `f64` arithmetic), so that results are bit-identical on the host and on a
-//! microcontroller, whatever features the workspace unifies.
+//! [`libm`] explicitly, or, on the bristle step's hot path, through [`fmath`]: its
+//! table-driven `exp` (at most 0.511 ulp, for the Stribeck curve and the patch and bristle
+//! decays) and its correctly rounded `sqrt` (the Stribeck curve), plain `f64` arithmetic, so
+//! that results are bit-identical on the host and on a microcontroller, whatever features
+//! the workspace unifies.
 //!
 //! The model is the LuGre tire friction model of section 3.1 of the seed paper
 //! (Eq. 1-4) with the corrections of `shared/seed/ERRATA.md` (items 1-3, 14).
@@ -38,14 +39,12 @@
 //! * [`DynamicModel`]: the point-contact model of Eq. (1)-(2) and Canudas-de-Wit's average
 //!   lumped model with its `kappa` term (ERRATA 3), with an exact exponential bristle update.
 //! * [`curve`]: mu-lambda curves and peak search, without allocation.
-//! * [`exp`]: a division-free `exp` with a documented error bound, for the hot path.
 #![no_std]
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
 
 pub mod curve;
 mod dynamic;
-pub mod exp;
 mod params;
 mod patch;
 mod steady;
@@ -65,11 +64,11 @@ pub fn stribeck_g(params: &LugreParams, v_rel_m_s: f64) -> f64 {
     let ratio = libm::fabs(v_rel_m_s * (1.0 / params.stribeck_speed_m_s));
     // beta = 0.5 is the common case; sqrt is exact where pow is only faithfully rounded.
     let shape = if params.stribeck_exponent == 0.5 {
-        libm::sqrt(ratio)
+        fmath::sqrt(ratio)
     } else {
         libm::pow(ratio, params.stribeck_exponent)
     };
-    params.mu_coulomb + (params.mu_static - params.mu_coulomb) * exp::exp(-shape)
+    params.mu_coulomb + (params.mu_static - params.mu_coulomb) * fmath::exp(-shape)
 }
 
 #[cfg(test)]

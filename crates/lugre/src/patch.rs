@@ -46,14 +46,14 @@ pub(crate) fn decay_terms(w: f64) -> (f64, f64, f64) {
     }
 }
 
-/// `exp(-w) - 1` for `w >= SERIES_BELOW` (the closed forms), through [`crate::exp::exp`]
+/// `exp(-w) - 1` for `w >= SERIES_BELOW` (the closed forms), through [`fmath::exp`]
 /// (about twice as fast as `expm1`, and without `libm::exp`'s division): for `w <= ln 2` the
 /// subtraction is exact (Sterbenz, `exp(-w)` in `[1/2, 1]`) and the only error is that of
 /// `exp`, at most 0.511 ulp of a number below 1, i.e. `0.511 * 2^-53` absolute, at most
 /// `0.511 * 2^-53 / (1 - exp(-0.05)) = 1.2e-15` relative at the switch; for larger `w` the
 /// result is below `-1/2` and correctly rounded from `exp`'s result.
 fn exp_minus_one_of_neg(w: f64) -> f64 {
-    crate::exp::exp(-w) - 1.0
+    fmath::exp(-w) - 1.0
 }
 
 /// `patch_fill(w) / w` by its series: 1/2 - w/6 + w^2/24 - w^3/120 + ...

@@ -38,7 +38,8 @@ pub(crate) fn cholesky_lower_scaled<const D: usize>(
         if !positive_finite(d) {
             return None;
         }
-        let ljj = libm::sqrt(d);
+        // correctly rounded either way; fmath's is the FPU's on 32-bit Arm
+        let ljj = fmath::sqrt(d);
         u[j][j] = ljj;
         for i in (j + 1)..D {
             // entry (j, i) of the upper triangle

@@ -574,7 +574,7 @@ impl RoadEstimator {
         EstimatorOutput {
             road_alpha: alpha,
             road_alpha_std: if var_alpha > 0.0 {
-                libm::sqrt(var_alpha)
+                fmath::sqrt(var_alpha)
             } else {
                 0.0
             },

@@ -1,4 +1,4 @@
-//! `exp` for the friction model's hot path: the table-driven algorithm of ARM's
+//! `exp` for the friction model's hot path (`lugre`'s bristle step): the table-driven algorithm of ARM's
 //! optimized-routines / musl (Szabolcs Nagy, 2018; `src/math/exp.c`, `exp_data.c`), a
 //! division-free alternative to `libm::exp` (the FreeBSD algorithm, which divides).
 //!
