@@ -828,17 +828,28 @@ impl<const N: usize, const M: usize> Ukf<N, M> {
             });
         }
         let x_new = self.clamp(&x_new);
-        let (repaired, l_new, rec_post) = self.factor(&p_new, Stage::Posterior)?;
-        let p_new = repaired.unwrap_or(p_new);
+        // the common case first, without the repair's (matrix, factor, repair) tuple: the
+        // same factor as `self.factor`, whose finiteness check `p_new` has just passed
+        let rec_post = match cholesky_lower_scaled(&p_new, self.weights.n_plus_lambda) {
+            Some(l_new) => {
+                self.p = p_new;
+                self.factor = l_new;
+                Recovery::None
+            }
+            None => {
+                let (repaired, l_new, rec_post) = self.factor(&p_new, Stage::Posterior)?;
+                self.p = repaired.unwrap_or(p_new);
+                self.factor = l_new;
+                rec_post
+            }
+        };
 
-        // commit
+        // commit (`p` and `factor` above, after the last fallible step)
         self.x = x_new;
-        self.p = p_new;
-        self.factor = l_new;
         self.factor_valid = true;
         self.p_deferred = false;
         self.x_post = x_new;
-        self.p_post = p_new;
+        self.p_post = self.p;
         self.y = y;
         self.s = s;
         self.k = k;

@@ -553,7 +553,8 @@ impl RoadEstimator {
 
     fn output(&self, nis: Option<f64>, mut health: EstimatorHealth) -> EstimatorOutput {
         let x = self.state();
-        let p = self.covariance();
+        // borrowed: copied once, into the output
+        let p = self.filter.get().covariance();
         let prm = self.params();
         let r = &prm.rig;
         let alpha = x[IDX_ALPHA];
@@ -584,7 +585,7 @@ impl RoadEstimator {
             normal_force_n: loads.normal_force_n,
             lower_accel_rad_s2: loads.lower_accel_rad_s2,
             state: EstimatedState::from_vector(&x),
-            covariance: p,
+            covariance: *p,
             nis,
             health,
         }

@@ -200,7 +200,7 @@ impl ProcessModel {
         let w2_0 = nonneg(xc[IDX_W2]);
         let one = |col: &[f64; STATE_DIM]| -> [f64; STATE_DIM] {
             let x = StateVector::from(*col);
-            if self.first_pass_key(&x) == key_c {
+            if same_key(&self.first_pass_key(&x), &key_c) {
                 if x[IDX_TORQUE].to_bits() == torque_c {
                     // only the angles differ: same expressions as `step_exact`
                     let mut out = center;
@@ -278,7 +278,7 @@ impl ProcessModel {
             w2_0.to_bits(),
             alpha.to_bits(),
         ];
-        let mut first: Option<BristleStep> = reuse.filter(|f| f.key == key).map(|f| f.bristle);
+        let mut first: Option<BristleStep> = reuse.filter(|f| same_key(&f.key, &key)).map(|f| f.bristle);
         // overwritten by the first pass
         let mut first_out = BristleStep {
             z_end_m: z0,
@@ -372,6 +372,13 @@ impl ProcessModel {
 struct FirstPass {
     key: [u64; 4],
     bristle: BristleStep,
+}
+
+/// `a == b` for first-pass keys, element by element (an array comparison of `[u64; 4]`
+/// becomes a byte-wise `memcmp` call on a 32-bit core).
+#[inline(always)]
+fn same_key(a: &[u64; 4], b: &[u64; 4]) -> bool {
+    a[0] == b[0] && a[1] == b[1] && a[2] == b[2] && a[3] == b[3]
 }
 
 /// `max(v, 0)` that maps NaN to NaN (so that the filter detects it) and never panics.
