@@ -558,16 +558,18 @@ impl<const N: usize, const M: usize> Ukf<N, M> {
             points_from_factor(&self.x, &l)
         };
         let propagated = model.f_sigma_points(&sigmas, u, dt);
-        if !propagated.all_finite() {
-            return Err(UkfError::NonFinite {
-                stage: Stage::ProcessModel,
-            });
-        }
-        let (x_prior, p_prior) = propagated.transform(&self.weights, &self.q);
+        let mut p_prior = self.q;
+        let x_prior = propagated.transform_into(&self.weights, &mut p_prior);
         if !all_finite(&x_prior) || !all_finite(&p_prior) {
-            return Err(UkfError::NonFinite {
-                stage: Stage::Prior,
-            });
+            // Every weight of the mean is nonzero or, for `Wm0 = 0`, turns an infinity or a
+            // NaN into a NaN (`0 inf = NaN`): a non-finite point always makes the mean
+            // non-finite, so the points need checking only here.
+            let stage = if propagated.all_finite() {
+                Stage::Prior
+            } else {
+                Stage::ProcessModel
+            };
+            return Err(UkfError::NonFinite { stage });
         }
         let x_prior = self.clamp(&x_prior);
         let mut rec_prior = Recovery::None;

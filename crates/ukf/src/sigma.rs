@@ -272,6 +272,18 @@ impl<const D: usize, const N: usize> SigmaPoints<D, N> {
         w: &MerweWeights,
         noise: &SMatrix<f64, D, D>,
     ) -> (SVector<f64, D>, SMatrix<f64, D, D>) {
+        let mut cov = *noise;
+        let mean = self.transform_into(w, &mut cov);
+        (mean, cov)
+    }
+
+    /// [`SigmaPoints::transform`] with `noise` in `cov`, which receives the covariance
+    /// (no copy of the matrix); returns the mean.
+    pub(crate) fn transform_into(
+        &self,
+        w: &MerweWeights,
+        cov: &mut SMatrix<f64, D, D>,
+    ) -> SVector<f64, D> {
         let mean = self.mean(w);
         let (d0, dp, dm) = self.deviations(&mean);
         // acc[j][i] = sum over the points 1 ..= 2N of d_i d_j, for i <= j (column-major,
@@ -286,7 +298,7 @@ impl<const D: usize, const N: usize> SigmaPoints<D, N> {
             }
         }
         // c[j][i] = entry (i, j)
-        let mut c = noise.data.0;
+        let c = &mut cov.data.0;
         for j in 0..D {
             for i in 0..=j {
                 let v = (d0[i] * d0[j]) * w.wc0 + acc[j][i] * w.wi;
@@ -296,7 +308,7 @@ impl<const D: usize, const N: usize> SigmaPoints<D, N> {
                 }
             }
         }
-        (mean, SMatrix::from_data(nalgebra::ArrayStorage(c)))
+        mean
     }
 }
 
