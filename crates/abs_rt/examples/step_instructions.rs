@@ -65,10 +65,9 @@ fn main() {
                 .map(|r| r.delivered.expect("every sample is delivered"))
                 .collect();
             assert_eq!(inputs.len(), total, "the stop ended before the window");
-            let mut controller = Controller::new(ControllerParams::with_kind(
-                ControllerKind::GainScheduled,
-            ))
-            .unwrap();
+            let mut controller =
+                Controller::new(ControllerParams::with_kind(ControllerKind::GainScheduled))
+                    .unwrap();
             for i in &inputs[..WARM_UP_TICKS] {
                 controller.step(i);
             }

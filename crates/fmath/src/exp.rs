@@ -223,7 +223,10 @@ mod tests {
             };
             worst = worst.max(ulps(exp(x), libm::exp(x)));
         }
-        assert!(worst <= 1.0, "largest difference from libm::exp: {worst} ulp");
+        assert!(
+            worst <= 1.0,
+            "largest difference from libm::exp: {worst} ulp"
+        );
     }
 
     #[test]

@@ -180,7 +180,9 @@ impl ProcessModel {
     ///   clamped alpha) are those of the centre (e.g. the torque column) reuses the centre's
     ///   first bristle step.
     ///
-    /// Equality is tested on the bit patterns, so the shortcut never changes a result.
+    /// Equality is tested on the bit patterns, so the shortcut never changes a result. The
+    /// points are stepped pass by pass (every point's first pass, then every second pass),
+    /// which changes only the order in which independent points are computed.
     pub fn transition_sigma_points(
         &self,
         sigmas: &SigmaPoints<STATE_DIM, STATE_DIM>,
@@ -192,51 +194,70 @@ impl ProcessModel {
         let xc = &sigmas.center;
         // the actuator's target torque is the same for every point
         let target = self.p.actuator.static_torque_nm(duty);
-        let (center, first_c) = self.step_exact_with(xc, target, None);
-        let key_c = first_c.key;
-        let torque_c = xc[IDX_TORQUE].to_bits();
         let dt = self.p.period_s;
-        let w1_0 = nonneg(xc[IDX_W1]);
-        let w2_0 = nonneg(xc[IDX_W2]);
-        let one = |col: &[f64; STATE_DIM]| -> [f64; STATE_DIM] {
+        // Pass-major: the first passes of all points, then the second passes. Each point's
+        // operations are exactly those of `step_exact`; only their interleaving changes, so
+        // that consecutive bristle steps (chains of sqrt, exp and divisions) are independent
+        // and overlap in the processor.
+        let mut sc = self.begin_step(xc, target);
+        self.step_pass(&mut sc, None, true);
+        let torque_c = xc[IDX_TORQUE].to_bits();
+        let points: [[f64; STATE_DIM]; 2 * STATE_DIM] = core::array::from_fn(|i| {
+            if i < STATE_DIM {
+                sigmas.plus.data.0[i]
+            } else {
+                sigmas.minus.data.0[i - STATE_DIM]
+            }
+        });
+        // `None`: only the angles differ from the centre (its result with its own angles)
+        let mut steps: [Option<Step>; 2 * STATE_DIM] = [None; 2 * STATE_DIM];
+        for (step, col) in steps.iter_mut().zip(points.iter()) {
             let x = StateVector::from(*col);
-            if same_key(&self.first_pass_key(&x), &key_c) {
+            let mut st = self.begin_step(&x, target);
+            if same_key(&st.key, &sc.key) {
                 if x[IDX_TORQUE].to_bits() == torque_c {
+                    continue;
+                }
+                self.step_pass(&mut st, Some(sc.first), true);
+            } else {
+                self.step_pass(&mut st, None, true);
+            }
+            *step = Some(st);
+        }
+        self.step_pass(&mut sc, None, false);
+        for st in steps.iter_mut().flatten() {
+            self.step_pass(st, None, false);
+        }
+        let center = self.finish_step(xc, &sc);
+        let (w1_0, w2_0) = (sc.w1_0, sc.w2_0);
+        let one = |col: &[f64; STATE_DIM], step: &Option<Step>| -> [f64; STATE_DIM] {
+            let x = StateVector::from(*col);
+            match step {
+                Some(st) => self.finish_step(&x, st).data.0[0],
+                None => {
                     // only the angles differ: same expressions as `step_exact`
                     let mut out = center;
                     // the raw alpha (the key holds the clamped one) is carried along
                     out[IDX_ALPHA] = x[IDX_ALPHA];
                     out[IDX_TH1] = x[IDX_TH1] + dt * 0.5 * (w1_0 + center[IDX_W1]);
                     out[IDX_TH2] = x[IDX_TH2] + dt * 0.5 * (w2_0 + center[IDX_W2]);
-                    return out.data.0[0];
+                    out.data.0[0]
                 }
-                return self.step_exact_with(&x, target, Some(&first_c)).0.data.0[0];
             }
-            self.step_exact_with(&x, target, None).0.data.0[0]
         };
         let mut plus = SMatrix::<f64, STATE_DIM, STATE_DIM>::zeros();
         let mut minus = SMatrix::<f64, STATE_DIM, STATE_DIM>::zeros();
-        for (out, col) in plus.data.0.iter_mut().zip(sigmas.plus.data.0.iter()) {
-            *out = one(col);
+        for (i, out) in plus.data.0.iter_mut().enumerate() {
+            *out = one(&points[i], &steps[i]);
         }
-        for (out, col) in minus.data.0.iter_mut().zip(sigmas.minus.data.0.iter()) {
-            *out = one(col);
+        for (i, out) in minus.data.0.iter_mut().enumerate() {
+            *out = one(&points[STATE_DIM + i], &steps[STATE_DIM + i]);
         }
         SigmaPoints {
             center,
             plus,
             minus,
         }
-    }
-
-    /// Bit patterns of the inputs of the first bristle step of `step_exact`.
-    fn first_pass_key(&self, x: &StateVector) -> [u64; 4] {
-        [
-            x[IDX_Z].to_bits(),
-            nonneg(x[IDX_W1]).to_bits(),
-            nonneg(x[IDX_W2]).to_bits(),
-            self.friction_alpha(x[IDX_ALPHA]).to_bits(),
-        ]
     }
 
     fn step_exact(&self, x: &StateVector, duty: f64) -> StateVector {
@@ -254,10 +275,25 @@ impl ProcessModel {
         target: f64,
         reuse: Option<&FirstPass>,
     ) -> (StateVector, FirstPass) {
-        let p = &self.p;
-        let r = &p.rig;
-        let dt = p.period_s;
-        let model: DynamicModel = p.friction_model;
+        let mut s = self.begin_step(x, target);
+        let first = reuse
+            .filter(|f| same_key(&f.key, &s.key))
+            .map(|f| f.bristle);
+        self.step_pass(&mut s, first, true);
+        self.step_pass(&mut s, None, false);
+        (
+            self.finish_step(x, &s),
+            FirstPass {
+                key: s.key,
+                bristle: s.first,
+            },
+        )
+    }
+
+    /// The part of `step_exact` before its two passes: the clamped inputs and the exact
+    /// actuator.
+    #[inline(always)]
+    fn begin_step(&self, x: &StateVector, target: f64) -> Step {
         let alpha = self.friction_alpha(x[IDX_ALPHA]);
         let z0 = x[IDX_Z];
         let w1_0 = nonneg(x[IDX_W1]);
@@ -266,76 +302,99 @@ impl ProcessModel {
         let m0 = x[IDX_TORQUE];
         let m_end = self.act_lag.capacity_end(m0, target);
         let cap_mean = nonneg(self.act_lag.capacity_mean(m0, target));
-
-        let mut w1_mid = w1_0;
-        let mut w2_mid = w2_0;
-        let mut z_end = z0;
-        let mut w1_new = w1_0;
-        let mut w2_new = w2_0;
-        let key = [
-            z0.to_bits(),
-            w1_0.to_bits(),
-            w2_0.to_bits(),
-            alpha.to_bits(),
-        ];
-        let mut first: Option<BristleStep> = reuse.filter(|f| same_key(&f.key, &key)).map(|f| f.bristle);
-        // overwritten by the first pass
-        let mut first_out = BristleStep {
-            z_end_m: z0,
-            mu_mean: 0.0,
-            rate_per_s: 0.0,
-        };
-        for pass in 0..2 {
-            let bristle = match first.take() {
-                Some(b) => b,
-                None => {
-                    let v_rel = r.lower_radius_m * w2_mid - r.upper_radius_m * w1_mid;
-                    model.advance(&p.lugre, alpha, z0, v_rel, r.upper_radius_m * w1_mid, dt)
-                }
-            };
-            if pass == 0 {
-                first_out = bristle;
-            }
-            let mu = bristle.mu_mean;
-            let held = if w1_0 == 0.0 {
-                self.rig.locked_loads(mu, w2_mid, cap_mean)
-            } else {
-                None
-            };
-            let (w1n, loads) = match held {
-                Some(l) => (0.0, l),
-                None => {
-                    let l = self.rig.turning_loads(mu, w1_mid, w2_mid, cap_mean);
-                    let w1n = w1_0 + dt * l.upper_accel_rad_s2;
-                    if w1n < 0.0 {
-                        // stiction: the wheel stops within the step and the brake holds it
-                        let l2 = self.rig.locked_loads(mu, w2_mid, cap_mean).unwrap_or(l);
-                        (0.0, l2)
-                    } else {
-                        (w1n, l)
-                    }
-                }
-            };
-            z_end = bristle.z_end_m;
-            w1_new = w1n;
-            w2_new = nonneg(w2_0 + dt * loads.lower_accel_rad_s2);
-            w1_mid = 0.5 * (w1_0 + w1_new);
-            w2_mid = 0.5 * (w2_0 + w2_new);
-        }
-        let mut out = *x;
-        out[IDX_Z] = z_end;
-        out[IDX_W1] = w1_new;
-        out[IDX_W2] = w2_new;
-        out[IDX_TORQUE] = m_end;
-        out[IDX_TH1] = x[IDX_TH1] + dt * 0.5 * (w1_0 + w1_new);
-        out[IDX_TH2] = x[IDX_TH2] + dt * 0.5 * (w2_0 + w2_new);
-        (
-            out,
-            FirstPass {
-                key,
-                bristle: first_out,
+        Step {
+            alpha,
+            z0,
+            w1_0,
+            w2_0,
+            m_end,
+            cap_mean,
+            w1_mid: w1_0,
+            w2_mid: w2_0,
+            z_end: z0,
+            w1_new: w1_0,
+            w2_new: w2_0,
+            key: [
+                z0.to_bits(),
+                w1_0.to_bits(),
+                w2_0.to_bits(),
+                alpha.to_bits(),
+            ],
+            // overwritten by the first pass
+            first: BristleStep {
+                z_end_m: z0,
+                mu_mean: 0.0,
+                rate_per_s: 0.0,
             },
-        )
+        }
+    }
+
+    /// One pass of the predictor-corrector of `step_exact` (the bristle step at the mid
+    /// speeds, then the wheels), with the bristle step given if it is known.
+    #[inline(always)]
+    fn step_pass(&self, s: &mut Step, known: Option<BristleStep>, first_pass: bool) {
+        let p = &self.p;
+        let r = &p.rig;
+        let dt = p.period_s;
+        let model: DynamicModel = p.friction_model;
+        let bristle = match known {
+            Some(b) => b,
+            None => {
+                let v_rel = r.lower_radius_m * s.w2_mid - r.upper_radius_m * s.w1_mid;
+                model.advance(
+                    &p.lugre,
+                    s.alpha,
+                    s.z0,
+                    v_rel,
+                    r.upper_radius_m * s.w1_mid,
+                    dt,
+                )
+            }
+        };
+        if first_pass {
+            s.first = bristle;
+        }
+        let (w1_0, w2_0, w1_mid, w2_mid, cap_mean) =
+            (s.w1_0, s.w2_0, s.w1_mid, s.w2_mid, s.cap_mean);
+        let mu = bristle.mu_mean;
+        let held = if w1_0 == 0.0 {
+            self.rig.locked_loads(mu, w2_mid, cap_mean)
+        } else {
+            None
+        };
+        let (w1n, loads) = match held {
+            Some(l) => (0.0, l),
+            None => {
+                let l = self.rig.turning_loads(mu, w1_mid, w2_mid, cap_mean);
+                let w1n = w1_0 + dt * l.upper_accel_rad_s2;
+                if w1n < 0.0 {
+                    // stiction: the wheel stops within the step and the brake holds it
+                    let l2 = self.rig.locked_loads(mu, w2_mid, cap_mean).unwrap_or(l);
+                    (0.0, l2)
+                } else {
+                    (w1n, l)
+                }
+            }
+        };
+        s.z_end = bristle.z_end_m;
+        s.w1_new = w1n;
+        s.w2_new = nonneg(w2_0 + dt * loads.lower_accel_rad_s2);
+        s.w1_mid = 0.5 * (w1_0 + s.w1_new);
+        s.w2_mid = 0.5 * (w2_0 + s.w2_new);
+    }
+
+    /// The state after the two passes of `step_exact`.
+    #[inline(always)]
+    fn finish_step(&self, x: &StateVector, s: &Step) -> StateVector {
+        let dt = self.p.period_s;
+        let mut out = *x;
+        out[IDX_Z] = s.z_end;
+        out[IDX_W1] = s.w1_new;
+        out[IDX_W2] = s.w2_new;
+        out[IDX_TORQUE] = s.m_end;
+        out[IDX_TH1] = x[IDX_TH1] + dt * 0.5 * (s.w1_0 + s.w1_new);
+        out[IDX_TH2] = x[IDX_TH2] + dt * 0.5 * (s.w2_0 + s.w2_new);
+        out
     }
 
     /// Eq. (27): forward Euler (with the same stiction clamp and the actuator in Euler form).
@@ -364,6 +423,27 @@ impl ProcessModel {
         out[IDX_TH2] = x[IDX_TH2] + dt * w2;
         out
     }
+}
+
+/// One point's `step_exact` between its stages (`begin_step`, two `step_pass`,
+/// `finish_step`).
+#[derive(Debug, Clone, Copy)]
+struct Step {
+    alpha: f64,
+    z0: f64,
+    w1_0: f64,
+    w2_0: f64,
+    m_end: f64,
+    cap_mean: f64,
+    w1_mid: f64,
+    w2_mid: f64,
+    z_end: f64,
+    w1_new: f64,
+    w2_new: f64,
+    /// Bit patterns of the first pass's inputs (`z`, clamped speeds, clamped alpha).
+    key: [u64; 4],
+    /// The first pass's bristle step.
+    first: BristleStep,
 }
 
 /// The first bristle step of `step_exact` and the bit patterns of its inputs
