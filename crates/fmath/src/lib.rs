@@ -3,7 +3,7 @@
 //! `#![no_std]`, no `alloc`, plain IEEE `f64` operations without fused multiply-add, so
 //! results are bit-identical on the host and on a microcontroller.
 //!
-//! * [`exp()`]: a table-driven `exp` without division, at most 0.511 ulp (module [`exp`]);
+//! * [`exp()`]: a table-driven `exp` without division, at most 0.511 ulp (module [`mod@exp`]);
 //!   the bristle step of `lugre` calls it three times per friction evaluation.
 //! * [`sqrt()`]: the correctly rounded square root, bit-identical to IEEE 754 `sqrt` (and to
 //!   `libm::sqrt`) everywhere. On x86-64 and aarch64 that is `libm::sqrt`, one instruction;

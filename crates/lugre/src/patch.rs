@@ -46,7 +46,7 @@ pub(crate) fn decay_terms(w: f64) -> (f64, f64, f64) {
     }
 }
 
-/// `exp(-w) - 1` for `w >= SERIES_BELOW` (the closed forms), through [`fmath::exp`]
+/// `exp(-w) - 1` for `w >= SERIES_BELOW` (the closed forms), through [`fmath::exp()`]
 /// (about twice as fast as `expm1`, and without `libm::exp`'s division): for `w <= ln 2` the
 /// subtraction is exact (Sterbenz, `exp(-w)` in `[1/2, 1]`) and the only error is that of
 /// `exp`, at most 0.511 ulp of a number below 1, i.e. `0.511 * 2^-53` absolute, at most

@@ -19,6 +19,8 @@ pub(crate) fn cholesky_lower<const D: usize>(a: &SMatrix<f64, D, D>) -> Option<S
 /// Every off-diagonal entry `L[i][j]` enters the pivot of row `i` squared, so a non-finite
 /// entry makes that pivot `-inf` or NaN and the factorization fails: a returned factor is
 /// always finite.
+// index loops on purpose: they compile to fewer instructions than the iterator chains here
+#[allow(clippy::needless_range_loop)]
 pub(crate) fn cholesky_lower_scaled<const D: usize>(
     a: &SMatrix<f64, D, D>,
     scale: f64,
