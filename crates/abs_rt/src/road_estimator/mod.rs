@@ -568,7 +568,8 @@ impl RoadEstimator {
 
     fn output(&self, nis: Option<f64>, mut health: EstimatorHealth) -> EstimatorOutput {
         let x = self.state();
-        let p = self.covariance();
+        // borrowed: copied once, into the output
+        let p = self.filter.get().covariance();
         let prm = self.params();
         let r = &prm.rig;
         let alpha = x[IDX_ALPHA];
@@ -589,7 +590,7 @@ impl RoadEstimator {
         EstimatorOutput {
             road_alpha: alpha,
             road_alpha_std: if var_alpha > 0.0 {
-                libm::sqrt(var_alpha)
+                fmath::sqrt(var_alpha)
             } else {
                 0.0
             },
@@ -599,7 +600,7 @@ impl RoadEstimator {
             normal_force_n: loads.normal_force_n,
             lower_accel_rad_s2: loads.lower_accel_rad_s2,
             state: EstimatedState::from_vector(&x),
-            covariance: p,
+            covariance: *p,
             nis,
             health,
         }
