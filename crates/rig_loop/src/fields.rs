@@ -537,7 +537,7 @@ pub static FIELDS: &[Field] = &[
         "phase",
         "1",
         Control,
-        "controller phase: 0 idle, 1 braking, 2 released below the cut-off",
+        "controller phase: 0 idle, 1 braking, 2 released below the cut-off, 3 fallback law (a supervision check tripped)",
         |r| u64::from(r.outputs.phase as u8),
     ),
     flag("saturated", Control, "torque command at a limit", |r| {

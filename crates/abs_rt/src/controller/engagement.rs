@@ -14,6 +14,9 @@ pub(super) enum Engagement {
     Released,
     /// Brake under control.
     Braking,
+    /// Brake under the fallback law: a supervision check tripped, so the speed estimate is
+    /// not trusted and no cut-off applies (`Phase::Fallback`).
+    Fallback,
 }
 
 /// The slip reference of a braking tick.
@@ -55,17 +58,31 @@ impl Controller {
     /// Engagement. Without a brake request the integrator and the ramp are reset and the
     /// next request will restart the road prior. Below the cut-off road speed slip is
     /// ill-defined, so once braking has reached it the brake stays released until the
-    /// request is withdrawn.
-    pub(super) fn engage(&mut self, brake_request: bool, road_speed_m_s: f64) -> Engagement {
+    /// request is withdrawn; but only on a trusted speed estimate: once a supervision check
+    /// has tripped (`trusted` false) the fallback brakes, released or not, until the request
+    /// is withdrawn (a wrong speed must not release the brake for good).
+    pub(super) fn engage(
+        &mut self,
+        brake_request: bool,
+        road_speed_m_s: f64,
+        trusted: bool,
+    ) -> Engagement {
         if !brake_request {
             self.road_prior_pending = true;
             self.phase = Phase::Idle;
             self.braking_ticks = 0;
             self.integral_s = 0.0;
+            self.onset = true;
             return Engagement::Idle;
         }
+        if !trusted {
+            return Engagement::Fallback;
+        }
+        // the cut-off reads the speed estimate only once the brake-work check verified it
         if self.phase == Phase::Released
-            || (self.phase == Phase::Braking && road_speed_m_s < self.p.cutoff_speed_m_s)
+            || (self.phase == Phase::Braking
+                && road_speed_m_s < self.p.cutoff_speed_m_s
+                && self.work_check.verified())
         {
             self.phase = Phase::Released;
             return Engagement::Released;

@@ -1,10 +1,18 @@
 //! The control laws of a braking tick, one function each, then what the torque laws share:
 //! the anti-windup and the actuator inverse.
 
-use super::engagement::SlipReference;
-use super::{Controller, ControllerKind, Flags, Outputs};
+use super::engagement::{SlipReference, estimate_usable};
+use super::{Controller, ControllerKind, Flags, Outputs, Phase};
 use crate::road_estimator::EstimatorOutput;
-use crate::schedule::equilibrium_torque_nm;
+use crate::schedule::{equilibrium_torque_nm, s_of_mu};
+
+/// Fraction of the equilibrium torque `tau*(mu_hat)` of Eq. (15) that the open-loop
+/// fallback holds when the slip cannot be measured (`Flags::encoder_stopped`): below the
+/// torque of the target slip, so short of the friction peak, the wheel does not lock.
+pub(super) const OPEN_LOOP_FRACTION: f64 = 0.8;
+
+/// Longest onset the onset governor watches (s from brake onset).
+pub(super) const ONSET_MAX_S: f64 = 0.25;
 
 /// What a torque law (LQ or PI) commands, before saturation.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -17,6 +25,8 @@ pub(super) struct TorqueCommand {
     pub(super) theta: [f64; 6],
     /// The gain on `[x1, slip error, torque deviation]`.
     pub(super) gain: [f64; 3],
+    /// The onset governor limited the command (the integral holds).
+    pub(super) governed: bool,
 }
 
 impl Controller {
@@ -36,10 +46,101 @@ impl Controller {
                 self.actuate(&cmd, reference.error, out)
             }
             ControllerKind::GainScheduled | ControllerKind::Oracle | ControllerKind::LqrFixed => {
-                let cmd = self.lq_law(est, reference, &mut out.flags);
+                let cmd = self.lq_law(est, reference, &mut out.flags, false);
+                let cmd = self.govern_onset(est, cmd);
                 self.actuate(&cmd, reference.error, out)
             }
         }
+    }
+
+    /// The onset governor (issue 13: an onset robust to the actuator's lag). Until the
+    /// estimated slip first reaches lambda* (at most [`ONSET_MAX_S`]), the command is
+    /// limited to the feedforward `tau*` of Eq. (15) (the integral holds) whenever the brake
+    /// impulse still pending above `tau*` would by itself carry the slip past lambda*. A
+    /// first-order lag delivers all the impulse it is commanded, so the impulse pending if
+    /// the command went to 0 is `P` = the commanded impulse less the delivered one
+    /// (`BrakeWorkCheck::pending_nm_s`), for any lag: `P = M / c31`. With the command at
+    /// `tau*` the part above it is `P (1 - tau* / M)`, with `M` bounded by the slow and the
+    /// fast actuator model (`BrakeWorkCheck::torque_bound_nm`). That excess `E` turns the
+    /// upper wheel down by `E / J1` (Eq. 5), i.e. the slip of Eq. (7) up by
+    /// `r1 E / (J1 r2 w2)`. A slower brake has more impulse pending and is governed earlier.
+    fn govern_onset(&mut self, est: &EstimatorOutput, mut cmd: TorqueCommand) -> TorqueCommand {
+        if !self.onset {
+            return cmd;
+        }
+        let t_brake = self.braking_ticks as f64 * self.p.estimator.period_s;
+        if est.slip >= self.p.target_slip || t_brake > ONSET_MAX_S {
+            self.onset = false;
+            return cmd;
+        }
+        let r = &self.p.estimator.rig;
+        let w2 = est.state.lower_omega_rad_s;
+        if !(w2 > 1.0) {
+            return cmd;
+        }
+        // the torque that holds the slip where it is (Eq. 5 at constant slip): the tire's
+        // torque on the upper wheel, `Fn r1 mu` of the estimated state, plus what turns the
+        // wheel down with the road wheel, `J1 (r2 / r1) |dw2/dt|`; and at most `tau*`
+        let hold_nm = est.normal_force_n * r.upper_radius_m * est.instantaneous_mu
+            + r.upper_inertia_kg_m2 * r.lower_radius_m / r.upper_radius_m
+                * est.lower_accel_rad_s2.abs();
+        let hold_nm = if hold_nm.is_finite() {
+            cmd.feedforward_nm.min(hold_nm.max(0.0))
+        } else {
+            cmd.feedforward_nm
+        };
+        let torque_nm = self.work_check.torque_bound_nm();
+        if !(torque_nm > hold_nm) || cmd.torque_nm <= hold_nm {
+            return cmd;
+        }
+        let excess_nm_s = self.work_check.pending_nm_s() * (1.0 - hold_nm / torque_nm);
+        let pending_slip =
+            r.upper_radius_m * excess_nm_s / (r.upper_inertia_kg_m2 * r.lower_radius_m * w2);
+        if est.slip + pending_slip >= self.p.target_slip {
+            cmd.torque_nm = hold_nm;
+            cmd.governed = true;
+        }
+        cmd
+    }
+
+    /// The fallback of a braking tick after a supervision check tripped (`Phase::Fallback`),
+    /// for every kind but `None`; `mu_hat` is held at its last value (the estimate is not
+    /// trusted) and no cut-off applies:
+    /// * the slip is measured (`Flags::work_implausible`: the speeds' scale, not their ratio,
+    ///   is in doubt): the LQ law with the fixed gain of `lqr_vertex` and the feedforward at
+    ///   the held `mu_hat`, the law of `LqrFixed`, on the estimated slip;
+    /// * the road-wheel encoder stopped (`Flags::encoder_stopped`, no slip measurement): open
+    ///   loop, [`OPEN_LOOP_FRACTION`] of `tau*(mu_hat)`, ramped in like the feedforward.
+    pub(super) fn fallback(&mut self, est: &EstimatorOutput, mut out: Outputs) -> Outputs {
+        if !out.flags.encoder_stopped && !estimate_usable(est) {
+            out.flags.non_finite = true;
+            return out;
+        }
+        let reference = self.begin_braking_tick(est.slip);
+        self.phase = Phase::Fallback;
+        let out = Outputs {
+            slip_ref: reference.slip,
+            mu_hat: self.mu_hat,
+            phase: Phase::Fallback,
+            ..out
+        };
+        if out.flags.encoder_stopped {
+            let s = s_of_mu(self.mu_hat).unwrap_or(self.last_s);
+            let tau = OPEN_LOOP_FRACTION
+                * equilibrium_torque_nm(s, self.p.estimator.rig.lever_torque_nm)
+                * reference.ramp;
+            let tau_max = self.p.estimator.actuator.max_torque_nm();
+            return Outputs {
+                duty: self.actuator_inverse(tau, tau_max),
+                torque_cmd_nm: tau,
+                torque_ff_nm: tau,
+                integral_s: self.integral_s,
+                ..out
+            };
+        }
+        let mut flags = out.flags;
+        let cmd = self.lq_law(est, &reference, &mut flags, true);
+        self.actuate(&cmd, reference.error, Outputs { flags, ..out })
     }
 
     /// No ABS: full duty (the torque limit) while braking.
@@ -77,21 +178,28 @@ impl Controller {
             feedforward_nm: 0.0,
             theta: [0.0; 6],
             gain: [-ki, -kp, 0.0],
+            governed: false,
         }
     }
 
     /// The LQ law with feedforward (gain-scheduled, oracle, fixed vertex):
     /// `tau_cmd = tau* + K [x1, lambda_hat - lambda_ref, M_hat - tau*]`, where `tau*(mu_hat)`
     /// is the equilibrium torque of Eq. (15) ramped like the reference, `x1` the integral of
-    /// the slip error (Eq. 18) and `M_hat` the estimator's brake-torque state.
+    /// the slip error (Eq. 18) and `M_hat` the estimator's brake-torque state. `fixed`: the
+    /// gain of `lqr_vertex`, whatever the kind (the fallback).
     fn lq_law(
         &mut self,
         est: &EstimatorOutput,
         reference: &SlipReference,
         flags: &mut Flags,
+        fixed: bool,
     ) -> TorqueCommand {
         let scheduling = self.scheduling(est);
-        let gain = self.lq_gain(&scheduling.theta, flags);
+        let gain = if fixed {
+            self.fixed_gain
+        } else {
+            self.lq_gain(&scheduling.theta, flags)
+        };
         let ff = equilibrium_torque_nm(scheduling.s, self.p.estimator.rig.lever_torque_nm)
             * reference.ramp;
         let x_tau = est.state.brake_torque_nm - ff;
@@ -101,6 +209,7 @@ impl Controller {
             feedforward_nm: ff,
             theta: scheduling.theta,
             gain,
+            governed: false,
         }
     }
 
@@ -108,7 +217,11 @@ impl Controller {
     /// integrated unless that winds up, and the duty is the actuator inverse of the command.
     fn actuate(&mut self, cmd: &TorqueCommand, error: f64, mut out: Outputs) -> Outputs {
         let tau_max = self.p.estimator.actuator.max_torque_nm();
-        out.flags.saturated = self.integrate_unless_winding_up(cmd.torque_nm, tau_max, error);
+        out.flags.saturated = if cmd.governed {
+            cmd.torque_nm >= tau_max || cmd.torque_nm <= 0.0
+        } else {
+            self.integrate_unless_winding_up(cmd.torque_nm, tau_max, error)
+        };
         Outputs {
             duty: self.actuator_inverse(cmd.torque_nm, tau_max),
             torque_cmd_nm: cmd.torque_nm,

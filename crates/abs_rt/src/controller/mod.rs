@@ -51,6 +51,7 @@ mod laws;
 mod outputs;
 mod params;
 mod scheduling;
+mod supervision;
 
 pub use input_check::Inputs;
 pub use outputs::{Flags, Outputs, Phase};
@@ -58,6 +59,7 @@ pub use params::{ControllerError, ControllerKind, ControllerParams, PiParams};
 
 use engagement::{Engagement, estimate_usable};
 use input_check::TickCheck;
+use supervision::{BrakeWorkCheck, EncoderStopCheck};
 
 use crate::gain_table;
 use crate::road_estimator::{EstimatorInput, EstimatorOutput, RoadEstimator};
@@ -80,6 +82,12 @@ pub struct Controller {
     last_theta3: f64,
     gain: [f64; 3],
     fixed_gain: [f64; 3],
+    /// Supervision (`supervision`): the brake-work and encoder-stop checks.
+    work_check: BrakeWorkCheck,
+    encoder_stop: EncoderStopCheck,
+    /// The onset of a brake application: until the estimated slip first reaches lambda*
+    /// (the onset governor of `laws`).
+    onset: bool,
     last: Outputs,
 }
 
@@ -110,6 +118,13 @@ impl Controller {
             last_theta3: 0.0,
             gain: fixed_gain,
             fixed_gain,
+            work_check: BrakeWorkCheck::new(
+                &params.estimator.rig,
+                &params.estimator.actuator,
+                params.estimator.period_s,
+            ),
+            encoder_stop: EncoderStopCheck::default(),
+            onset: true,
             last: Outputs::IDLE,
         })
     }
@@ -138,6 +153,7 @@ impl Controller {
             TickCheck::Advanced { elapsed } => elapsed,
         };
         let mut est = self.run_estimator(inputs, elapsed);
+        let supervision = self.supervise(inputs, elapsed, &est);
         let prior_reset_failed = self.reset_road_prior_at_onset(inputs.brake_request, &mut est);
         let mut out = self.estimate_outputs(
             &est,
@@ -145,10 +161,11 @@ impl Controller {
                 // a forward jump (lost samples) re-synchronized on the new tick
                 stale_input: elapsed > 1,
                 estimator_degraded: prior_reset_failed,
-                ..Flags::default()
+                ..supervision
             },
         );
-        match self.engage(inputs.brake_request, out.road_speed_hat_m_s) {
+        let trusted = !(supervision.work_implausible || supervision.encoder_stopped);
+        match self.engage(inputs.brake_request, out.road_speed_hat_m_s, trusted) {
             Engagement::Idle => {
                 return Outputs {
                     phase: Phase::Idle,
@@ -163,6 +180,7 @@ impl Controller {
                 };
             }
             Engagement::Braking => {}
+            Engagement::Fallback => return self.fallback(&est, out),
         }
         if !estimate_usable(&est) {
             out.flags.non_finite = true;
@@ -177,6 +195,32 @@ impl Controller {
             ..out
         };
         self.control_law(&est, &reference, out)
+    }
+
+    /// Supervision stage (`supervision`): the checks restart at brake onset and see every
+    /// accepted tick; the flags of those that tripped (none for `ControllerKind::None`,
+    /// which brakes fully whatever the estimate).
+    fn supervise(&mut self, inputs: &Inputs, elapsed: u32, est: &EstimatorOutput) -> Flags {
+        if inputs.brake_request && self.road_prior_pending {
+            self.work_check.reset();
+            self.encoder_stop.reset();
+        }
+        let work = self
+            .work_check
+            .update(self.last.duty, elapsed, est, inputs.brake_request);
+        let was_fast = self.last.road_speed_hat_m_s > self.p.cutoff_speed_m_s;
+        let stopped = self.encoder_stop.update(
+            inputs.upper_counts,
+            inputs.lower_counts,
+            elapsed,
+            was_fast && inputs.brake_request,
+        );
+        let supervised = inputs.brake_request && self.p.kind != ControllerKind::None;
+        Flags {
+            work_implausible: work && supervised,
+            encoder_stopped: stopped && supervised,
+            ..Flags::default()
+        }
     }
 
     /// Estimator stage: the road estimator steps on the new counts with the duty applied

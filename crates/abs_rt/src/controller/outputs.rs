@@ -17,12 +17,25 @@ pub struct Flags {
     pub below_cutoff: bool,
     /// The schedule failed and the last good gain was used.
     pub gain_held: bool,
+    /// Brake-work check (`supervision`): the brake impulse the estimated wheel speeds show
+    /// does not match the commanded duty through the actuator model, for any actuator lag of
+    /// the spec (x0.5 to x2): a brake delivering a fraction of its torque, or a speed estimate
+    /// on the wrong scale. Latched until the request is withdrawn; the fallback law runs.
+    pub work_implausible: bool,
+    /// Encoder-stop check (`supervision`): the road-wheel encoder stopped counting while the
+    /// wheel must turn. Latched until the request is withdrawn; the open-loop fallback runs.
+    pub encoder_stopped: bool,
 }
 
 impl Flags {
     /// Any fault (not the normal saturation or clamping).
     pub fn fault(&self) -> bool {
-        self.estimator_degraded || self.stale_input || self.non_finite || self.gain_held
+        self.estimator_degraded
+            || self.stale_input
+            || self.non_finite
+            || self.gain_held
+            || self.work_implausible
+            || self.encoder_stopped
     }
 }
 
@@ -37,6 +50,9 @@ pub enum Phase {
     Braking,
     /// Released below the cut-off speed (until the request is withdrawn).
     Released,
+    /// Braking under the fallback law: a supervision check tripped (`Flags::work_implausible`,
+    /// `Flags::encoder_stopped`); no cut-off on the untrusted speed estimate.
+    Fallback,
 }
 
 /// Outputs of one tick.
@@ -106,6 +122,8 @@ impl Outputs {
             u8::from(f.non_finite),
             u8::from(f.below_cutoff),
             u8::from(f.gain_held),
+            u8::from(f.work_implausible),
+            u8::from(f.encoder_stopped),
         ];
         eat(h, &small)
     }
@@ -133,6 +151,8 @@ impl Outputs {
             non_finite: false,
             below_cutoff: false,
             gain_held: false,
+            work_implausible: false,
+            encoder_stopped: false,
         },
     };
 
@@ -178,7 +198,7 @@ mod tests {
         let base = Outputs::IDLE;
         let d = base.bits_digest();
         assert_eq!(d, Outputs::IDLE.bits_digest());
-        let changed: [fn(&mut Outputs); 8] = [
+        let changed: [fn(&mut Outputs); 10] = [
             |o| o.duty = 1e-300,
             |o| o.integral_s = -0.0,
             |o| o.gain[2] = 1.0,
@@ -187,6 +207,8 @@ mod tests {
             |o| o.phase = Phase::Released,
             |o| o.flags.gain_held = true,
             |o| o.flags.clamped = true,
+            |o| o.flags.work_implausible = true,
+            |o| o.phase = Phase::Fallback,
         ];
         for (i, change) in changed.iter().enumerate() {
             let mut o = base;

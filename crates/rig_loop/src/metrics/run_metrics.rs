@@ -244,7 +244,7 @@ impl RunMetrics {
             return;
         }
         let out = &r.outputs;
-        self.braking += u64::from(out.phase == Phase::Braking);
+        self.braking += u64::from(matches!(out.phase, Phase::Braking | Phase::Fallback));
         self.saturated += u64::from(out.flags.saturated);
         self.faults += u64::from(out.flags.fault());
     }

@@ -1,0 +1,214 @@
+//! Run-time supervision (issue 13): cheap checks that the estimate the law runs on is
+//! physically consistent with what the brake is doing, one small policy object per concern
+//! with `update` (every accepted tick) and `reset` (at brake onset), in the style of PX4
+//! EKF2's consistency checks. A check that trips is latched until the brake request is
+//! withdrawn; the controller then runs its fallback (`Phase::Fallback`, module docs of
+//! `controller`).
+//!
+//! * [`BrakeWorkCheck`]: the angular momentum of the two wheels, `H = J1 w1 + (r1/r2) J2 w2`,
+//!   changes only by the brake torque and the bearings. Eq. (5) plus `r1/r2` times Eq. (6)
+//!   eliminates the tire force `Fn mu` (whatever the road):
+//!   `dH/dt = -M - d1 w1 - M10 - (r1/r2) (d2 w2 + M20)`.
+//!   So the brake impulse the estimated speeds show, `-dH` less the bearings, must match the
+//!   impulse of the commanded duty through the actuator model (`dM/dt = c31 (b(u) - M)`,
+//!   ERRATA 13) run with the slowest and the fastest actuator of the spec, `c31 / 2` and
+//!   `2 c31`. Less than [`WORK_LOW`] of the slow model's impulse: the brake delivers a fraction
+//!   of its torque, or the speeds are scaled down (an encoder resolution or period that is not
+//!   the rig's, an encoder scale error); more than [`WORK_HIGH`] of the fast model's: the
+//!   speeds are scaled up. Either way the speed estimate, and with it the cut-off and the
+//!   schedule, cannot be trusted.
+//! * [`EncoderStopCheck`]: the road wheel cannot stop within a few ticks (its deceleration is
+//!   bounded by the tire friction), and it cannot stand while the upper wheel, which it
+//!   drives, turns. Its encoder reading no step for [`STOP_TICKS`] ticks while the upper wheel
+//!   moves, or while the road speed estimate was above the cut-off, is an encoder that
+//!   stopped counting.
+
+use rig_model::{ActuatorLag, BrakeActuator, RigMechanics};
+
+use crate::road_estimator::EstimatorOutput;
+
+/// Lowest plausible ratio of the delivered brake impulse to that of the slowest actuator of
+/// the spec (`c31 / 2`). A 2x slower brake gives 1 (within the losses' model error); a
+/// speed estimate scaled by 1/2 about 0.5 to 0.6 within 0.1 s of brake onset.
+pub(super) const WORK_LOW: f64 = 0.8;
+/// Highest plausible ratio of the delivered brake impulse to that of the fastest actuator of
+/// the spec (`2 c31`).
+pub(super) const WORK_HIGH: f64 = 1.25;
+/// Model impulse of the slow actuator (N m s) before the brake-work check judges: the
+/// estimated momentum is then known to a few percent (about 25 ms of full duty).
+pub(super) const WORK_MIN_IMPULSE_NM_S: f64 = 0.04;
+/// Periods of a gap (lost samples) the actuator models are propagated over, at most.
+const MAX_GAP_PERIODS: u32 = 8;
+/// Ticks without a road-wheel encoder step (while it must be turning) that make a stopped
+/// encoder.
+pub(super) const STOP_TICKS: u32 = 5;
+
+/// The brake-work check (module docs).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct BrakeWorkCheck {
+    actuator: BrakeActuator,
+    lag_slow: ActuatorLag,
+    lag_fast: ActuatorLag,
+    period_s: f64,
+    /// `J1`, `(r1/r2) J2` (kg m^2).
+    upper_inertia: f64,
+    lower_inertia_at_upper: f64,
+    rig: RigMechanics,
+    /// Torque of the slow and the fast actuator model (N m).
+    torque_slow_nm: f64,
+    torque_fast_nm: f64,
+    /// Brake impulses since onset: of the two models and as delivered (N m s).
+    impulse_slow_nm_s: f64,
+    impulse_fast_nm_s: f64,
+    delivered_nm_s: f64,
+    /// Impulse of the commanded static torque `b(u)` since onset (N m s).
+    commanded_nm_s: f64,
+    /// `H` of the last accepted tick (`None`: re-anchor at the next one).
+    last_momentum: Option<f64>,
+    tripped: bool,
+}
+
+impl BrakeWorkCheck {
+    /// A check for the controller's model of the rig and the actuator at period `period_s`.
+    pub(super) fn new(rig: &RigMechanics, actuator: &BrakeActuator, period_s: f64) -> Self {
+        let with_rate = |k: f64| BrakeActuator {
+            rate_per_s: actuator.rate_per_s * k,
+            ..*actuator
+        };
+        Self {
+            actuator: *actuator,
+            lag_slow: with_rate(0.5).lag(period_s),
+            lag_fast: with_rate(2.0).lag(period_s),
+            period_s,
+            upper_inertia: rig.upper_inertia_kg_m2,
+            lower_inertia_at_upper: rig.lower_inertia_kg_m2 * rig.upper_radius_m
+                / rig.lower_radius_m,
+            rig: *rig,
+            torque_slow_nm: 0.0,
+            torque_fast_nm: 0.0,
+            impulse_slow_nm_s: 0.0,
+            impulse_fast_nm_s: 0.0,
+            delivered_nm_s: 0.0,
+            commanded_nm_s: 0.0,
+            last_momentum: None,
+            tripped: false,
+        }
+    }
+
+    /// The check has judged (the slow model's impulse reached [`WORK_MIN_IMPULSE_NM_S`])
+    /// and not tripped: the speed estimate is verified, the cut-off may apply.
+    pub(super) fn verified(&self) -> bool {
+        !self.tripped && self.impulse_slow_nm_s >= WORK_MIN_IMPULSE_NM_S
+    }
+
+    /// The larger torque of the slow and the fast actuator model (N m): the most the brake
+    /// can hold now, within the spec's lags.
+    pub(super) fn torque_bound_nm(&self) -> f64 {
+        self.torque_slow_nm.max(self.torque_fast_nm)
+    }
+
+    /// The brake impulse still to come if the brake were released now (N m s), whatever the
+    /// actuator's lag: a first-order lag delivers all the impulse it is commanded, so what is
+    /// pending is the commanded impulse `int b(u) dt` less the delivered one (0 at least).
+    pub(super) fn pending_nm_s(&self) -> f64 {
+        (self.commanded_nm_s - self.delivered_nm_s).max(0.0)
+    }
+
+    /// Brake onset: the impulses restart (the actuator models keep their torque).
+    pub(super) fn reset(&mut self) {
+        self.impulse_slow_nm_s = 0.0;
+        self.impulse_fast_nm_s = 0.0;
+        self.delivered_nm_s = 0.0;
+        self.commanded_nm_s = 0.0;
+        self.last_momentum = None;
+        self.tripped = false;
+    }
+
+    /// One accepted tick, `elapsed` periods after the last, with the duty applied over them
+    /// and the new estimate; `braking` while the brake is requested. Returns whether the
+    /// check has tripped since the last reset.
+    pub(super) fn update(
+        &mut self,
+        duty: f64,
+        elapsed: u32,
+        est: &EstimatorOutput,
+        braking: bool,
+    ) -> bool {
+        let target = self.actuator.static_torque_nm(duty);
+        let (mut slow, mut fast) = (0.0, 0.0);
+        for _ in 0..elapsed.clamp(1, MAX_GAP_PERIODS) {
+            slow = self.lag_slow.capacity_mean(self.torque_slow_nm, target);
+            fast = self.lag_fast.capacity_mean(self.torque_fast_nm, target);
+            self.torque_slow_nm = self.lag_slow.capacity_end(self.torque_slow_nm, target);
+            self.torque_fast_nm = self.lag_fast.capacity_end(self.torque_fast_nm, target);
+        }
+        let w1 = est.state.upper_omega_rad_s.max(0.0);
+        let w2 = est.state.lower_omega_rad_s.max(0.0);
+        let momentum = self.upper_inertia * w1 + self.lower_inertia_at_upper * w2;
+        // the speeds are set from the first count differences while the filter starts
+        if !braking || !momentum.is_finite() || est.health.initializing {
+            self.last_momentum = None;
+            return self.tripped;
+        }
+        // a locked wheel transmits less than the capacity, and a gap has no momentum step
+        // of one period: neither is judged
+        let judged = elapsed == 1 && !est.health.wheel_locked;
+        if let (Some(h0), true) = (self.last_momentum, judged) {
+            let r = &self.rig;
+            let upper_static = if w1 > 0.0 { r.upper_static_nm } else { 0.0 };
+            let lower_static = if w2 > 0.0 { r.lower_static_nm } else { 0.0 };
+            let bearings_nm = r.upper_viscous_nm_s * w1
+                + upper_static
+                + r.upper_radius_m / r.lower_radius_m * (r.lower_viscous_nm_s * w2 + lower_static);
+            self.delivered_nm_s += h0 - momentum - bearings_nm * self.period_s;
+            self.impulse_slow_nm_s += slow * self.period_s;
+            self.impulse_fast_nm_s += fast * self.period_s;
+            self.commanded_nm_s += target * self.period_s;
+            if self.impulse_slow_nm_s >= WORK_MIN_IMPULSE_NM_S
+                && (self.delivered_nm_s < WORK_LOW * self.impulse_slow_nm_s
+                    || self.delivered_nm_s > WORK_HIGH * self.impulse_fast_nm_s)
+            {
+                self.tripped = true;
+            }
+        }
+        self.last_momentum = Some(momentum);
+        self.tripped
+    }
+}
+
+/// The encoder-stop check (module docs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub(super) struct EncoderStopCheck {
+    last_counts: Option<(i64, i64)>,
+    /// Ticks in a row without a road-wheel step while it must turn.
+    still_ticks: u32,
+    tripped: bool,
+}
+
+impl EncoderStopCheck {
+    /// Brake onset.
+    pub(super) fn reset(&mut self) {
+        self.still_ticks = 0;
+        self.tripped = false;
+    }
+
+    /// One accepted tick (`elapsed` periods after the last) with its counts; `was_fast`:
+    /// the road speed estimate of the last tick was above the cut-off. Returns whether the
+    /// check has tripped since the last reset.
+    pub(super) fn update(&mut self, upper: i64, lower: i64, elapsed: u32, was_fast: bool) -> bool {
+        if let Some((u0, l0)) = self.last_counts {
+            let upper_moves = upper.wrapping_sub(u0) > 0;
+            let lower_still = lower == l0;
+            if elapsed >= 1 && lower_still && (upper_moves || was_fast) {
+                self.still_ticks = self.still_ticks.saturating_add(elapsed);
+            } else {
+                self.still_ticks = 0;
+            }
+            if self.still_ticks >= STOP_TICKS {
+                self.tripped = true;
+            }
+        }
+        self.last_counts = Some((upper, lower));
+        self.tripped
+    }
+}
