@@ -292,7 +292,10 @@ mod tests {
         }
         // lost samples: 201..205 never arrive
         let out = c.step(&inputs(206));
-        assert!(out.flags.stale_input && out.phase == Phase::Braking);
+        // these synthetic wheels never slow down under the brake: the brake-work check has
+        // tripped, and the fallback brakes
+        assert!(out.flags.stale_input && out.phase == Phase::Fallback);
+        assert!(out.flags.work_implausible && out.duty > 0.0);
         let out = c.step(&inputs(207));
         assert!(!out.flags.stale_input, "{out:?}");
     }

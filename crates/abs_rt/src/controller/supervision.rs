@@ -212,3 +212,66 @@ impl EncoderStopCheck {
         self.tripped
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::road_estimator::{EstimatorParams, RoadEstimator};
+
+    /// An estimate with the wheel speeds `w1`, `w2` (rad/s), running.
+    fn est(w1: f64, w2: f64) -> EstimatorOutput {
+        let mut e = *RoadEstimator::new(EstimatorParams::DEFAULT)
+            .unwrap()
+            .last_output();
+        e.health.initializing = false;
+        e.state.upper_omega_rad_s = w1;
+        e.state.lower_omega_rad_s = w2;
+        e
+    }
+
+    /// Full duty for `ticks` ms on wheels that slow down as the rig's do when the brake
+    /// delivers `fraction` of the modelled torque (the momentum balance of the module docs,
+    /// without bearings); returns whether the check tripped.
+    fn full_duty(fraction: f64, ticks: u32) -> bool {
+        let p = EstimatorParams::DEFAULT;
+        let r = &p.rig;
+        let mut check = BrakeWorkCheck::new(r, &p.actuator, p.period_s);
+        check.reset();
+        let lag = p.actuator.lag(p.period_s);
+        let j = r.upper_inertia_kg_m2 + r.lower_inertia_kg_m2 * r.upper_radius_m / r.lower_radius_m;
+        let (mut torque, mut w, mut tripped) = (0.0, 140.0, false);
+        for _ in 0..ticks {
+            let mean = lag.capacity_mean(torque, p.actuator.max_torque_nm());
+            torque = lag.capacity_end(torque, p.actuator.max_torque_nm());
+            w -= fraction * mean * p.period_s / j;
+            tripped = check.update(1.0, 1, &est(w, w), true);
+        }
+        tripped
+    }
+
+    #[test]
+    fn the_brake_work_check_passes_the_model_and_trips_on_half_the_work() {
+        assert!(!full_duty(1.0, 100));
+        assert!(!full_duty(0.9, 100));
+        assert!(full_duty(0.5, 100));
+        assert!(full_duty(2.0, 100));
+    }
+
+    #[test]
+    fn the_encoder_stop_check_trips_when_the_road_wheel_counts_stand_still() {
+        let mut check = EncoderStopCheck::default();
+        for k in 0..10 {
+            assert!(!check.update(90 * k, 91 * k, 1, true));
+        }
+        // the road-wheel counts stop while the upper wheel turns on
+        for k in 10..=10 + i64::from(STOP_TICKS) {
+            let tripped = check.update(90 * k, 910, 1, true);
+            assert_eq!(tripped, k == 10 + i64::from(STOP_TICKS), "tick {k}");
+        }
+        check.reset();
+        // both at a standstill: no fault
+        for _ in 0..20 {
+            assert!(!check.update(0, 0, 1, false));
+        }
+    }
+}
