@@ -75,7 +75,8 @@ impl Controller {
         }
         let r = &self.p.estimator.rig;
         let w2 = est.state.lower_omega_rad_s;
-        if !(w2 > 1.0) {
+        // where `tau*` is beyond the brake (dry) lambda* is out of reach: nothing to overshoot
+        if !(w2 > 1.0) || cmd.feedforward_nm >= self.p.estimator.actuator.max_torque_nm() {
             return cmd;
         }
         // the torque that holds the slip where it is (Eq. 5 at constant slip): the tire's
