@@ -14,10 +14,20 @@
 //!    are flagged `stale_input`.
 //! 2. **Estimator.** The road estimator runs on the encoder counts, with the duty that was
 //!    applied during the tick that just ended.
+//!    **Supervision** (`supervision`, restarted at the request): the brake-work check (the
+//!    brake impulse the estimated speeds show, from the wheels' angular momentum, against the
+//!    commanded duty through the actuator model with the slowest and fastest lag of the spec)
+//!    and the encoder-stop check (the road-wheel counts stand still while the wheel must
+//!    turn). A check that trips is flagged (`Flags::work_implausible`,
+//!    `Flags::encoder_stopped`) and latched until the request is withdrawn.
 //! 3. **Engagement** (`engagement`). Without a brake request the duty is 0 and the
 //!    integrator is reset. At the request the road estimate restarts from its prior
 //!    (`RoadEstimator::reset_road_prior`). Below the cut-off road speed (default 10 km/h),
-//!    where slip is ill-defined, the brake is released until the request is withdrawn.
+//!    where slip is ill-defined, the brake is released until the request is withdrawn; but
+//!    only once the brake-work check has verified the speed estimate. After a check tripped
+//!    the fallback brakes instead (`Phase::Fallback`, `laws`): the fixed-gain LQ law on the
+//!    estimated slip, or open loop at a fraction of `tau*` without a road-wheel encoder, and
+//!    no cut-off: a wrong speed estimate never releases the brake for good.
 //! 4. **Friction estimate** (`scheduling`). `mu_hat` is the estimator's scheduling friction
 //!    mu(lambda*, v, alpha_hat), or the true friction for `Oracle`, rate-limited to
 //!    `mu_rate_limit_per_s`. When the estimator is degraded or returns non-finite values, the
@@ -38,7 +48,10 @@
 //!    tau*]`. `x1` is the integral of the slip error (Eq. 18) and `M_hat` the estimator's
 //!    brake-torque state. Anti-windup: `x1` is not integrated while the command is saturated
 //!    in the direction the error pushes. `Oracle` and `LqrFixed` share this law with another
-//!    friction or a fixed gain; `Pi`, `BangBang` and `None` have their own.
+//!    friction or a fixed gain; `Pi`, `BangBang` and `None` have their own. Until the slip
+//!    first reaches lambda*, the onset governor of the LQ laws holds the command at the
+//!    torque that keeps the slip where it is while the brake impulse still pending
+//!    (commanded less delivered, the same for any actuator lag) would carry it past.
 //! 8. **Actuator inverse** (`laws`). The duty is `b^-1(tau_cmd) = (tau + offset) / gain` of
 //!    the estimator's actuator model, clamped to [0, 1]. Commands inside the dead zone round to 0 or to the threshold duty.
 //!
