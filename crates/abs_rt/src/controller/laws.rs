@@ -76,7 +76,10 @@ impl Controller {
         let r = &self.p.estimator.rig;
         let w2 = est.state.lower_omega_rad_s;
         // where `tau*` is beyond the brake (dry) lambda* is out of reach: nothing to overshoot
-        if !(w2 > 1.0) || cmd.feedforward_nm >= self.p.estimator.actuator.max_torque_nm() {
+        if w2.is_nan()
+            || w2 <= 1.0
+            || cmd.feedforward_nm >= self.p.estimator.actuator.max_torque_nm()
+        {
             return cmd;
         }
         // the torque that holds the slip where it is (Eq. 5 at constant slip): the tire's
@@ -91,7 +94,7 @@ impl Controller {
             cmd.feedforward_nm
         };
         let torque_nm = self.work_check.torque_bound_nm();
-        if !(torque_nm > hold_nm) || cmd.torque_nm <= hold_nm {
+        if torque_nm.is_nan() || torque_nm <= hold_nm || cmd.torque_nm <= hold_nm {
             return cmd;
         }
         let excess_nm_s = self.work_check.pending_nm_s() * (1.0 - hold_nm / torque_nm);
