@@ -25,18 +25,30 @@
 
 use rig_model::{ActuatorLag, BrakeActuator, RigMechanics};
 
-use crate::road_estimator::EstimatorOutput;
+use crate::road_estimator::{EstimatorOutput, IDX_W1, IDX_W2};
 
 /// Lowest plausible ratio of the delivered brake impulse to that of the slowest actuator of
-/// the spec (`c31 / 2`). A 2x slower brake gives 1 (within the losses' model error); a
-/// speed estimate scaled by 1/2 about 0.5 to 0.6 within 0.1 s of brake onset.
+/// the spec (`c31 / 2`). A 2x slower brake gives 1; the rest of the spec (the actuator map's
+/// gain and offset within 10%, the inertias within 10%) moves it by up to about 30% at full
+/// duty, so some in-spec rigs do trip it (35 of the 200 runs of `absrig campaign --runs 200
+/// --seed 1`, the fallback then brakes them); a speed estimate scaled by 1/2 falls below it
+/// within 0.05 s of brake onset.
 pub(super) const WORK_LOW: f64 = 0.8;
 /// Highest plausible ratio of the delivered brake impulse to that of the fastest actuator of
 /// the spec (`2 c31`).
-pub(super) const WORK_HIGH: f64 = 1.25;
+pub(super) const WORK_HIGH: f64 = 1.4;
+/// The brake-work check judges over this long from brake onset (s), then its verdict stands:
+/// later, at the low duties of a slippery road, the actuator map's offset (within the spec)
+/// moves the delivered torque by more than any threshold could allow.
+pub(super) const WORK_WINDOW_S: f64 = 0.3;
 /// Model impulse of the slow actuator (N m s) before the brake-work check judges: the
 /// estimated momentum is then known to a few percent (about 25 ms of full duty).
 pub(super) const WORK_MIN_IMPULSE_NM_S: f64 = 0.04;
+/// The momentum is first anchored once the estimated wheel speeds are known to this (rad/s,
+/// the root of the sum of their variances): right after the filter starts they carry the
+/// quantization of the first count differences (6 rad/s with 1024 counts per revolution),
+/// which would read as brake work.
+pub(super) const ANCHOR_SPEED_STD_RAD_S: f64 = 0.8;
 /// Periods of a gap (lost samples) the actuator models are propagated over, at most.
 const MAX_GAP_PERIODS: u32 = 8;
 /// Ticks without a road-wheel encoder step (while it must be turning) that make a stopped
@@ -57,7 +69,8 @@ pub(super) struct BrakeWorkCheck {
     /// Torque of the slow and the fast actuator model (N m).
     torque_slow_nm: f64,
     torque_fast_nm: f64,
-    /// Brake impulses since onset: of the two models and as delivered (N m s).
+    /// Brake impulses since `anchored` of the two models, and since onset as delivered
+    /// (N m s).
     impulse_slow_nm_s: f64,
     impulse_fast_nm_s: f64,
     delivered_nm_s: f64,
@@ -65,6 +78,14 @@ pub(super) struct BrakeWorkCheck {
     commanded_nm_s: f64,
     /// `H` of the last accepted tick (`None`: re-anchor at the next one).
     last_momentum: Option<f64>,
+    /// The speeds were known to [`ANCHOR_SPEED_STD_RAD_S`] since the reset: the check judges.
+    anchored: bool,
+    /// Delivered impulse since `anchored` (N m s).
+    judged_delivered_nm_s: f64,
+    /// Periods since `anchored` (saturating).
+    periods: u32,
+    /// [`WORK_WINDOW_S`] in periods.
+    window_periods: u32,
     tripped: bool,
 }
 
@@ -91,6 +112,10 @@ impl BrakeWorkCheck {
             delivered_nm_s: 0.0,
             commanded_nm_s: 0.0,
             last_momentum: None,
+            anchored: false,
+            judged_delivered_nm_s: 0.0,
+            periods: 0,
+            window_periods: window_periods(period_s),
             tripped: false,
         }
     }
@@ -121,6 +146,9 @@ impl BrakeWorkCheck {
         self.delivered_nm_s = 0.0;
         self.commanded_nm_s = 0.0;
         self.last_momentum = None;
+        self.anchored = false;
+        self.judged_delivered_nm_s = 0.0;
+        self.periods = 0;
         self.tripped = false;
     }
 
@@ -150,6 +178,15 @@ impl BrakeWorkCheck {
             self.last_momentum = None;
             return self.tripped;
         }
+        // the check judges from the tick the speeds are known well (`anchored`); the pending
+        // impulse of the onset governor counts from the first tick
+        let speed_var = est.covariance[(IDX_W1, IDX_W1)] + est.covariance[(IDX_W2, IDX_W2)];
+        if !self.anchored && speed_var <= ANCHOR_SPEED_STD_RAD_S * ANCHOR_SPEED_STD_RAD_S {
+            self.anchored = true;
+        }
+        if self.anchored {
+            self.periods = self.periods.saturating_add(elapsed);
+        }
         // a locked wheel transmits less than the capacity, and a gap has no momentum step
         // of one period: neither is judged
         let judged = elapsed == 1 && !est.health.wheel_locked;
@@ -160,19 +197,34 @@ impl BrakeWorkCheck {
             let bearings_nm = r.upper_viscous_nm_s * w1
                 + upper_static
                 + r.upper_radius_m / r.lower_radius_m * (r.lower_viscous_nm_s * w2 + lower_static);
-            self.delivered_nm_s += h0 - momentum - bearings_nm * self.period_s;
-            self.impulse_slow_nm_s += slow * self.period_s;
-            self.impulse_fast_nm_s += fast * self.period_s;
+            let delivered = h0 - momentum - bearings_nm * self.period_s;
+            self.delivered_nm_s += delivered;
             self.commanded_nm_s += target * self.period_s;
+            if self.anchored {
+                self.judged_delivered_nm_s += delivered;
+                self.impulse_slow_nm_s += slow * self.period_s;
+                self.impulse_fast_nm_s += fast * self.period_s;
+            }
             if self.impulse_slow_nm_s >= WORK_MIN_IMPULSE_NM_S
-                && (self.delivered_nm_s < WORK_LOW * self.impulse_slow_nm_s
-                    || self.delivered_nm_s > WORK_HIGH * self.impulse_fast_nm_s)
+                && self.periods <= self.window_periods
+                && (self.judged_delivered_nm_s < WORK_LOW * self.impulse_slow_nm_s
+                    || self.judged_delivered_nm_s > WORK_HIGH * self.impulse_fast_nm_s)
             {
                 self.tripped = true;
             }
         }
         self.last_momentum = Some(momentum);
         self.tripped
+    }
+}
+
+/// [`WORK_WINDOW_S`] in periods of `period_s` (at least 1).
+fn window_periods(period_s: f64) -> u32 {
+    let n = WORK_WINDOW_S / period_s;
+    if n >= 1.0 && n < f64::from(u32::MAX) {
+        n as u32
+    } else {
+        1
     }
 }
 
@@ -224,6 +276,9 @@ mod tests {
             .unwrap()
             .last_output();
         e.health.initializing = false;
+        // speeds known to 0.1 rad/s: the momentum anchors at once
+        e.covariance[(IDX_W1, IDX_W1)] = 0.01;
+        e.covariance[(IDX_W2, IDX_W2)] = 0.01;
         e.state.upper_omega_rad_s = w1;
         e.state.lower_omega_rad_s = w2;
         e
