@@ -9,7 +9,10 @@
 //!   twice the true one, released the brake for good and coasted, exit 0, no fault);
 //! * a brake twice as slow as the design model on frozen tracks the slip as the nominal one
 //!   does (slip RMSE <= 0.003, the nominal bar, and no slip above 0.3; before: 0.0235 and
-//!   0.345), and a brake twice as fast, on wet and frozen, too.
+//!   0.345), and a brake twice as fast, on wet and frozen, too;
+//! * a road-wheel encoder that stops counting mid-stop is flagged within 10 ms, and the
+//!   open-loop fallback (released while the upper encoder shows a lock) stops without a lock
+//!   longer than 0.1 s (before: no fault, a locked wheel for 0.97 s on wet).
 
 use rig_loop::{ClosedLoop, RunOptions, RunSummary, on_tick};
 use rig_sim::Scenario;
@@ -116,5 +119,62 @@ fn the_actuator_lag_within_the_spec_keeps_the_nominal_bar() {
             assert_eq!(r.summary.wheel_lock_s, 0.0, "{what}");
             assert_eq!(r.first_fault_s, None, "{what}");
         }
+    }
+}
+
+/// The road-wheel encoder stops counting from rig tick `from` (its count freezes).
+struct LowerEncoderStops {
+    from: u64,
+    frozen: Option<i64>,
+}
+
+impl rig_loop::Link for LowerEncoderStops {
+    fn to_controller(
+        &mut self,
+        tick: u64,
+        inputs: Option<abs_rt::controller::Inputs>,
+    ) -> Option<abs_rt::controller::Inputs> {
+        let mut inputs = inputs?;
+        if tick >= self.from {
+            inputs.lower_counts = *self.frozen.get_or_insert(inputs.lower_counts);
+        }
+        Some(inputs)
+    }
+    fn reset(&mut self) {
+        self.frozen = None;
+    }
+}
+
+#[test]
+fn a_road_wheel_encoder_that_stops_is_flagged_and_the_brake_holds() {
+    for alpha in [0.5, 1.0] {
+        let clean = run(scenario(alpha, ""));
+        let options = RunOptions::new(scenario(alpha, "")).unwrap();
+        let (mut first, mut lock_run, mut longest) = (None, 0u64, 0u64);
+        let from = 1000;
+        let summary = ClosedLoop::new(options)
+            .unwrap()
+            .with_link(LowerEncoderStops { from, frozen: None })
+            .run(&mut on_tick(|r| {
+                if r.stepped() && r.outputs.flags.encoder_stopped && first.is_none() {
+                    first = Some(r.tick);
+                }
+                lock_run = if r.sample.truth.slip > 0.9 {
+                    lock_run + 1
+                } else {
+                    0
+                };
+                longest = longest.max(lock_run);
+            }));
+        let what = format!("alpha {alpha}: {summary:?}");
+        let first = first.expect("the stopped encoder is flagged");
+        assert!(first <= from + 10, "{what}: flagged at tick {first}");
+        assert_eq!(summary.stop_reason, "below-stop-speed", "{what}");
+        assert!(
+            summary.stop_distance_m <= 1.3 * clean.summary.stop_distance_m,
+            "{what}: clean {}",
+            clean.summary.stop_distance_m
+        );
+        assert!(longest <= 100, "{what}: locked {longest} ticks");
     }
 }

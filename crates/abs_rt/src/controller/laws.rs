@@ -6,9 +6,10 @@ use super::{Controller, ControllerKind, Flags, Outputs, Phase};
 use crate::road_estimator::EstimatorOutput;
 use crate::schedule::{equilibrium_torque_nm, s_of_mu};
 
-/// Fraction of the equilibrium torque `tau*(mu_hat)` of Eq. (15) that the open-loop
-/// fallback holds when the slip cannot be measured (`Flags::encoder_stopped`): below the
-/// torque of the target slip, so short of the friction peak, the wheel does not lock.
+/// Fraction of the brake torque that held the slip (or of the equilibrium torque
+/// `tau*(mu_hat)` of Eq. 15 during the onset) that the open-loop fallback holds when the
+/// slip cannot be measured (`Flags::encoder_stopped`): below the torque of the target slip,
+/// so short of the friction peak, the wheel does not lock.
 pub(super) const OPEN_LOOP_FRACTION: f64 = 0.8;
 
 /// Longest onset the onset governor watches (s from brake onset).
@@ -114,7 +115,9 @@ impl Controller {
     ///   is in doubt): the LQ law with the fixed gain of `lqr_vertex` and the feedforward at
     ///   the held `mu_hat`, the law of `LqrFixed`, on the estimated slip;
     /// * the road-wheel encoder stopped (`Flags::encoder_stopped`, no slip measurement): open
-    ///   loop, [`OPEN_LOOP_FRACTION`] of `tau*(mu_hat)`, ramped in like the feedforward.
+    ///   loop, [`OPEN_LOOP_FRACTION`] of the brake torque estimated when it stopped (of
+    ///   `tau*(mu_hat)` during the onset), held, and released while the upper encoder shows
+    ///   the wheel locked.
     pub(super) fn fallback(&mut self, est: &EstimatorOutput, mut out: Outputs) -> Outputs {
         if !out.flags.encoder_stopped && !estimate_usable(est) {
             out.flags.non_finite = true;
@@ -129,10 +132,36 @@ impl Controller {
             ..out
         };
         if out.flags.encoder_stopped {
-            let s = s_of_mu(self.mu_hat).unwrap_or(self.last_s);
-            let tau = OPEN_LOOP_FRACTION
-                * equilibrium_torque_nm(s, self.p.estimator.rig.lever_torque_nm)
-                * reference.ramp;
+            // the upper encoder still counts: a locked wheel releases the brake until it turns
+            // again (the release/apply cycle of production ABS)
+            if self.encoder_stop.upper_locked() {
+                return Outputs {
+                    duty: 0.0,
+                    integral_s: self.integral_s,
+                    ..out
+                };
+            }
+            // the torque that held the slip when the encoder stopped (the actuator model's, from
+            // the duty: the estimate is already off), or `tau*` during the onset, taken once
+            // and held
+            let tau = match self.open_loop_torque_nm {
+                Some(t) => t,
+                None => {
+                    let t = if reference.ramp >= 1.0 {
+                        self.work_check.torque_model_nm()
+                    } else {
+                        let s = s_of_mu(self.mu_hat).unwrap_or(self.last_s);
+                        equilibrium_torque_nm(s, self.p.estimator.rig.lever_torque_nm)
+                    };
+                    let t = if t.is_finite() {
+                        OPEN_LOOP_FRACTION * t.max(0.0)
+                    } else {
+                        0.0
+                    };
+                    self.open_loop_torque_nm = Some(t);
+                    t
+                }
+            };
             let tau_max = self.p.estimator.actuator.max_torque_nm();
             return Outputs {
                 duty: self.actuator_inverse(tau, tau_max),

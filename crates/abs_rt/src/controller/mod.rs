@@ -101,6 +101,8 @@ pub struct Controller {
     /// The onset of a brake application: until the estimated slip first reaches lambda*
     /// (the onset governor of `laws`).
     onset: bool,
+    /// The torque the open-loop fallback holds, once taken (`laws`).
+    open_loop_torque_nm: Option<f64>,
     last: Outputs,
 }
 
@@ -138,6 +140,7 @@ impl Controller {
             ),
             encoder_stop: EncoderStopCheck::default(),
             onset: true,
+            open_loop_torque_nm: None,
             last: Outputs::IDLE,
         })
     }
@@ -217,6 +220,7 @@ impl Controller {
         if inputs.brake_request && self.road_prior_pending {
             self.work_check.reset();
             self.encoder_stop.reset();
+            self.open_loop_torque_nm = None;
         }
         let work = self
             .work_check

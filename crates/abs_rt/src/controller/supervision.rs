@@ -53,7 +53,7 @@ pub(super) const ANCHOR_SPEED_STD_RAD_S: f64 = 0.8;
 const MAX_GAP_PERIODS: u32 = 8;
 /// Ticks without a road-wheel encoder step (while it must be turning) that make a stopped
 /// encoder.
-pub(super) const STOP_TICKS: u32 = 5;
+pub(super) const STOP_TICKS: u32 = 2;
 
 /// The brake-work check (module docs).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -130,6 +130,12 @@ impl BrakeWorkCheck {
     /// can hold now, within the spec's lags.
     pub(super) fn torque_bound_nm(&self) -> f64 {
         self.torque_slow_nm.max(self.torque_fast_nm)
+    }
+
+    /// The mean torque of the slow and the fast actuator model (N m): the brake's torque
+    /// within the spec's lags, from the duty alone (not from the estimate).
+    pub(super) fn torque_model_nm(&self) -> f64 {
+        0.5 * (self.torque_slow_nm + self.torque_fast_nm)
     }
 
     /// The brake impulse still to come if the brake were released now (N m s), whatever the
@@ -228,12 +234,18 @@ fn window_periods(period_s: f64) -> u32 {
     }
 }
 
+/// Ticks without an upper-wheel step that make a locked wheel for the open-loop fallback
+/// (at 10 km/h and slip 0.2 the wheel steps about 15 counts per tick).
+pub(super) const LOCK_TICKS: u32 = 3;
+
 /// The encoder-stop check (module docs).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub(super) struct EncoderStopCheck {
     last_counts: Option<(i64, i64)>,
     /// Ticks in a row without a road-wheel step while it must turn.
     still_ticks: u32,
+    /// Ticks in a row without an upper-wheel step (a locked wheel).
+    upper_still_ticks: u32,
     tripped: bool,
 }
 
@@ -244,12 +256,23 @@ impl EncoderStopCheck {
         self.tripped = false;
     }
 
+    /// The upper wheel's counts have not moved for [`LOCK_TICKS`] ticks: it is locked (or
+    /// stands), which the open-loop fallback answers by releasing the brake.
+    pub(super) fn upper_locked(&self) -> bool {
+        self.upper_still_ticks >= LOCK_TICKS
+    }
+
     /// One accepted tick (`elapsed` periods after the last) with its counts; `was_fast`:
     /// the road speed estimate of the last tick was above the cut-off. Returns whether the
     /// check has tripped since the last reset.
     pub(super) fn update(&mut self, upper: i64, lower: i64, elapsed: u32, was_fast: bool) -> bool {
         if let Some((u0, l0)) = self.last_counts {
             let upper_moves = upper.wrapping_sub(u0) > 0;
+            self.upper_still_ticks = if upper_moves {
+                0
+            } else {
+                self.upper_still_ticks.saturating_add(elapsed)
+            };
             let lower_still = lower == l0;
             if elapsed >= 1 && lower_still && (upper_moves || was_fast) {
                 self.still_ticks = self.still_ticks.saturating_add(elapsed);
