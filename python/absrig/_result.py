@@ -144,7 +144,7 @@ class Run:
     integral_s: Float64Array
     """integral of the slip error x1 [s] (abs/control)."""
     phase: UInt64Array
-    """controller phase: 0 idle, 1 braking, 2 released below the cut-off [1] (abs/control)."""
+    """controller phase: 0 idle, 1 braking, 2 released below the cut-off, 3 fallback law (a supervision check tripped) [1] (abs/control)."""
     saturated: BoolArray
     """torque command at a limit [1] (abs/control)."""
     clamped: BoolArray
