@@ -14,10 +14,20 @@
 //!    are flagged `stale_input`.
 //! 2. **Estimator.** The road estimator runs on the encoder counts, with the duty that was
 //!    applied during the tick that just ended.
+//!    **Supervision** (`supervision`, restarted at the request): the brake-work check (the
+//!    brake impulse the estimated speeds show, from the wheels' angular momentum, against the
+//!    commanded duty through the actuator model with the slowest and fastest lag of the spec)
+//!    and the encoder-stop check (the road-wheel counts stand still while the wheel must
+//!    turn). A check that trips is flagged (`Flags::work_implausible`,
+//!    `Flags::encoder_stopped`) and latched until the request is withdrawn.
 //! 3. **Engagement** (`engagement`). Without a brake request the duty is 0 and the
 //!    integrator is reset. At the request the road estimate restarts from its prior
 //!    (`RoadEstimator::reset_road_prior`). Below the cut-off road speed (default 10 km/h),
-//!    where slip is ill-defined, the brake is released until the request is withdrawn.
+//!    where slip is ill-defined, the brake is released until the request is withdrawn; but
+//!    only once the brake-work check has verified the speed estimate. After a check tripped
+//!    the fallback brakes instead (`Phase::Fallback`, `laws`): the fixed-gain LQ law on the
+//!    estimated slip, or open loop at a fraction of `tau*` without a road-wheel encoder, and
+//!    no cut-off: a wrong speed estimate never releases the brake for good.
 //! 4. **Friction estimate** (`scheduling`). `mu_hat` is the estimator's scheduling friction
 //!    mu(lambda*, v, alpha_hat), or the true friction for `Oracle`, rate-limited to
 //!    `mu_rate_limit_per_s`. When the estimator is degraded or returns non-finite values, the
@@ -38,7 +48,10 @@
 //!    tau*]`. `x1` is the integral of the slip error (Eq. 18) and `M_hat` the estimator's
 //!    brake-torque state. Anti-windup: `x1` is not integrated while the command is saturated
 //!    in the direction the error pushes. `Oracle` and `LqrFixed` share this law with another
-//!    friction or a fixed gain; `Pi`, `BangBang` and `None` have their own.
+//!    friction or a fixed gain; `Pi`, `BangBang` and `None` have their own. Until the slip
+//!    first reaches lambda*, the onset governor of the LQ laws holds the command at the
+//!    torque that keeps the slip where it is while the brake impulse still pending
+//!    (commanded less delivered, the same for any actuator lag) would carry it past.
 //! 8. **Actuator inverse** (`laws`). The duty is `b^-1(tau_cmd) = (tau + offset) / gain` of
 //!    the estimator's actuator model, clamped to [0, 1]. Commands inside the dead zone round to 0 or to the threshold duty.
 //!
@@ -52,6 +65,7 @@ mod outputs;
 mod params;
 mod radius_calibration;
 mod scheduling;
+mod supervision;
 
 pub use input_check::Inputs;
 pub use outputs::{Flags, Outputs, Phase};
@@ -60,6 +74,7 @@ pub use params::{ControllerError, ControllerKind, ControllerParams, PiParams};
 use engagement::{Engagement, estimate_usable};
 use input_check::TickCheck;
 use radius_calibration::RadiusCalibration;
+use supervision::{BrakeWorkCheck, EncoderStopCheck};
 
 use crate::gain_table;
 use crate::road_estimator::{EstimatorInput, EstimatorOutput, RoadEstimator};
@@ -84,6 +99,14 @@ pub struct Controller {
     fixed_gain: [f64; 3],
     /// The wheels' radius ratio measured while rolling free (`radius_calibration`).
     calibration: RadiusCalibration,
+    /// Supervision (`supervision`): the brake-work and encoder-stop checks.
+    work_check: BrakeWorkCheck,
+    encoder_stop: EncoderStopCheck,
+    /// The onset of a brake application: until the estimated slip first reaches lambda*
+    /// (the onset governor of `laws`).
+    onset: bool,
+    /// The torque the open-loop fallback holds, once taken (`laws`).
+    open_loop_torque_nm: Option<f64>,
     last: Outputs,
 }
 
@@ -115,6 +138,14 @@ impl Controller {
             gain: fixed_gain,
             fixed_gain,
             calibration: RadiusCalibration::default(),
+            work_check: BrakeWorkCheck::new(
+                &params.estimator.rig,
+                &params.estimator.actuator,
+                params.estimator.period_s,
+            ),
+            encoder_stop: EncoderStopCheck::default(),
+            onset: true,
+            open_loop_torque_nm: None,
             last: Outputs::IDLE,
         })
     }
@@ -148,6 +179,7 @@ impl Controller {
             inputs.lower_counts,
         );
         let mut est = self.run_estimator(inputs, elapsed);
+        let supervision = self.supervise(inputs, elapsed, &est);
         let prior_reset_failed = self.reset_road_prior_at_onset(inputs.brake_request, &mut est);
         let mut out = self.estimate_outputs(
             &est,
@@ -155,10 +187,11 @@ impl Controller {
                 // a forward jump (lost samples) re-synchronized on the new tick
                 stale_input: elapsed > 1,
                 estimator_degraded: prior_reset_failed,
-                ..Flags::default()
+                ..supervision
             },
         );
-        match self.engage(inputs.brake_request, out.road_speed_hat_m_s) {
+        let trusted = !(supervision.work_implausible || supervision.encoder_stopped);
+        match self.engage(inputs.brake_request, out.road_speed_hat_m_s, trusted) {
             Engagement::Idle => {
                 return Outputs {
                     phase: Phase::Idle,
@@ -173,6 +206,7 @@ impl Controller {
                 };
             }
             Engagement::Braking => {}
+            Engagement::Fallback => return self.fallback(&est, out),
         }
         if !estimate_usable(&est) {
             out.flags.non_finite = true;
@@ -187,6 +221,33 @@ impl Controller {
             ..out
         };
         self.control_law(&est, &reference, out)
+    }
+
+    /// Supervision stage (`supervision`): the checks restart at brake onset and see every
+    /// accepted tick; the flags of those that tripped (none for `ControllerKind::None`,
+    /// which brakes fully whatever the estimate).
+    fn supervise(&mut self, inputs: &Inputs, elapsed: u32, est: &EstimatorOutput) -> Flags {
+        if inputs.brake_request && self.road_prior_pending {
+            self.work_check.reset();
+            self.encoder_stop.reset();
+            self.open_loop_torque_nm = None;
+        }
+        let work = self
+            .work_check
+            .update(self.last.duty, elapsed, est, inputs.brake_request);
+        let was_fast = self.last.road_speed_hat_m_s > self.p.cutoff_speed_m_s;
+        let stopped = self.encoder_stop.update(
+            inputs.upper_counts,
+            inputs.lower_counts,
+            elapsed,
+            was_fast && inputs.brake_request,
+        );
+        let supervised = inputs.brake_request && self.p.kind != ControllerKind::None;
+        Flags {
+            work_implausible: work && supervised,
+            encoder_stopped: stopped && supervised,
+            ..Flags::default()
+        }
     }
 
     /// Estimator stage: the road estimator steps on the new counts with the duty applied
@@ -258,7 +319,10 @@ mod tests {
         }
         // lost samples: 201..205 never arrive
         let out = c.step(&inputs(206));
-        assert!(out.flags.stale_input && out.phase == Phase::Braking);
+        // these synthetic wheels never slow down under the brake: the brake-work check has
+        // tripped, and the fallback brakes
+        assert!(out.flags.stale_input && out.phase == Phase::Fallback);
+        assert!(out.flags.work_implausible && out.duty > 0.0);
         let out = c.step(&inputs(207));
         assert!(!out.flags.stale_input, "{out:?}");
     }
