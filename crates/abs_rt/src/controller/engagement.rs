@@ -64,7 +64,14 @@ impl Controller {
         if let Some(radius_m) = self.calibration.upper_radius_m(params, normal_force_n) {
             // refused only for a non-finite or non-positive radius, which `upper_radius_m`
             // does not return: the model then keeps its radius
-            let _ = self.estimator.set_upper_radius_m(radius_m);
+            if self.estimator.set_upper_radius_m(radius_m).is_ok() {
+                // the brake-work check weighs the road wheel's momentum by r1 / r2
+                self.work_check = super::supervision::BrakeWorkCheck::new(
+                    &self.estimator.params().rig,
+                    &self.p.estimator.actuator,
+                    self.p.estimator.period_s,
+                );
+            }
         }
     }
 
