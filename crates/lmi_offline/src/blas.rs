@@ -9,7 +9,41 @@
 //! [`crate::synthesize`] calls `openblas_set_num_threads` with [`blas_threads`] (1 unless
 //! [`set_blas_threads`] said otherwise) before every solve.
 
-use core::ffi::c_int;
+use core::ffi::{CStr, c_char, c_int};
+
+/// The OpenBLAS kernel set the checked-in gain table was made with. OpenBLAS picks its kernels
+/// by CPU when it loads, and the direct solve's answer depends on them (on an AMD EPYC, whose
+/// kernels are `Zen`, the checked-in config gives gamma 0.0872 against the table's 0.0817; the
+/// `Haswell`, `Sandybridge`, `Nehalem` and `Prescott` kernels give 0.0872, 0.0878, 0.0896 and
+/// 0.0869). None of the kernels such a CPU can run reproduces the table, and the machine it
+/// was made and checked on ran the AVX-512 kernels, `SkylakeX`. The tests that compare a
+/// regeneration with the checked-in table run where OpenBLAS picks these kernels and say why
+/// they do not elsewhere (crate README, "Solver").
+pub const TABLE_BLAS_CORE: &str = "SkylakeX";
+
+/// The name of the kernel set OpenBLAS picked when it loaded into this process
+/// (`openblas_get_corename`, for example `Zen`, `Haswell`, `SkylakeX`).
+#[allow(unsafe_code)]
+pub fn blas_core_name() -> String {
+    // SAFETY: `openblas_get_corename` (OpenBLAS's cblas.h) takes no argument and returns a
+    // pointer to a static NUL-terminated string owned by the library, valid for the life of
+    // the process; it is only read here, and null is handled.
+    let name = unsafe { openblas_get_corename() };
+    if name.is_null() {
+        return String::new();
+    }
+    // SAFETY: non-null, NUL-terminated, static (above)
+    unsafe { CStr::from_ptr(name) }
+        .to_string_lossy()
+        .trim()
+        .to_string()
+}
+
+/// Whether OpenBLAS runs the kernels the checked-in table was made with ([`TABLE_BLAS_CORE`]):
+/// only then does the direct solve reproduce it.
+pub fn table_kernels_here() -> bool {
+    blas_core_name().eq_ignore_ascii_case(TABLE_BLAS_CORE)
+}
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// The thread count [`crate::synthesize`] gives OpenBLAS.
@@ -43,4 +77,6 @@ pub(crate) fn apply_threads() {
 unsafe extern "C" {
     /// `void openblas_set_num_threads(int num_threads)`.
     fn openblas_set_num_threads(num_threads: c_int);
+    /// `char* openblas_get_corename(void)`.
+    fn openblas_get_corename() -> *const c_char;
 }

@@ -21,7 +21,9 @@ pub mod svec;
 mod table;
 mod verify;
 
-pub use blas::{blas_threads, set_blas_threads};
+pub use blas::{
+    TABLE_BLAS_CORE, blas_core_name, blas_threads, set_blas_threads, table_kernels_here,
+};
 pub use descriptor::{Descriptor, N_ALG, N_DESC, N_PHYS};
 pub use model::{
     DesignConfig, DesignModel, DesignRig, N_PARAMS, ParameterBox, PolytopeSpec, SlipConstants,

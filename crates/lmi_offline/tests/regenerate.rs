@@ -12,6 +12,16 @@ fn root() -> &'static Path {
 
 #[test]
 fn regeneration_reproduces_the_checked_in_table() {
+    if !lmi_offline::table_kernels_here() {
+        eprintln!(
+            "not compared: OpenBLAS runs its {} kernels here; the checked-in table was made with \
+             {} (lmi_offline::TABLE_BLAS_CORE), and the direct solve's answer depends on the \
+             kernels (crate README, \"Solver\")",
+            lmi_offline::blas_core_name(),
+            lmi_offline::TABLE_BLAS_CORE
+        );
+        return;
+    }
     let config = load_config(&root().join("config/default.toml")).unwrap();
     let text = std::fs::read_to_string(root().join("gains/gain_table.json")).unwrap();
     let saved: serde_json::Value = serde_json::from_str(&text).unwrap();
@@ -95,4 +105,11 @@ fn regeneration_reproduces_the_checked_in_table() {
         config_hash(&config)
     )));
     assert!(rust.contains(&format!("pub const GAMMA: f64 = {:e};", g_saved)));
+}
+
+/// The kernel check the comparisons above depend on reads OpenBLAS's own name.
+#[test]
+fn openblas_names_its_kernels() {
+    let name = lmi_offline::blas_core_name();
+    assert!(!name.is_empty() && name.is_ascii(), "{name:?}");
 }

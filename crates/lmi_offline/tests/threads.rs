@@ -42,6 +42,16 @@ fn run(args: &[&str], env_threads: Option<&str>) -> serde_json::Value {
 
 #[test]
 fn checked_in_table_for_any_openblas_threads() {
+    if !lmi_offline::table_kernels_here() {
+        eprintln!(
+            "not compared: OpenBLAS runs its {} kernels here; the checked-in table was made with \
+             {} (lmi_offline::TABLE_BLAS_CORE), and the direct solve's answer depends on the \
+             kernels (crate README, \"Solver\")",
+            lmi_offline::blas_core_name(),
+            lmi_offline::TABLE_BLAS_CORE
+        );
+        return;
+    }
     let dir = scratch("direct");
     let table = std::fs::read(crate_dir().join("../abs_rt/src/gain_table.rs")).unwrap();
     let export = std::fs::read(crate_dir().join("gains/gain_table.json")).unwrap();
