@@ -10,6 +10,22 @@
 //! [`set_blas_threads`] said otherwise) before every solve.
 
 use core::ffi::c_int;
+
+/// The OpenBLAS kernel set every synthesis runs with (`OPENBLAS_CORETYPE`): the SSE3 kernels
+/// every x86-64 CPU runs. OpenBLAS chooses its kernels by CPU when it loads, and the table's
+/// last digits (with the direct solve, gamma itself: 0.0872 with the Zen kernels, 0.0869 with
+/// these) depend on them, so a table made on one machine is reproduced on another only with
+/// the same kernels. OpenBLAS reads the variable once, at load, and has no call to change
+/// the kernels later: `.cargo/config.toml` sets it for every process cargo starts, and the
+/// `lmi_offline` binary re-executes itself with it ([`blas_coretype_pinned`]). Not available
+/// on other architectures, where OpenBLAS ignores it and the digits are the CPU's.
+pub const BLAS_CORETYPE: &str = "Prescott";
+
+/// Whether this process runs with [`BLAS_CORETYPE`] (read at OpenBLAS's load, so only the
+/// environment the process started with counts).
+pub fn blas_coretype_pinned() -> bool {
+    std::env::var("OPENBLAS_CORETYPE").is_ok_and(|v| v == BLAS_CORETYPE)
+}
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// The thread count [`crate::synthesize`] gives OpenBLAS.

@@ -21,7 +21,7 @@ pub mod svec;
 mod table;
 mod verify;
 
-pub use blas::{blas_threads, set_blas_threads};
+pub use blas::{BLAS_CORETYPE, blas_coretype_pinned, blas_threads, set_blas_threads};
 pub use descriptor::{Descriptor, N_ALG, N_DESC, N_PHYS};
 pub use model::{
     DesignConfig, DesignModel, DesignRig, N_PARAMS, ParameterBox, PolytopeSpec, SlipConstants,
