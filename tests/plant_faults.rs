@@ -62,11 +62,11 @@ const STOP_TOLERANCE: f64 = 5e-3;
 /// Absolute tolerance on the documented largest slips.
 const MAX_SLIP_TOLERANCE: f64 = 0.01;
 
-/// The files whose fault today's controller does not flag, and which are expected to become
-/// "detected" (`RunSummary::faults > 0`) once the controller's run-time supervision lands
-/// (in `abs_rt`, by another change): the integrator sets their `flagged` in [`EXPECTED`] to
-/// true then (and `coasts` / `lock_bound_holds` as the fallback law makes them). The check
-/// expected to see each:
+/// The files whose fault the controller does not flag yet. The run-time supervision that
+/// landed (`abs_rt` `controller/supervision.rs`) judges the brake work only in the first
+/// 0.3 s after onset and watches only the road-wheel encoder for a stop, so none of these
+/// faults, which start mid-stop or hit the upper encoder, trips it. The check expected to
+/// see each (issue 13, open):
 /// * brake-work check (the deceleration does not follow the commanded torque):
 ///   `actuator-stuck`, `actuator-slow`, `brake-fraction`;
 /// * speed plausibility (the road wheel decelerates faster than the tire's friction allows,
@@ -96,64 +96,64 @@ const LOCK_BOUND_VIOLATED_TODAY: [&str; 1] = ["encoder-scale-lower"];
 const EXPECTED: [Expected; 8] = [
     Expected {
         file: "actuator-stuck",
-        stop_m: [25.970, 25.961],
-        max_slip: [1.0, 1.0],
+        stop_m: [25.999, 25.992],
+        max_slip: [1.000, 1.000],
         flagged: [false, false],
         coasts: false,
         lock_bound_holds: true,
     },
     Expected {
         file: "actuator-slow",
-        stop_m: [25.302, 25.286],
-        max_slip: [0.410, 0.399],
+        stop_m: [25.322, 25.311],
+        max_slip: [0.408, 0.401],
         flagged: [false, false],
         coasts: false,
         lock_bound_holds: true,
     },
     Expected {
         file: "brake-fraction",
-        stop_m: [22.718, 22.736],
-        max_slip: [0.224, 0.225],
+        stop_m: [22.734, 22.757],
+        max_slip: [0.203, 0.203],
         flagged: [false, false],
         coasts: false,
         lock_bound_holds: true,
     },
     Expected {
         file: "road-wheel-standstill",
-        stop_m: [18.345, 18.347],
-        max_slip: [0.252, 0.255],
+        stop_m: [18.339, 18.341],
+        max_slip: [0.217, 0.208],
         flagged: [false, false],
         coasts: false,
         lock_bound_holds: true,
     },
     Expected {
         file: "encoder-bias",
-        stop_m: [18.561, 18.559],
-        max_slip: [0.267, 0.289],
+        stop_m: [18.574, 18.574],
+        max_slip: [0.268, 0.290],
         flagged: [true, false],
         coasts: false,
         lock_bound_holds: true,
     },
     Expected {
         file: "encoder-scale",
-        stop_m: [18.723, 18.723],
-        max_slip: [0.776, 0.795],
+        stop_m: [18.737, 18.738],
+        max_slip: [0.777, 0.794],
         flagged: [false, false],
         coasts: false,
         lock_bound_holds: true,
     },
     Expected {
         file: "encoder-scale-lower",
-        stop_m: [37.456, 37.449],
-        max_slip: [0.980, 0.818],
+        stop_m: [37.695, 37.514],
+        max_slip: [0.976, 0.818],
         flagged: [false, false],
         coasts: true,
         lock_bound_holds: false,
     },
     Expected {
         file: "encoder-stopped",
-        stop_m: [71.990, 71.973],
-        max_slip: [0.224, 0.225],
+        stop_m: [72.020, 72.020],
+        max_slip: [0.203, 0.203],
         flagged: [false, false],
         coasts: true,
         lock_bound_holds: true,
