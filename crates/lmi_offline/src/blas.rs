@@ -44,6 +44,20 @@ pub fn blas_core_name() -> String {
 pub fn table_kernels_here() -> bool {
     blas_core_name().eq_ignore_ascii_case(TABLE_BLAS_CORE)
 }
+
+/// Why a regeneration here cannot be compared with the checked-in table, if it cannot: the
+/// kernels OpenBLAS runs are not [`TABLE_BLAS_CORE`].
+pub fn table_kernels_mismatch() -> Option<String> {
+    (!table_kernels_here()).then(|| {
+        format!(
+            "OpenBLAS runs its {} kernels here; the checked-in table was made with {} \
+             (lmi_offline::TABLE_BLAS_CORE), and the direct solve's answer depends on the \
+             kernels (crate README, \"Solver\")",
+            blas_core_name(),
+            TABLE_BLAS_CORE
+        )
+    })
+}
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// The thread count [`crate::synthesize`] gives OpenBLAS.

@@ -12,14 +12,8 @@ fn root() -> &'static Path {
 
 #[test]
 fn regeneration_reproduces_the_checked_in_table() {
-    if !lmi_offline::table_kernels_here() {
-        eprintln!(
-            "not compared: OpenBLAS runs its {} kernels here; the checked-in table was made with \
-             {} (lmi_offline::TABLE_BLAS_CORE), and the direct solve's answer depends on the \
-             kernels (crate README, \"Solver\")",
-            lmi_offline::blas_core_name(),
-            lmi_offline::TABLE_BLAS_CORE
-        );
+    if let Some(why) = lmi_offline::table_kernels_mismatch() {
+        eprintln!("not compared: {why}");
         return;
     }
     let config = load_config(&root().join("config/default.toml")).unwrap();

@@ -6,14 +6,8 @@ use lmi_offline::{DesignConfig, Mode, physical_decision, synthesize};
 
 #[test]
 fn abs_rt_schedule_matches_the_solution() {
-    if !lmi_offline::table_kernels_here() {
-        eprintln!(
-            "not compared: OpenBLAS runs its {} kernels here; the checked-in table was made with \
-             {} (lmi_offline::TABLE_BLAS_CORE), and the direct solve's answer depends on the \
-             kernels (crate README, \"Solver\")",
-            lmi_offline::blas_core_name(),
-            lmi_offline::TABLE_BLAS_CORE
-        );
+    if let Some(why) = lmi_offline::table_kernels_mismatch() {
+        eprintln!("not compared: {why}");
         return;
     }
     let config = DesignConfig::default();

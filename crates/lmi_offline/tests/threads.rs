@@ -42,14 +42,8 @@ fn run(args: &[&str], env_threads: Option<&str>) -> serde_json::Value {
 
 #[test]
 fn checked_in_table_for_any_openblas_threads() {
-    if !lmi_offline::table_kernels_here() {
-        eprintln!(
-            "not compared: OpenBLAS runs its {} kernels here; the checked-in table was made with \
-             {} (lmi_offline::TABLE_BLAS_CORE), and the direct solve's answer depends on the \
-             kernels (crate README, \"Solver\")",
-            lmi_offline::blas_core_name(),
-            lmi_offline::TABLE_BLAS_CORE
-        );
+    if let Some(why) = lmi_offline::table_kernels_mismatch() {
+        eprintln!("not compared: {why}");
         return;
     }
     let dir = scratch("direct");
