@@ -6,7 +6,10 @@ cd "$(dirname "$0")/.."
 
 . scripts/lib.sh
 
-step "toolchain: rustfmt, clippy, thumbv7em-none-eabihf"
+step "toolchain: rust-toolchain.toml's 1.95.0, rustfmt, clippy, thumbv7em-none-eabihf"
+# installs the pinned toolchain with its components and target on a fresh machine (rustup
+# does not when RUSTUP_AUTO_INSTALL=0)
+rustup toolchain install >/dev/null
 rustup component add rustfmt clippy >/dev/null
 rustup target add thumbv7em-none-eabihf >/dev/null
 
