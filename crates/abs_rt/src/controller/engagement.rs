@@ -66,11 +66,8 @@ impl Controller {
             // does not return: the model then keeps its radius
             if self.estimator.set_upper_radius_m(radius_m).is_ok() {
                 // the brake-work check weighs the road wheel's momentum by r1 / r2
-                self.work_check = super::supervision::BrakeWorkCheck::new(
-                    &self.estimator.params().rig,
-                    &self.p.estimator.actuator,
-                    self.p.estimator.period_s,
-                );
+                self.work_check =
+                    super::supervision::BrakeWorkCheck::for_estimator(self.estimator.params());
             }
         }
     }

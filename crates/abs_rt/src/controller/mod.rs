@@ -138,11 +138,7 @@ impl Controller {
             gain: fixed_gain,
             fixed_gain,
             calibration: RadiusCalibration::default(),
-            work_check: BrakeWorkCheck::new(
-                &params.estimator.rig,
-                &params.estimator.actuator,
-                params.estimator.period_s,
-            ),
+            work_check: BrakeWorkCheck::for_estimator(&params.estimator),
             encoder_stop: EncoderStopCheck::default(),
             onset: true,
             open_loop_torque_nm: None,

@@ -114,7 +114,7 @@ fn free_rolling_slip(p: &EstimatorParams, omega1: f64, omega2: f64, normal_force
     if normal_force_n.is_nan() || normal_force_n <= 0.0 {
         return 0.0;
     }
-    let bearing_nm = r.upper_viscous_nm_s * omega1 + r.upper_static_nm;
+    let bearing_nm = r.upper_bearing_nm(omega1);
     let mu0 = bearing_nm / (normal_force_n * r.upper_radius_m);
     let v = r.lower_radius_m * omega2;
     let slope = 0.5 * p.lugre.sigma0_per_m * p.lugre.patch_length_m + p.lugre.sigma2_s_per_m * v;

@@ -25,7 +25,7 @@
 
 use rig_model::{ActuatorLag, BrakeActuator, RigMechanics};
 
-use crate::road_estimator::{EstimatorOutput, IDX_W1, IDX_W2};
+use crate::road_estimator::{EstimatorOutput, EstimatorParams, IDX_W1, IDX_W2};
 
 /// Lowest plausible ratio of the delivered brake impulse to that of the slowest actuator of
 /// the spec (`c31 / 2`). A 2x slower brake gives 1; the rest of the spec (the actuator map's
@@ -66,6 +66,8 @@ pub(super) struct BrakeWorkCheck {
     upper_inertia: f64,
     lower_inertia_at_upper: f64,
     rig: RigMechanics,
+    /// `r1 / r2`.
+    radius_ratio: f64,
     /// Torque of the slow and the fast actuator model (N m).
     torque_slow_nm: f64,
     torque_fast_nm: f64,
@@ -90,6 +92,11 @@ pub(super) struct BrakeWorkCheck {
 }
 
 impl BrakeWorkCheck {
+    /// A check for the estimator's model of the rig and the actuator at its period.
+    pub(super) fn for_estimator(p: &EstimatorParams) -> Self {
+        Self::new(&p.rig, &p.actuator, p.period_s)
+    }
+
     /// A check for the controller's model of the rig and the actuator at period `period_s`.
     pub(super) fn new(rig: &RigMechanics, actuator: &BrakeActuator, period_s: f64) -> Self {
         let with_rate = |k: f64| BrakeActuator {
@@ -105,6 +112,7 @@ impl BrakeWorkCheck {
             lower_inertia_at_upper: rig.lower_inertia_kg_m2 * rig.upper_radius_m
                 / rig.lower_radius_m,
             rig: *rig,
+            radius_ratio: rig.upper_radius_m / rig.lower_radius_m,
             torque_slow_nm: 0.0,
             torque_fast_nm: 0.0,
             impulse_slow_nm_s: 0.0,
@@ -197,12 +205,9 @@ impl BrakeWorkCheck {
         // of one period: neither is judged
         let judged = elapsed == 1 && !est.health.wheel_locked;
         if let (Some(h0), true) = (self.last_momentum, judged) {
-            let r = &self.rig;
-            let upper_static = if w1 > 0.0 { r.upper_static_nm } else { 0.0 };
-            let lower_static = if w2 > 0.0 { r.lower_static_nm } else { 0.0 };
-            let bearings_nm = r.upper_viscous_nm_s * w1
-                + upper_static
-                + r.upper_radius_m / r.lower_radius_m * (r.lower_viscous_nm_s * w2 + lower_static);
+            // Eq. (5) plus r1/r2 times Eq. (6): the bearings of both wheels
+            let bearings_nm =
+                self.rig.upper_bearing_nm(w1) + self.radius_ratio * self.rig.lower_bearing_nm(w2);
             let delivered = h0 - momentum - bearings_nm * self.period_s;
             self.delivered_nm_s += delivered;
             self.commanded_nm_s += target * self.period_s;
