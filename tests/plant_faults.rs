@@ -83,14 +83,10 @@ const EXPECTED_DETECTED_AFTER_SUPERVISION: [&str; 7] = [
     "encoder-stopped",
 ];
 
-/// Where `gs` locks more than [`LOCK_MARGIN_S`] beyond `oracle` today (issue 13's bound is
-/// not met): the road wheel's encoder counting half makes the estimated road speed half the
-/// true one, so the slip estimate reads about `2 lambda - 1` and both controllers drive the
-/// true slip from 0.2 towards 0.6. `gs` overshoots into a lock of 0.14 s (1.12 to 1.26 s,
-/// about 30 km/h) that `oracle` (scheduled on the true friction, largest slip 0.82) does not
-/// have. Both then coast from an estimated 10 km/h (the cut-off; about 20 km/h true) to the
-/// stop.
-const LOCK_BOUND_VIOLATED_TODAY: [&str; 1] = ["encoder-scale-lower"];
+/// Where `gs` locks more than [`LOCK_MARGIN_S`] beyond `oracle` today (a violation of issue
+/// 13's bound): none. (`encoder-scale-lower` was, 0.137 s against 0, until the slip-rise
+/// guard of the LQ laws.)
+const LOCK_BOUND_VIOLATED_TODAY: [&str; 0] = [];
 
 /// The measured outcomes (README, "Plant faults"); `[gs, oracle]`.
 const EXPECTED: [Expected; 8] = [
@@ -129,26 +125,26 @@ const EXPECTED: [Expected; 8] = [
     Expected {
         file: "encoder-bias",
         stop_m: [18.574, 18.574],
-        max_slip: [0.268, 0.290],
+        max_slip: [0.238, 0.245],
         flagged: [true, false],
         coasts: false,
         lock_bound_holds: true,
     },
     Expected {
         file: "encoder-scale",
-        stop_m: [18.737, 18.738],
-        max_slip: [0.777, 0.794],
+        stop_m: [18.716, 18.716],
+        max_slip: [0.625, 0.626],
         flagged: [false, false],
         coasts: false,
         lock_bound_holds: true,
     },
     Expected {
         file: "encoder-scale-lower",
-        stop_m: [37.695, 37.514],
-        max_slip: [0.976, 0.818],
+        stop_m: [37.469, 37.519],
+        max_slip: [0.655, 0.644],
         flagged: [false, false],
         coasts: true,
-        lock_bound_holds: false,
+        lock_bound_holds: true,
     },
     Expected {
         file: "encoder-stopped",

@@ -250,3 +250,34 @@ fn bad_specs_are_refused_naming_the_key_and_the_value() {
         .to_string();
     assert!(err.starts_with("bad.toml: "), "{err}");
 }
+
+/// A finding of `absrig campaign --runs 1000 --seed 1` (issue 13), run 447: 28 km/h, wet
+/// (alpha 0.54) turning grippy (0.12) at 0.51 s, then icy (1.47) at 0.58 s. On the grippy
+/// road the brake is at full duty short of lambda* when the ice comes; the LQ law answers
+/// only once the slip estimate nears lambda*, a few ms after the friction fell, and `gs`
+/// locked the wheel 0.168 s where the bound (the brake released at the change) does not
+/// lock. The slip-rise guard (`abs_rt` `controller::slip_rise`) releases the brake while the
+/// slip rises fast: no lock.
+#[test]
+fn a_grippy_road_turning_to_ice_under_full_brake_does_not_lock_gs_beyond_the_bound() {
+    let spec = spec();
+    let row = run_draw(&spec, 1, 447);
+    // the draw is the one of the finding
+    let alpha = |key: &str| match row.draw.get(key) {
+        Some(DrawValue::Real(x)) => *x,
+        other => panic!("{key}: {other:?}"),
+    };
+    assert!((alpha("road.changes[0].alpha") - 0.1157).abs() < 1e-3);
+    assert!((alpha("road.changes[1].alpha") - 1.4745).abs() < 1e-3);
+    let bound = row.bound.clone().unwrap().wheel_lock_s.unwrap();
+    assert_eq!(bound, 0.0);
+    for name in ["gs", "lqr-fixed", "oracle"] {
+        let r = row.result(name).unwrap();
+        let lock = r.wheel_lock_s.unwrap();
+        assert!(
+            lock <= bound + 0.05,
+            "{name} locks {lock} s (bound {bound} s)"
+        );
+        assert_eq!(r.lock_beyond_bound, Some(false), "{name}");
+    }
+}

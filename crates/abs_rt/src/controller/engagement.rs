@@ -90,6 +90,8 @@ impl Controller {
             self.braking_ticks = 0;
             self.integral_s = 0.0;
             self.onset = true;
+            self.slip_rise.reset();
+            self.slip_rise_released = false;
             return Engagement::Idle;
         }
         if !trusted {

@@ -49,6 +49,7 @@ impl Controller {
             ControllerKind::GainScheduled | ControllerKind::Oracle | ControllerKind::LqrFixed => {
                 let cmd = self.lq_law(est, reference, &mut out.flags, false);
                 let cmd = self.govern_onset(est, cmd);
+                let cmd = self.guard_slip_rise(est, reference, cmd);
                 self.actuate(&cmd, reference.error, out)
             }
         }
@@ -103,6 +104,35 @@ impl Controller {
             r.upper_radius_m * excess_nm_s / (r.upper_inertia_kg_m2 * r.lower_radius_m * w2);
         if est.slip + pending_slip >= self.p.target_slip {
             cmd.torque_nm = hold_nm;
+            cmd.governed = true;
+        }
+        cmd
+    }
+
+    /// The slip-rise guard (`slip_rise`): the release while the slip, extrapolated over the
+    /// actuator's time constant, rises past `lambda_ref`.
+    fn guard_slip_rise(
+        &mut self,
+        est: &EstimatorOutput,
+        reference: &SlipReference,
+        mut cmd: TorqueCommand,
+    ) -> TorqueCommand {
+        let period_s = self.p.estimator.period_s;
+        let horizon_s = 1.0 / self.p.estimator.actuator.rate_per_s;
+        let road_speed_m_s = est.state.lower_omega_rad_s * self.p.estimator.rig.lower_radius_m;
+        let rising = self.slip_rise.update(
+            est.slip,
+            road_speed_m_s,
+            reference.slip,
+            period_s,
+            horizon_s,
+        );
+        // armed while the brake is at full duty (the law saturated short of lambda*, where
+        // only the slip reaching lambda* would turn it) and while it holds its release
+        let armed = self.last.duty >= 1.0 || self.slip_rise_released;
+        self.slip_rise_released = rising && armed && !self.onset && cmd.torque_nm > 0.0;
+        if self.slip_rise_released {
+            cmd.torque_nm = 0.0;
             cmd.governed = true;
         }
         cmd

@@ -51,7 +51,10 @@
 //!    friction or a fixed gain; `Pi`, `BangBang` and `None` have their own. Until the slip
 //!    first reaches lambda*, the onset governor of the LQ laws holds the command at the
 //!    torque that keeps the slip where it is while the brake impulse still pending
-//!    (commanded less delivered, the same for any actuator lag) would carry it past.
+//!    (commanded less delivered, the same for any actuator lag) would carry it past. After
+//!    the onset, while the brake is at full duty, the slip-rise guard (`slip_rise`) releases
+//!    it for as long as the slip rises fast enough to pass lambda* within the actuator's time
+//!    constant: a road turning icy under a saturated brake (the friction estimate lags).
 //! 8. **Actuator inverse** (`laws`). The duty is `b^-1(tau_cmd) = (tau + offset) / gain` of
 //!    the estimator's actuator model, clamped to [0, 1]. Commands inside the dead zone round to 0 or to the threshold duty.
 //!
@@ -65,6 +68,7 @@ mod outputs;
 mod params;
 mod radius_calibration;
 mod scheduling;
+mod slip_rise;
 mod supervision;
 
 pub use input_check::Inputs;
@@ -74,6 +78,7 @@ pub use params::{ControllerError, ControllerKind, ControllerParams, PiParams};
 use engagement::{Engagement, estimate_usable};
 use input_check::TickCheck;
 use radius_calibration::RadiusCalibration;
+use slip_rise::SlipRiseGuard;
 use supervision::{BrakeWorkCheck, EncoderStopCheck};
 
 use crate::gain_table;
@@ -105,6 +110,10 @@ pub struct Controller {
     /// The onset of a brake application: until the estimated slip first reaches lambda*
     /// (the onset governor of `laws`).
     onset: bool,
+    /// The slip-rise guard of the LQ laws (`slip_rise`).
+    slip_rise: SlipRiseGuard,
+    /// The slip-rise guard released the brake on the last tick.
+    slip_rise_released: bool,
     /// The torque the open-loop fallback holds, once taken (`laws`).
     open_loop_torque_nm: Option<f64>,
     last: Outputs,
@@ -141,6 +150,8 @@ impl Controller {
             work_check: BrakeWorkCheck::for_estimator(&params.estimator),
             encoder_stop: EncoderStopCheck::default(),
             onset: true,
+            slip_rise: SlipRiseGuard::default(),
+            slip_rise_released: false,
             open_loop_torque_nm: None,
             last: Outputs::IDLE,
         })
