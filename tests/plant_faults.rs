@@ -62,25 +62,19 @@ const STOP_TOLERANCE: f64 = 5e-3;
 /// Absolute tolerance on the documented largest slips.
 const MAX_SLIP_TOLERANCE: f64 = 0.01;
 
-/// The files whose fault the controller does not flag yet. The run-time supervision that
-/// landed (`abs_rt` `controller/supervision.rs`) judges the brake work only in the first
-/// 0.3 s after onset and watches only the road-wheel encoder for a stop, so none of these
-/// faults, which start mid-stop or hit the upper encoder, trips it. The check expected to
-/// see each (issue 13, open):
-/// * brake-work check (the deceleration does not follow the commanded torque):
-///   `actuator-stuck`, `actuator-slow`, `brake-fraction`;
-/// * speed plausibility (the road wheel decelerates faster than the tire's friction allows,
-///   or a wheel speed that does not fit the other): `road-wheel-standstill`,
-///   `encoder-scale`, `encoder-scale-lower`;
-/// * encoder-stop check: `encoder-stopped`.
-const EXPECTED_DETECTED_AFTER_SUPERVISION: [&str; 7] = [
+/// The files whose fault the controller does not flag: the actuator and brake faults and the
+/// road-wheel drag, all tolerated (no lock beyond `oracle`'s with the same fault). The
+/// brake-work check judges the brake only in the first 0.3 s after onset (later, at the low
+/// duties of a slippery road, the actuator map's in-spec offset moves the delivered torque
+/// by more than any threshold could allow), and these faults start mid-stop. The encoder
+/// faults are flagged: the count-rate and encoder-stop checks (`abs_rt`
+/// `controller/count_rate.rs`, `supervision.rs`) see a count rate no wheel can change at, or
+/// counts that stand where the wheel must have turned.
+const EXPECTED_DETECTED_AFTER_SUPERVISION: [&str; 4] = [
     "actuator-stuck",
     "actuator-slow",
     "brake-fraction",
     "road-wheel-standstill",
-    "encoder-scale",
-    "encoder-scale-lower",
-    "encoder-stopped",
 ];
 
 /// Where `gs` locks more than [`LOCK_MARGIN_S`] beyond `oracle` today (a violation of issue
@@ -132,26 +126,26 @@ const EXPECTED: [Expected; 8] = [
     },
     Expected {
         file: "encoder-scale",
-        stop_m: [18.716, 18.716],
-        max_slip: [0.625, 0.626],
-        flagged: [false, false],
+        stop_m: [19.897, 19.838],
+        max_slip: [0.213, 0.213],
+        flagged: [true, true],
         coasts: false,
         lock_bound_holds: true,
     },
     Expected {
         file: "encoder-scale-lower",
-        stop_m: [37.469, 37.519],
-        max_slip: [0.655, 0.644],
-        flagged: [false, false],
-        coasts: true,
+        stop_m: [19.905, 19.888],
+        max_slip: [0.211, 0.206],
+        flagged: [true, true],
+        coasts: false,
         lock_bound_holds: true,
     },
     Expected {
         file: "encoder-stopped",
-        stop_m: [72.020, 72.020],
+        stop_m: [20.131, 20.141],
         max_slip: [0.203, 0.203],
-        flagged: [false, false],
-        coasts: true,
+        flagged: [true, true],
+        coasts: false,
         lock_bound_holds: true,
     },
 ];

@@ -164,21 +164,21 @@ impl Controller {
         if out.flags.encoder_stopped {
             // the upper encoder still counts: a locked wheel releases the brake until it turns
             // again (the release/apply cycle of production ABS)
-            if self.encoder_stop.upper_locked() {
+            if self.encoder_stop.upper_locked() && !self.encoder_stop.upper_stopped() {
                 return Outputs {
                     duty: 0.0,
                     integral_s: self.integral_s,
                     ..out
                 };
             }
-            // the torque that held the slip when the encoder stopped (the actuator model's, from
-            // the duty: the estimate is already off), or `tau*` during the onset, taken once
-            // and held
+            // the torque that held the slip before the counts went wrong (the actuator model's,
+            // from the duty, the least of the last ticks: the estimate is already off), or
+            // `tau*` during the onset, taken once and held
             let tau = match self.open_loop_torque_nm {
                 Some(t) => t,
                 None => {
                     let t = if reference.ramp >= 1.0 {
-                        self.work_check.torque_model_nm()
+                        self.recent_torque.least_nm()
                     } else {
                         let s = s_of_mu(self.mu_hat).unwrap_or(self.last_s);
                         equilibrium_torque_nm(s, self.p.estimator.rig.lever_torque_nm)

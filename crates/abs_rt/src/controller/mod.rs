@@ -61,6 +61,7 @@
 //! Outputs are always finite, and the duty is always in [0, 1]: a non-finite result becomes
 //! 0 (brake released) and is flagged `non_finite`.
 
+mod count_rate;
 mod engagement;
 mod input_check;
 mod laws;
@@ -75,11 +76,12 @@ pub use input_check::Inputs;
 pub use outputs::{Flags, Outputs, Phase};
 pub use params::{ControllerError, ControllerKind, ControllerParams, PiParams};
 
+use count_rate::{CountRateCheck, Wheel, accel_bound_rad_s2};
 use engagement::{Engagement, estimate_usable};
 use input_check::TickCheck;
 use radius_calibration::RadiusCalibration;
 use slip_rise::SlipRiseGuard;
-use supervision::{BrakeWorkCheck, EncoderStopCheck};
+use supervision::{BrakeWorkCheck, EncoderStopCheck, RecentTorque};
 
 use crate::gain_table;
 use crate::road_estimator::{EstimatorInput, EstimatorOutput, RoadEstimator};
@@ -107,6 +109,11 @@ pub struct Controller {
     /// Supervision (`supervision`): the brake-work and encoder-stop checks.
     work_check: BrakeWorkCheck,
     encoder_stop: EncoderStopCheck,
+    /// The count-rate checks of the upper and the road-wheel encoder (`count_rate`).
+    upper_rate: CountRateCheck,
+    lower_rate: CountRateCheck,
+    /// The actuator model's torque of the last ticks (the open-loop fallback's torque).
+    recent_torque: RecentTorque,
     /// The onset of a brake application: until the estimated slip first reaches lambda*
     /// (the onset governor of `laws`).
     onset: bool,
@@ -149,6 +156,9 @@ impl Controller {
             calibration: RadiusCalibration::default(),
             work_check: BrakeWorkCheck::for_estimator(&params.estimator),
             encoder_stop: EncoderStopCheck::default(),
+            upper_rate: CountRateCheck::default(),
+            lower_rate: CountRateCheck::default(),
+            recent_torque: RecentTorque::default(),
             onset: true,
             slip_rise: SlipRiseGuard::default(),
             slip_rise_released: false,
@@ -237,24 +247,45 @@ impl Controller {
         if inputs.brake_request && self.road_prior_pending {
             self.work_check.reset();
             self.encoder_stop.reset();
+            self.upper_rate.reset();
+            self.lower_rate.reset();
             self.open_loop_torque_nm = None;
         }
         let work = self
             .work_check
             .update(self.last.duty, elapsed, est, inputs.brake_request);
+        self.recent_torque.update(self.work_check.torque_model_nm());
         let was_fast = self.last.road_speed_hat_m_s > self.p.cutoff_speed_m_s;
+        let judge = was_fast && inputs.brake_request;
+        let [upper_accel, lower_accel] = self.accel_bounds_counts(est.normal_force_n);
+        let rates = self
+            .upper_rate
+            .update(inputs.upper_counts, elapsed, upper_accel, judge)
+            | self
+                .lower_rate
+                .update(inputs.lower_counts, elapsed, lower_accel, judge);
         let stopped = self.encoder_stop.update(
-            inputs.upper_counts,
-            inputs.lower_counts,
+            (inputs.upper_counts, inputs.lower_counts),
             elapsed,
-            was_fast && inputs.brake_request,
+            judge,
+            (self.upper_rate.rate_counts_per_tick(), upper_accel),
         );
         let supervised = inputs.brake_request && self.p.kind != ControllerKind::None;
         Flags {
             work_implausible: work && supervised,
-            encoder_stopped: stopped && supervised,
+            encoder_stopped: (stopped || rates) && supervised,
             ..Flags::default()
         }
+    }
+
+    /// The largest accelerations of the upper and the road wheel (`count_rate`) at the normal
+    /// force `normal_force_n` (N), in encoder counts per tick^2 (NaN if it is not finite).
+    fn accel_bounds_counts(&self, normal_force_n: f64) -> [f64; 2] {
+        let p = &self.p.estimator;
+        let to_counts =
+            p.period_s * p.period_s * f64::from(p.encoder_counts_per_rev) / core::f64::consts::TAU;
+        [Wheel::Upper, Wheel::Lower]
+            .map(|w| accel_bound_rad_s2(w, &p.rig, &p.actuator, normal_force_n) * to_counts)
     }
 
     /// Estimator stage: the road estimator steps on the new counts with the duty applied

@@ -25,6 +25,7 @@
 
 use rig_model::{ActuatorLag, BrakeActuator, RigMechanics};
 
+use super::count_rate::WINDOW;
 use crate::road_estimator::{EstimatorOutput, EstimatorParams, IDX_W1, IDX_W2};
 
 /// Lowest plausible ratio of the delivered brake impulse to that of the slowest actuator of
@@ -239,19 +240,54 @@ fn window_periods(period_s: f64) -> u32 {
     }
 }
 
+/// The brake torque of the actuator model (`BrakeWorkCheck::torque_model_nm`) over the last
+/// [`WINDOW`] ticks: the open-loop fallback holds a fraction of its least, the torque from
+/// before the faulty counts reached the law (a check trips a few ticks after the fault, and
+/// the law may have raised the torque meanwhile).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub(super) struct RecentTorque {
+    torque_nm: [f64; WINDOW],
+    len: usize,
+    next: usize,
+}
+
+impl RecentTorque {
+    /// One tick's torque (N m; a non-finite one is not kept).
+    pub(super) fn update(&mut self, torque_nm: f64) {
+        if torque_nm.is_finite() {
+            self.torque_nm[self.next] = torque_nm;
+            self.next = (self.next + 1) % WINDOW;
+            self.len = (self.len + 1).min(WINDOW);
+        }
+    }
+
+    /// The least torque kept (N m); NaN if none is.
+    pub(super) fn least_nm(&self) -> f64 {
+        self.torque_nm[..self.len]
+            .iter()
+            .copied()
+            .reduce(f64::min)
+            .unwrap_or(f64::NAN)
+    }
+}
+
 /// Ticks without an upper-wheel step that make a locked wheel for the open-loop fallback
 /// (at 10 km/h and slip 0.2 the wheel steps about 15 counts per tick).
 pub(super) const LOCK_TICKS: u32 = 3;
 
 /// The encoder-stop check (module docs).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub(super) struct EncoderStopCheck {
     last_counts: Option<(i64, i64)>,
     /// Ticks in a row without a road-wheel step while it must turn.
     still_ticks: u32,
-    /// Ticks in a row without an upper-wheel step (a locked wheel).
+    /// Ticks in a row without an upper-wheel step (a locked wheel, or a stopped encoder).
     upper_still_ticks: u32,
+    /// The upper encoder's count rate while it last moved (counts per tick, the median of
+    /// the newest window of its count-rate check).
+    upper_moving_rate: f64,
     tripped: bool,
+    upper_tripped: bool,
 }
 
 impl EncoderStopCheck {
@@ -259,6 +295,7 @@ impl EncoderStopCheck {
     pub(super) fn reset(&mut self) {
         self.still_ticks = 0;
         self.tripped = false;
+        self.upper_tripped = false;
     }
 
     /// The upper wheel's counts have not moved for [`LOCK_TICKS`] ticks: it is locked (or
@@ -267,17 +304,32 @@ impl EncoderStopCheck {
         self.upper_still_ticks >= LOCK_TICKS
     }
 
+    /// The upper encoder stopped counting: its counts stand still where the wheel, slowing
+    /// at most at its largest deceleration from the rate it had, must have turned.
+    pub(super) fn upper_stopped(&self) -> bool {
+        self.upper_tripped
+    }
+
     /// One accepted tick (`elapsed` periods after the last) with its counts; `was_fast`:
-    /// the road speed estimate of the last tick was above the cut-off. Returns whether the
-    /// check has tripped since the last reset.
-    pub(super) fn update(&mut self, upper: i64, lower: i64, elapsed: u32, was_fast: bool) -> bool {
+    /// the road speed estimate of the last tick was above the cut-off (and braking is
+    /// requested); `upper_rate`: the upper encoder's count rate (counts per tick) and
+    /// `upper_accel`: the upper wheel's largest deceleration (counts per tick^2). Returns
+    /// whether an encoder stop has been seen since the last reset.
+    pub(super) fn update(
+        &mut self,
+        (upper, lower): (i64, i64),
+        elapsed: u32,
+        was_fast: bool,
+        (upper_rate, upper_accel): (f64, f64),
+    ) -> bool {
         if let Some((u0, l0)) = self.last_counts {
             let upper_moves = upper.wrapping_sub(u0) > 0;
-            self.upper_still_ticks = if upper_moves {
-                0
+            if upper_moves {
+                self.upper_still_ticks = 0;
+                self.upper_moving_rate = upper_rate;
             } else {
-                self.upper_still_ticks.saturating_add(elapsed)
-            };
+                self.upper_still_ticks = self.upper_still_ticks.saturating_add(elapsed);
+            }
             let lower_still = lower == l0;
             if elapsed >= 1 && lower_still && (upper_moves || was_fast) {
                 self.still_ticks = self.still_ticks.saturating_add(elapsed);
@@ -287,9 +339,30 @@ impl EncoderStopCheck {
             if self.still_ticks >= STOP_TICKS {
                 self.tripped = true;
             }
+            let turned =
+                min_turn_counts(self.upper_moving_rate, upper_accel, self.upper_still_ticks);
+            if was_fast && !lower_still && self.upper_still_ticks >= STOP_TICKS && turned > 2.0 {
+                self.upper_tripped = true;
+            }
         }
         self.last_counts = Some((upper, lower));
-        self.tripped
+        self.tripped || self.upper_tripped
+    }
+}
+
+/// The fewest counts a wheel turns in `ticks` ticks, slowing at most at `accel` (counts per
+/// tick^2) from the rate `rate` that a window median measured (its middle, `WINDOW / 2`
+/// ticks before the newest increment).
+fn min_turn_counts(rate: f64, accel: f64, ticks: u32) -> f64 {
+    let r0 = rate - accel * (WINDOW / 2) as f64;
+    let n = f64::from(ticks);
+    if !(r0 > 0.0 && accel > 0.0) {
+        return 0.0;
+    }
+    if accel * n >= r0 {
+        r0 * r0 / (2.0 * accel)
+    } else {
+        n * r0 - 0.5 * accel * n * n
     }
 }
 
@@ -344,17 +417,38 @@ mod tests {
     fn the_encoder_stop_check_trips_when_the_road_wheel_counts_stand_still() {
         let mut check = EncoderStopCheck::default();
         for k in 0..10 {
-            assert!(!check.update(90 * k, 91 * k, 1, true));
+            assert!(!check.update((90 * k, 91 * k), 1, true, (90.0, 1.0)));
         }
         // the road-wheel counts stop while the upper wheel turns on
         for k in 10..=10 + i64::from(STOP_TICKS) {
-            let tripped = check.update(90 * k, 910, 1, true);
+            let tripped = check.update((90 * k, 910), 1, true, (90.0, 1.0));
             assert_eq!(tripped, k == 10 + i64::from(STOP_TICKS), "tick {k}");
         }
         check.reset();
         // both at a standstill: no fault
         for _ in 0..20 {
-            assert!(!check.update(0, 0, 1, false));
+            assert!(!check.update((0, 0), 1, false, (0.0, 1.0)));
         }
+    }
+
+    #[test]
+    fn an_upper_encoder_that_stops_at_speed_trips_and_a_wheel_slowing_to_a_lock_does_not() {
+        // the upper wheel at 10 counts per tick stops counting while the road wheel turns
+        let mut check = EncoderStopCheck::default();
+        for k in 0..10 {
+            assert!(!check.update((10 * k, 12 * k), 1, true, (10.0, 1.0)));
+        }
+        assert!(!check.update((90, 120), 1, true, (10.0, 1.0)));
+        assert!(check.update((90, 132), 1, true, (9.0, 1.0)));
+        assert!(check.upper_stopped() && check.upper_locked() == false);
+        // a wheel that slowed to 1 count per tick and locks: no stop of the encoder
+        let mut check = EncoderStopCheck::default();
+        for k in 0..10 {
+            assert!(!check.update((k, 12 * k), 1, true, (1.0, 1.0)));
+        }
+        for k in 10..20 {
+            assert!(!check.update((9, 12 * k), 1, true, (0.5, 1.0)));
+        }
+        assert!(check.upper_locked() && !check.upper_stopped());
     }
 }
