@@ -17,8 +17,9 @@
 //!    **Supervision** (`supervision`, restarted at the request): the brake-work check (the
 //!    brake impulse the estimated speeds show, from the wheels' angular momentum, against the
 //!    commanded duty through the actuator model with the slowest and fastest lag of the spec)
-//!    and the encoder-stop check (the road-wheel counts stand still while the wheel must
-//!    turn). A check that trips is flagged (`Flags::work_implausible`,
+//!    the encoder-stop check (an encoder's counts stand still while its wheel must turn) and
+//!    the count-rate checks (`count_rate`: an encoder's count rate steps faster than its
+//!    wheel can change speed). A check that trips is flagged (`Flags::work_implausible`,
 //!    `Flags::encoder_stopped`) and latched until the request is withdrawn.
 //! 3. **Engagement** (`engagement`). Without a brake request the duty is 0 and the
 //!    integrator is reset. At the request the road estimate restarts from its prior

@@ -22,8 +22,9 @@ pub struct Flags {
     /// the spec (x0.5 to x2): a brake delivering a fraction of its torque, or a speed estimate
     /// on the wrong scale. Latched until the request is withdrawn; the fallback law runs.
     pub work_implausible: bool,
-    /// Encoder-stop check (`supervision`): the road-wheel encoder stopped counting while the
-    /// wheel must turn. Latched until the request is withdrawn; the open-loop fallback runs.
+    /// Encoder checks (`supervision`, `count_rate`): an encoder stopped counting while its
+    /// wheel must turn, or its count rate stepped faster than its wheel can change speed.
+    /// Latched until the request is withdrawn; the open-loop fallback runs.
     pub encoder_stopped: bool,
 }
 
