@@ -80,6 +80,10 @@ fn a_wrong_speed_estimate_keeps_braking_through_the_fallback() {
             let what = format!("alpha {alpha}, {mismatch:?}: {r:?}");
             assert!(r.summary.stop_reason == "below-stop-speed", "{what}");
             let fault_s = r.first_fault_s.expect("the mismatch is flagged");
+            println!(
+                "alpha {alpha}, {mismatch:?}: fault at {fault_s} s, stop {:.3} m (matched {:.3} m), longest lock {} s",
+                r.summary.stop_distance_m, matched.summary.stop_distance_m, r.longest_lock_s
+            );
             assert!(fault_s <= 0.1, "{what}: fault at {fault_s} s");
             assert!(
                 r.summary.stop_distance_m <= 1.3 * matched.summary.stop_distance_m,

@@ -31,13 +31,13 @@ use crate::road_estimator::{EstimatorOutput, EstimatorParams, IDX_W1, IDX_W2};
 /// Lowest plausible ratio of the delivered brake impulse to that of the slowest actuator of
 /// the spec (`c31 / 2`). A 2x slower brake gives 1; the rest of the spec (the actuator map's
 /// gain and offset within 10%, the inertias within 10%) moves it by up to about 30% at full
-/// duty, so some in-spec rigs do trip it (35 of the 200 runs of `absrig campaign --runs 200
-/// --seed 1`, the fallback then brakes them); a speed estimate scaled by 1/2 falls below it
-/// within 0.05 s of brake onset.
-pub(super) const WORK_LOW: f64 = 0.8;
+/// duty, so a few in-spec rigs at the ends of the spec do trip it (13 of the 1000 `gs` runs of
+/// `absrig campaign --runs 1000 --seed 1`, 87 with 0.8; the fallback then brakes them); a
+/// speed estimate scaled by 1/2 falls below it within 0.06 s of brake onset.
+pub(super) const WORK_LOW: f64 = 0.7;
 /// Highest plausible ratio of the delivered brake impulse to that of the fastest actuator of
 /// the spec (`2 c31`).
-pub(super) const WORK_HIGH: f64 = 1.4;
+pub(super) const WORK_HIGH: f64 = 1.6;
 /// The brake-work check judges over this long from brake onset (s), then its verdict stands:
 /// later, at the low duties of a slippery road, the actuator map's offset (within the spec)
 /// moves the delivered torque by more than any threshold could allow.
@@ -407,10 +407,15 @@ mod tests {
 
     #[test]
     fn the_brake_work_check_passes_the_model_and_trips_on_half_the_work() {
-        assert!(!full_duty(1.0, 100));
-        assert!(!full_duty(0.9, 100));
-        assert!(full_duty(0.5, 100));
-        assert!(full_duty(2.0, 100));
+        // judged over the whole window (0.3 s): early in it the slow model's impulse, which
+        // starts quadratically, is small, and half the work still passes
+        for ticks in [100, 300] {
+            assert!(!full_duty(1.0, ticks), "{ticks}");
+            assert!(!full_duty(0.9, ticks), "{ticks}");
+            assert!(!full_duty(1.1, ticks), "{ticks}");
+        }
+        assert!(full_duty(0.5, 300));
+        assert!(full_duty(2.0, 300));
     }
 
     #[test]
