@@ -62,20 +62,13 @@ const STOP_TOLERANCE: f64 = 5e-3;
 /// Absolute tolerance on the documented largest slips.
 const MAX_SLIP_TOLERANCE: f64 = 0.01;
 
-/// The files whose fault the controller does not flag: the actuator and brake faults and the
-/// road-wheel drag, all tolerated (no lock beyond `oracle`'s with the same fault). The
-/// brake-work check judges the brake only in the first 0.3 s after onset (later, at the low
-/// duties of a slippery road, the actuator map's in-spec offset moves the delivered torque
-/// by more than any threshold could allow), and these faults start mid-stop. The encoder
-/// faults are flagged: the count-rate and encoder-stop checks (`abs_rt`
-/// `controller/count_rate.rs`, `supervision.rs`) see a count rate no wheel can change at, or
-/// counts that stand where the wheel must have turned.
-const EXPECTED_DETECTED_AFTER_SUPERVISION: [&str; 4] = [
-    "actuator-stuck",
-    "actuator-slow",
-    "brake-fraction",
-    "road-wheel-standstill",
-];
+/// The files whose fault the controller does not flag: none. Every fault kind trips a
+/// supervision check (`abs_rt` `controller/supervision.rs`, `count_rate.rs`,
+/// `brake_follow.rs`): the encoder faults the count-rate and encoder-stop checks, the
+/// actuator and brake faults and the road-wheel drag the brake-follow check (after the onset,
+/// the brake torque the wheels' momentum shows against the actuator models' envelope).
+/// `encoder-bias` is flagged by `gs` only (3 steps at the jump, the estimator's encoder gate).
+const EXPECTED_DETECTED_AFTER_SUPERVISION: [&str; 0] = [];
 
 /// Where `gs` locks more than [`LOCK_MARGIN_S`] beyond `oracle` today (a violation of issue
 /// 13's bound): none. (`encoder-scale-lower` was, 0.137 s against 0, until the slip-rise
@@ -88,15 +81,15 @@ const EXPECTED: [Expected; 8] = [
         file: "actuator-stuck",
         stop_m: [25.999, 25.992],
         max_slip: [1.000, 1.000],
-        flagged: [false, false],
+        flagged: [true, true],
         coasts: false,
         lock_bound_holds: true,
     },
     Expected {
         file: "actuator-slow",
-        stop_m: [25.322, 25.311],
+        stop_m: [25.336, 25.329],
         max_slip: [0.408, 0.401],
-        flagged: [false, false],
+        flagged: [true, true],
         coasts: false,
         lock_bound_holds: true,
     },
@@ -104,15 +97,15 @@ const EXPECTED: [Expected; 8] = [
         file: "brake-fraction",
         stop_m: [22.734, 22.757],
         max_slip: [0.203, 0.203],
-        flagged: [false, false],
+        flagged: [true, true],
         coasts: false,
         lock_bound_holds: true,
     },
     Expected {
         file: "road-wheel-standstill",
         stop_m: [18.339, 18.341],
-        max_slip: [0.217, 0.208],
-        flagged: [false, false],
+        max_slip: [0.219, 0.207],
+        flagged: [true, true],
         coasts: false,
         lock_bound_holds: true,
     },

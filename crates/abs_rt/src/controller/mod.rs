@@ -62,6 +62,7 @@
 //! Outputs are always finite, and the duty is always in [0, 1]: a non-finite result becomes
 //! 0 (brake released) and is flagged `non_finite`.
 
+mod brake_follow;
 mod count_rate;
 mod engagement;
 mod input_check;
@@ -77,6 +78,7 @@ pub use input_check::Inputs;
 pub use outputs::{Flags, Outputs, Phase};
 pub use params::{ControllerError, ControllerKind, ControllerParams, PiParams};
 
+use brake_follow::{BrakeFollowCheck, BrakeTick};
 use count_rate::{CountRateCheck, Wheel, accel_bound_rad_s2};
 use engagement::{Engagement, estimate_usable};
 use input_check::TickCheck;
@@ -115,6 +117,8 @@ pub struct Controller {
     lower_rate: CountRateCheck,
     /// The actuator model's torque of the last ticks (the open-loop fallback's torque).
     recent_torque: RecentTorque,
+    /// The brake-follow check (`brake_follow`).
+    brake_follow: BrakeFollowCheck,
     /// The onset of a brake application: until the estimated slip first reaches lambda*
     /// (the onset governor of `laws`).
     onset: bool,
@@ -160,6 +164,7 @@ impl Controller {
             upper_rate: CountRateCheck::default(),
             lower_rate: CountRateCheck::default(),
             recent_torque: RecentTorque::default(),
+            brake_follow: BrakeFollowCheck::default(),
             onset: true,
             slip_rise: SlipRiseGuard::default(),
             slip_rise_released: false,
@@ -250,6 +255,7 @@ impl Controller {
             self.encoder_stop.reset();
             self.upper_rate.reset();
             self.lower_rate.reset();
+            self.brake_follow.reset();
             self.open_loop_torque_nm = None;
         }
         let work = self
@@ -271,9 +277,25 @@ impl Controller {
             judge,
             (self.upper_rate.rate_counts_per_tick(), upper_accel),
         );
+        let follow = inputs.brake_request
+            && self.brake_follow.update(
+                &BrakeTick {
+                    duty: self.last.duty,
+                    model_least_nm: self.work_check.torque_least_nm(),
+                    model_largest_nm: self.work_check.torque_bound_nm(),
+                    delivered_nm: self.work_check.last_delivered_nm(),
+                    locked_at_speed: judge
+                        && self.encoder_stop.upper_locked()
+                        && !self.encoder_stop.upper_stopped(),
+                    wheel_turning: !self.encoder_stop.upper_locked()
+                        && est.slip < brake_follow::TURNING_SLIP,
+                    past_onset: self.work_check.window_over(),
+                },
+                &self.p.estimator.actuator,
+            );
         let supervised = inputs.brake_request && self.p.kind != ControllerKind::None;
         Flags {
-            work_implausible: work && supervised,
+            work_implausible: (work || follow) && supervised,
             encoder_stopped: (stopped || rates) && supervised,
             ..Flags::default()
         }

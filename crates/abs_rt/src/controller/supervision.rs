@@ -89,6 +89,8 @@ pub(super) struct BrakeWorkCheck {
     periods: u32,
     /// [`WORK_WINDOW_S`] in periods.
     window_periods: u32,
+    /// The brake torque the last tick's momentum step shows (N m; `None` if not judged).
+    last_delivered_nm: Option<f64>,
     tripped: bool,
 }
 
@@ -125,6 +127,7 @@ impl BrakeWorkCheck {
             judged_delivered_nm_s: 0.0,
             periods: 0,
             window_periods: window_periods(period_s),
+            last_delivered_nm: None,
             tripped: false,
         }
     }
@@ -139,6 +142,24 @@ impl BrakeWorkCheck {
     /// can hold now, within the spec's lags.
     pub(super) fn torque_bound_nm(&self) -> f64 {
         self.torque_slow_nm.max(self.torque_fast_nm)
+    }
+
+    /// The smaller torque of the slow and the fast actuator model (N m): the least the brake
+    /// holds now, within the spec's lags.
+    pub(super) fn torque_least_nm(&self) -> f64 {
+        self.torque_slow_nm.min(self.torque_fast_nm)
+    }
+
+    /// The check's window ([`WORK_WINDOW_S`] from the tick it anchored) is over.
+    pub(super) fn window_over(&self) -> bool {
+        self.anchored && self.periods > self.window_periods
+    }
+
+    /// The brake torque the last accepted tick's momentum step shows (N m): `-dH/dt` less the
+    /// bearings (module docs); `None` if the tick was not judged (no brake request, a gap, a
+    /// locked wheel, the filter starting).
+    pub(super) fn last_delivered_nm(&self) -> Option<f64> {
+        self.last_delivered_nm
     }
 
     /// The mean torque of the slow and the fast actuator model (N m): the brake's torque
@@ -185,6 +206,7 @@ impl BrakeWorkCheck {
             self.torque_slow_nm = self.lag_slow.capacity_end(self.torque_slow_nm, target);
             self.torque_fast_nm = self.lag_fast.capacity_end(self.torque_fast_nm, target);
         }
+        self.last_delivered_nm = None;
         let w1 = est.state.upper_omega_rad_s.max(0.0);
         let w2 = est.state.lower_omega_rad_s.max(0.0);
         let momentum = self.upper_inertia * w1 + self.lower_inertia_at_upper * w2;
@@ -210,6 +232,7 @@ impl BrakeWorkCheck {
             let bearings_nm =
                 self.rig.upper_bearing_nm(w1) + self.radius_ratio * self.rig.lower_bearing_nm(w2);
             let delivered = h0 - momentum - bearings_nm * self.period_s;
+            self.last_delivered_nm = Some(delivered / self.period_s);
             self.delivered_nm_s += delivered;
             self.commanded_nm_s += target * self.period_s;
             if self.anchored {
