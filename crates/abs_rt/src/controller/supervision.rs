@@ -470,7 +470,7 @@ mod tests {
         }
         assert!(!check.update((90, 120), 1, true, (10.0, 1.0)));
         assert!(check.update((90, 132), 1, true, (9.0, 1.0)));
-        assert!(check.upper_stopped() && check.upper_locked() == false);
+        assert!(check.upper_stopped() && !check.upper_locked());
         // a wheel that slowed to 1 count per tick and locks: no stop of the encoder
         let mut check = EncoderStopCheck::default();
         for k in 0..10 {
