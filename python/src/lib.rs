@@ -620,11 +620,13 @@ mod tests {
         let back = ScenarioSpec::Table(table).resolve().unwrap();
         assert_eq!(back.faults, file.faults);
         assert_eq!(back.faults.len(), 1);
-        // simulate's engine builds the encoder fault: the brake coasts to the time limit
+        // simulate's engine builds the encoder fault: the controller flags it and brakes
+        // open loop to the stop (it coasted to the time limit before the upper-encoder check)
         let summary = ClosedLoop::new(RunOptions::new(back).unwrap())
             .unwrap()
             .run(&mut ());
-        assert_eq!(summary.stop_reason, "time-limit");
+        assert_eq!(summary.stop_reason, "below-stop-speed");
+        assert!(summary.faults > 0, "{summary:?}");
     }
 
     #[test]
