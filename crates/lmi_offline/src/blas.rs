@@ -11,15 +11,29 @@
 
 use core::ffi::{CStr, c_char, c_int};
 
-/// The OpenBLAS kernel set the checked-in gain table was made with. OpenBLAS picks its kernels
-/// by CPU when it loads, and the direct solve's answer depends on them (on an AMD EPYC, whose
-/// kernels are `Zen`, the checked-in config gives gamma 0.0872 against the table's 0.0817; the
-/// `Haswell`, `Sandybridge`, `Nehalem` and `Prescott` kernels give 0.0872, 0.0878, 0.0896 and
-/// 0.0869). None of the kernels such a CPU can run reproduces the table, and the machine it
-/// was made and checked on ran the AVX-512 kernels, `SkylakeX`. The tests that compare a
-/// regeneration with the checked-in table run where OpenBLAS picks these kernels and say why
-/// they do not elsewhere (crate README, "Solver").
-pub const TABLE_BLAS_CORE: &str = "SkylakeX";
+/// The OpenBLAS kernel set every synthesis runs with (`OPENBLAS_CORETYPE`): the SSE3 kernels
+/// every x86-64 CPU runs. OpenBLAS chooses its kernels by CPU when it loads, and the table's
+/// last digits (with the direct solve, gamma itself: 0.0872 with the Zen kernels, 0.0869 with
+/// these) depend on them, so a table made on one machine is reproduced on another only with
+/// the same kernels. OpenBLAS reads the variable once, at load, and has no call to change
+/// the kernels later: `.cargo/config.toml` sets it for every process cargo starts, and the
+/// `lmi_offline` binary re-executes itself with it ([`blas_coretype_pinned`]). Not available
+/// on other architectures, where OpenBLAS ignores it and the digits are the CPU's.
+pub const BLAS_CORETYPE: &str = "Prescott";
+
+/// Whether this process runs with [`BLAS_CORETYPE`] (read at OpenBLAS's load, so only the
+/// environment the process started with counts).
+pub fn blas_coretype_pinned() -> bool {
+    std::env::var("OPENBLAS_CORETYPE").is_ok_and(|v| v == BLAS_CORETYPE)
+}
+
+
+/// The OpenBLAS kernel set the checked-in gain table was made with: [`BLAS_CORETYPE`], which
+/// every process cargo starts and the `lmi_offline` binary run with. The tests that compare a
+/// regeneration with the checked-in table run where OpenBLAS reports these kernels (it does
+/// wherever `OPENBLAS_CORETYPE` is honoured, every x86-64 CPU) and say why they do not
+/// elsewhere (crate README, "Solver").
+pub const TABLE_BLAS_CORE: &str = BLAS_CORETYPE;
 
 /// The name of the kernel set OpenBLAS picked when it loaded into this process
 /// (`openblas_get_corename`, for example `Zen`, `Haswell`, `SkylakeX`).

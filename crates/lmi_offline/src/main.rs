@@ -72,6 +72,9 @@ const WORKSPACE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
 
 fn main() -> ExitCode {
     let args = Args::parse();
+    if !lmi_offline::blas_coretype_pinned() {
+        return reexec_with_pinned_kernels();
+    }
     match run(&args) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
@@ -79,6 +82,26 @@ fn main() -> ExitCode {
             ExitCode::from(1)
         }
     }
+}
+
+/// OpenBLAS chose its kernels when it loaded, before `main`: run this program again with
+/// `OPENBLAS_CORETYPE` = [`lmi_offline::BLAS_CORETYPE`] (same arguments), so that the table
+/// does not depend on the CPU (`blas.rs`).
+fn reexec_with_pinned_kernels() -> ExitCode {
+    use std::os::unix::process::CommandExt;
+    let exe = match std::env::current_exe() {
+        Ok(exe) => exe,
+        Err(e) => {
+            eprintln!("error: cannot find this program to restart it with OPENBLAS_CORETYPE: {e}");
+            return ExitCode::from(1);
+        }
+    };
+    let e = std::process::Command::new(exe)
+        .args(std::env::args_os().skip(1))
+        .env("OPENBLAS_CORETYPE", lmi_offline::BLAS_CORETYPE)
+        .exec();
+    eprintln!("error: cannot restart with OPENBLAS_CORETYPE: {e}");
+    ExitCode::from(1)
 }
 
 fn run(args: &Args) -> anyhow::Result<()> {

@@ -11,8 +11,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use lmi_offline::{
-    Decision, DesignConfig, Mode, SolveMethod, Synthesis, load_config, sdp_problem, synthesize,
-    verify,
+    Decision, Mode, SolveMethod, Synthesis, load_config, sdp_problem, synthesize, verify,
 };
 
 fn crate_dir() -> &'static Path {
@@ -120,19 +119,20 @@ fn csdp_finds_the_same_gamma() {
         check.min_vertex_margin
     );
 
-    // the checked-in table (the direct solve) is feasible, so it cannot beat the optimum;
-    // it is about twice it (crate README "Solver")
+    // the checked-in table (the rescaled solve) is the optimum CSDP finds, to 1e-6 relative
     let saved: serde_json::Value = serde_json::from_str(
         &std::fs::read_to_string(crate_dir().join("gains/gain_table.json")).unwrap(),
     )
     .unwrap();
     let checked_in = saved["gamma"].as_f64().unwrap();
-    assert!(checked_in >= bound * (1.0 - 1e-6));
+    assert!(
+        (checked_in - ours).abs() <= 1e-6 * ours,
+        "checked-in gamma {checked_in}, CSDP {ours}"
+    );
     eprintln!(
         "gamma: CSDP {ours} (bound {bound}), Clarabel rescaled {}, checked-in table {checked_in} ({:.3} x)",
         s.gamma,
         checked_in / bound
     );
-    assert_eq!(DesignConfig::default().solver.method, SolveMethod::Direct);
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -2,7 +2,13 @@
 //! interpolated X11 and Y1, Cholesky solve) gives the same gain as the solved multi-affine
 //! decision functions, on points of the real operating region.
 
-use lmi_offline::{DesignConfig, Mode, physical_decision, synthesize};
+use lmi_offline::{DesignConfig, Mode, load_config, physical_decision, synthesize};
+
+/// The checked-in config, which `abs_rt`'s table is generated from.
+fn checked_in_config() -> DesignConfig {
+    load_config(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("config/default.toml"))
+        .unwrap()
+}
 
 #[test]
 fn abs_rt_schedule_matches_the_solution() {
@@ -10,7 +16,7 @@ fn abs_rt_schedule_matches_the_solution() {
         eprintln!("not compared: {why}");
         return;
     }
-    let config = DesignConfig::default();
+    let config = checked_in_config();
     let model = config.model().unwrap();
     let s = synthesize(&config, Mode::Scheduled).unwrap();
     let c = model.constants;

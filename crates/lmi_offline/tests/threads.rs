@@ -86,11 +86,12 @@ fn rescaled_gamma_does_not_depend_on_the_blas_threads() {
     let text = std::fs::read_to_string(crate_dir().join("config/default.toml")).unwrap();
     assert!(text.contains("[solver]\n"));
     let config = dir.join("rescaled.toml");
-    std::fs::write(
-        &config,
-        text.replace("[solver]\n", "[solver]\nmethod = \"rescaled\"\n"),
-    )
-    .unwrap();
+    let text = if text.contains("method = \"rescaled\"") {
+        text
+    } else {
+        text.replace("[solver]\n", "[solver]\nmethod = \"rescaled\"\n")
+    };
+    std::fs::write(&config, text).unwrap();
     let mut gammas = Vec::new();
     for threads in ["1", "2", "4"] {
         let summary = run(
@@ -120,5 +121,51 @@ fn rescaled_gamma_does_not_depend_on_the_blas_threads() {
             "gamma for 1, 2, 4 threads: {gammas:?}"
         );
     }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// OpenBLAS picks its kernels by CPU when it loads; the binary re-executes itself with
+/// `OPENBLAS_CORETYPE` = `lmi_offline::BLAS_CORETYPE`, so whatever the variable says when it
+/// starts (unset, another CPU's kernels), it writes the checked-in table byte for byte.
+#[test]
+fn checked_in_table_whatever_the_cpu_kernels() {
+    let dir = scratch("coretype");
+    let table = std::fs::read(crate_dir().join("../abs_rt/src/gain_table.rs")).unwrap();
+    let config = crate_dir().join("config/default.toml");
+    for coretype in [None, Some("Nehalem"), Some("Sandybridge")] {
+        let rs = dir.join("gain_table.rs");
+        let mut command = Command::new(env!("CARGO_BIN_EXE_lmi_offline"));
+        command.args(["--config", config.to_str().unwrap(), "--out"]);
+        command.arg(&rs).args(["--json-out", "-"]);
+        match coretype {
+            Some(c) => command.env("OPENBLAS_CORETYPE", c),
+            None => command.env_remove("OPENBLAS_CORETYPE"),
+        };
+        let out = command.output().unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        assert!(
+            std::fs::read(&rs).unwrap() == table,
+            "OPENBLAS_CORETYPE={coretype:?}: the table differs from crates/abs_rt/src/gain_table.rs"
+        );
+    }
+    // cargo gives every process it starts the same kernels (.cargo/config.toml)
+    let cargo_config =
+        std::fs::read_to_string(crate_dir().join("../../.cargo/config.toml")).unwrap();
+    let pinned = format!(
+        "OPENBLAS_CORETYPE = {{ value = \"{}\", force = true }}",
+        lmi_offline::BLAS_CORETYPE
+    );
+    assert!(
+        cargo_config.contains(&pinned),
+        "{pinned} not in .cargo/config.toml"
+    );
+    assert!(
+        lmi_offline::blas_coretype_pinned(),
+        "this test runs under cargo's [env]"
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }
