@@ -47,6 +47,9 @@ pub fn physical_decision(
     let (rho1, rho3) = (normalized(theta1, b.theta1), normalized(theta3, b.theta3));
     let tp = physical_scale();
     let x = tp * synthesis.decision.x11(rho1) * tp;
+    // the congruence rounds `tp_i X_ij tp_j` and `tp_j X_ji tp_i` in another order: made
+    // exactly symmetric again (abs_rt interpolates it and relies on that)
+    let x = (x + x.transpose()) * 0.5;
     let y = synthesis.decision.y1(rho1, rho3) * tp * INPUT_SCALE;
     (x, y)
 }
