@@ -34,8 +34,8 @@ use crate::road_estimator::{EstimatorOutput, EstimatorParams, IDX_W1, IDX_W2};
 /// duty, so a few in-spec rigs at the ends of the spec do trip it (13 of the 1000 `gs` runs of
 /// `absrig campaign --runs 1000 --seed 1`, 87 with 0.8; the fallback then brakes them); a
 /// speed estimate scaled by 1/2 falls below it within 0.09 s of brake onset
-/// (`tests/closed_loop_robustness.rs`: 0.082 s on wet, 0.059 s on frozen; 0.75 gives 0.058 s
-/// and 31 false alarms).
+/// (`tests/closed_loop_robustness.rs`: 0.053 s on wet, 0.064 s on frozen; with the table
+/// before the converged synthesis 0.082 s and 0.059 s).
 pub(super) const WORK_LOW: f64 = 0.7;
 /// Highest plausible ratio of the delivered brake impulse to that of the fastest actuator of
 /// the spec (`2 c31`).
