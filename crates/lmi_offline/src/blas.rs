@@ -27,7 +27,6 @@ pub fn blas_coretype_pinned() -> bool {
     std::env::var("OPENBLAS_CORETYPE").is_ok_and(|v| v == BLAS_CORETYPE)
 }
 
-
 /// The OpenBLAS kernel set the checked-in gain table was made with: [`BLAS_CORETYPE`], which
 /// every process cargo starts and the `lmi_offline` binary run with. The tests that compare a
 /// regeneration with the checked-in table run where OpenBLAS reports these kernels (it does
