@@ -66,6 +66,8 @@ pub(super) struct CountRateCheck {
     len: usize,
     next: usize,
     last_count: Option<i64>,
+    /// The median increment of the newest window (0 until both windows are full).
+    rate: f64,
     tripped: bool,
 }
 
@@ -77,10 +79,7 @@ impl CountRateCheck {
 
     /// The median count increment of the newest window (counts per tick; 0 until full).
     pub(super) fn rate_counts_per_tick(&self) -> f64 {
-        if self.len < 2 * WINDOW {
-            return 0.0;
-        }
-        median(&self.window(WINDOW))
+        self.rate
     }
 
     /// One accepted tick `elapsed` periods after the last with the encoder's count;
@@ -100,15 +99,20 @@ impl CountRateCheck {
         };
         if elapsed != 1 {
             self.len = 0;
+            self.rate = 0.0;
             return self.tripped;
         }
         self.increments[self.next] = count.wrapping_sub(last);
         self.next = (self.next + 1) % (2 * WINDOW);
         self.len = (self.len + 1).min(2 * WINDOW);
-        if self.len < 2 * WINDOW || !judge || !accel_counts_per_tick2.is_finite() {
+        if self.len < 2 * WINDOW {
             return self.tripped;
         }
-        let step = median(&self.window(WINDOW)) - median(&self.window(0));
+        self.rate = median(&self.window(WINDOW));
+        if !judge || !accel_counts_per_tick2.is_finite() {
+            return self.tripped;
+        }
+        let step = self.rate - median(&self.window(0));
         let allowed = accel_counts_per_tick2 * WINDOW as f64 + QUANTIZATION_COUNTS;
         if step.abs() > allowed {
             self.tripped = true;

@@ -91,7 +91,6 @@ impl Controller {
             self.integral_s = 0.0;
             self.onset = true;
             self.slip_rise.reset();
-            self.slip_rise_released = false;
             return Engagement::Idle;
         }
         if !trusted {

@@ -127,11 +127,11 @@ impl Controller {
             period_s,
             horizon_s,
         );
-        // armed while the brake is at full duty (the law saturated short of lambda*, where
-        // only the slip reaching lambda* would turn it) and while it holds its release
-        let armed = self.last.duty >= 1.0 || self.slip_rise_released;
-        self.slip_rise_released = rising && armed && !self.onset && cmd.torque_nm > 0.0;
-        if self.slip_rise_released {
+        let active = !self.onset && cmd.torque_nm > 0.0;
+        if self
+            .slip_rise
+            .releases(rising, self.last.duty >= 1.0, active)
+        {
             cmd.torque_nm = 0.0;
             cmd.governed = true;
         }

@@ -124,8 +124,6 @@ pub struct Controller {
     onset: bool,
     /// The slip-rise guard of the LQ laws (`slip_rise`).
     slip_rise: SlipRiseGuard,
-    /// The slip-rise guard released the brake on the last tick.
-    slip_rise_released: bool,
     /// The torque the open-loop fallback holds, once taken (`laws`).
     open_loop_torque_nm: Option<f64>,
     last: Outputs,
@@ -167,7 +165,6 @@ impl Controller {
             brake_follow: BrakeFollowCheck::default(),
             onset: true,
             slip_rise: SlipRiseGuard::default(),
-            slip_rise_released: false,
             open_loop_torque_nm: None,
             last: Outputs::IDLE,
         })

@@ -26,12 +26,24 @@ pub(super) struct SlipRiseGuard {
     history: [f64; RATE_TICKS],
     len: usize,
     next: usize,
+    /// The guard released the brake on the last tick.
+    released: bool,
 }
 
 impl SlipRiseGuard {
     /// Brake onset: no history.
     pub(super) fn reset(&mut self) {
         *self = Self::default();
+    }
+
+    /// Whether this tick releases the brake: the slip rises (`rising`, from
+    /// [`Self::update`]) while the guard is armed, i.e. the last duty was full
+    /// (`full_duty`: the law saturated short of lambda*, where only the slip reaching lambda*
+    /// would turn it) or the guard held the release on the last tick; `active`: past the
+    /// onset, with a command to release.
+    pub(super) fn releases(&mut self, rising: bool, full_duty: bool, active: bool) -> bool {
+        self.released = rising && (full_duty || self.released) && active;
+        self.released
     }
 
     /// One braking tick with the slip estimate `slip`, `period_s` after the last; whether
