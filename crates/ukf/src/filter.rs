@@ -218,7 +218,8 @@ impl<const N: usize, const M: usize> Ukf<N, M> {
             return Err(UkfError::InvalidParameter(Param::MeasurementNoise));
         }
         check_state(&x0, Stage::Initial)?;
-        check_spd(&p0, &weights, Stage::Initial)?;
+        // the check's factor is the one the first `predict` needs
+        let factor = check_spd(&p0, &weights, Stage::Initial)?;
         Ok(Self {
             x: x0,
             p: p0,
@@ -239,8 +240,8 @@ impl<const N: usize, const M: usize> Ukf<N, M> {
             },
             sigmas_valid: false,
             sigmas_from_p: false,
-            factor: SMatrix::zeros(),
-            factor_valid: false,
+            factor,
+            factor_valid: true,
             p_deferred: false,
             y: SVector::zeros(),
             s: SMatrix::zeros(),
@@ -482,10 +483,11 @@ impl<const N: usize, const M: usize> Ukf<N, M> {
     /// [`UkfError::NonFinite`] / [`UkfError::NotPositiveDefinite`] with [`Stage::Reset`]
     /// if `p0` is not finite, not symmetric or `(n + lambda) p0` has no Cholesky factor.
     pub fn reset_covariance(&mut self, p0: SMatrix<f64, N, N>) -> Result<(), UkfError> {
-        check_spd(&p0, &self.weights, Stage::Reset)?;
+        self.factor = check_spd(&p0, &self.weights, Stage::Reset)?;
         self.p = p0;
         self.sigmas_valid = false;
-        self.factor_valid = false;
+        // the check's factor is that of the new covariance
+        self.factor_valid = true;
         self.p_deferred = false;
         Ok(())
     }
@@ -932,12 +934,13 @@ fn check_spd<const N: usize>(
     p: &SMatrix<f64, N, N>,
     w: &MerweWeights,
     stage: Stage,
-) -> Result<(), UkfError> {
+) -> Result<SMatrix<f64, N, N>, UkfError> {
     if !all_finite(p) {
         return Err(UkfError::NonFinite { stage });
     }
-    if !is_symmetric(p, SYMMETRY_TOL) || cholesky_lower(&(p * w.n_plus_lambda)).is_none() {
+    if !is_symmetric(p, SYMMETRY_TOL) {
         return Err(UkfError::NotPositiveDefinite { stage });
     }
-    Ok(())
+    // bit-identical to the factor `predict` computes (`cholesky_lower_scaled`)
+    cholesky_lower_scaled(p, w.n_plus_lambda).ok_or(UkfError::NotPositiveDefinite { stage })
 }

@@ -121,3 +121,25 @@ fn the_two_modes_differ() {
     let diff = (rows[10][4 + 15] - rows[10][28 + 15]).abs();
     assert!(diff > 1e-9, "{diff}");
 }
+
+/// The factor of `P0` that `Ukf::new` (and `reset_covariance`) keep from their positive-
+/// definiteness check is the one `predict` would compute: the first predict gives the same
+/// bits as one after `set_params`, which drops the factor and makes `predict` factor `P0`.
+#[test]
+fn the_construction_factor_is_the_one_predict_computes() {
+    for mode in [UpdateSigmas::Redraw, UpdateSigmas::Deferred] {
+        let mut kept = filter(mode);
+        let mut fresh = filter(mode);
+        let params = *fresh.params();
+        fresh.set_params(params).unwrap();
+        let mut reset = filter(mode);
+        reset.reset_covariance(*reset.p()).unwrap();
+        for f in [&mut kept, &mut fresh, &mut reset] {
+            f.predict(&Pendulum::GOLDEN, &0.3, 0.01).unwrap();
+        }
+        for other in [&fresh, &reset] {
+            assert_eq!(kept.x().as_slice(), other.x().as_slice(), "{mode:?}");
+            assert_eq!(kept.p().as_slice(), other.p().as_slice(), "{mode:?}");
+        }
+    }
+}

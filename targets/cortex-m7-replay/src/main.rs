@@ -137,6 +137,9 @@ fn main() -> ! {
     let (mut mismatches, mut first_mismatch) = (0usize, None);
     let (mut max_duty, mut max_mu, mut max_alpha) = (0.0f64, 0.0f64, 0.0f64);
     let (mut counts_sum, mut counts_max) = (0u64, 0u32);
+    // tick of the largest count, and a histogram of the counts in 1000-instruction bins
+    let mut max_tick = 0u64;
+    let mut bins = [0u32; 64];
     for i in 0..n {
         let r = &DATA[HEADER_BYTES + i * RECORD_BYTES..HEADER_BYTES + (i + 1) * RECORD_BYTES];
         let inputs = Inputs {
@@ -152,7 +155,12 @@ fn main() -> ! {
         let out = core::hint::black_box(controller.step(core::hint::black_box(&inputs)));
         let dt = since(t0);
         counts_sum += u64::from(dt);
-        counts_max = counts_max.max(dt);
+        if dt > counts_max {
+            counts_max = dt;
+            max_tick = inputs.tick;
+        }
+        let bin = (f64::from(dt) * insn_per_count / 1000.0) as usize;
+        bins[bin.min(bins.len() - 1)] += 1;
         let same = out.duty.to_bits() == duty.to_bits()
             && out.mu_hat.to_bits() == mu_hat.to_bits()
             && out.alpha_hat.to_bits() == alpha_hat.to_bits()
@@ -189,6 +197,12 @@ fn main() -> ! {
         f64::from(counts_max) * insn_per_count,
         insn_per_count
     );
+    hprintln!("largest step:         at tick {}", max_tick);
+    for (k, c) in bins.iter().enumerate() {
+        if *c > 0 {
+            hprintln!("  {:>2}k-{:>2}k instructions: {} steps", k, k + 1, c);
+        }
+    }
     hprintln!(
         "stack:                Controller {} B; step peak {} B below main's frame; {} B from the top of RAM",
         core::mem::size_of::<Controller>(),
