@@ -47,6 +47,35 @@ fn warmed(kind: ControllerKind) -> (Controller, Inputs) {
     (*engine.controller(), engine.link().kept.unwrap())
 }
 
+/// The warmed-up controller and the inputs of the `STEPS` ticks after the warm-up.
+fn warmed_run(kind: ControllerKind, steps: usize) -> (Controller, Vec<Inputs>) {
+    let scenario = Scenario::builtin("wet").unwrap();
+    let period = scenario.plant.period_s;
+    let total = WARM_UP_TICKS as usize + steps;
+    let stop = StopConditions {
+        time_limit_s: total as f64 * period,
+        ..scenario.stop_conditions()
+    };
+    let options = RunOptions::with_controller(scenario, ControllerParams::with_kind(kind))
+        .stop_conditions(stop);
+    let mut run = rig_loop::Recorder::default();
+    ClosedLoop::new(options).unwrap().run(&mut run);
+    let inputs: Vec<Inputs> = run
+        .records
+        .iter()
+        .map(|r| r.delivered.expect("every sample is delivered"))
+        .collect();
+    assert_eq!(inputs.len(), total, "the stop ended before the window");
+    let mut controller = Controller::new(ControllerParams::with_kind(kind)).unwrap();
+    for i in &inputs[..WARM_UP_TICKS as usize] {
+        controller.step(i);
+    }
+    (controller, inputs[WARM_UP_TICKS as usize..].to_vec())
+}
+
+/// Consecutive steps of one controller over recorded inputs.
+const CONSECUTIVE: usize = 200;
+
 fn controller_step(c: &mut Criterion) {
     let mut group = c.benchmark_group("controller_step");
     for kind in [ControllerKind::GainScheduled, ControllerKind::Pi] {
@@ -57,6 +86,26 @@ fn controller_step(c: &mut Criterion) {
                 |ctl| black_box(ctl.step(black_box(&next))),
                 BatchSize::SmallInput,
             )
+        });
+    }
+    for kind in [ControllerKind::GainScheduled, ControllerKind::Pi] {
+        let (controller, inputs) = warmed_run(kind, CONSECUTIVE);
+        group.bench_function(format!("{}-consecutive", kind.name()), |b| {
+            b.iter_custom(|iters| {
+                let mut total = std::time::Duration::ZERO;
+                let mut left = iters as usize;
+                while left > 0 {
+                    let n = left.min(CONSECUTIVE);
+                    let mut ctl = controller;
+                    let start = std::time::Instant::now();
+                    for i in &inputs[..n] {
+                        black_box(ctl.step(black_box(i)));
+                    }
+                    total += start.elapsed();
+                    left -= n;
+                }
+                total
+            })
         });
     }
     group.finish();

@@ -137,9 +137,11 @@ fn main() -> ! {
     let (mut mismatches, mut first_mismatch) = (0usize, None);
     let (mut max_duty, mut max_mu, mut max_alpha) = (0.0f64, 0.0f64, 0.0f64);
     let (mut counts_sum, mut counts_max) = (0u64, 0u32);
-    // tick of the largest count, and a histogram of the counts in 1000-instruction bins
+    // tick of the largest count, and a histogram of the counts (bins of 1000 instructions
+    // with the double-precision FPU, 16000 with software f64)
     let mut max_tick = 0u64;
     let mut bins = [0u32; 64];
+    let bin_width = if built_for_dp { 1000.0 } else { 16000.0 };
     for i in 0..n {
         let r = &DATA[HEADER_BYTES + i * RECORD_BYTES..HEADER_BYTES + (i + 1) * RECORD_BYTES];
         let inputs = Inputs {
@@ -159,7 +161,7 @@ fn main() -> ! {
             counts_max = dt;
             max_tick = inputs.tick;
         }
-        let bin = (f64::from(dt) * insn_per_count / 1000.0) as usize;
+        let bin = (f64::from(dt) * insn_per_count / bin_width) as usize;
         bins[bin.min(bins.len() - 1)] += 1;
         let same = out.duty.to_bits() == duty.to_bits()
             && out.mu_hat.to_bits() == mu_hat.to_bits()
@@ -200,7 +202,11 @@ fn main() -> ! {
     hprintln!("largest step:         at tick {}", max_tick);
     for (k, c) in bins.iter().enumerate() {
         if *c > 0 {
-            hprintln!("  {:>2}k-{:>2}k instructions: {} steps", k, k + 1, c);
+            let (lo, hi) = (
+                k as f64 * bin_width / 1000.0,
+                (k + 1) as f64 * bin_width / 1000.0,
+            );
+            hprintln!("  {:>4}k-{:>4}k instructions: {} steps", lo, hi, c);
         }
     }
     hprintln!(
