@@ -9,7 +9,9 @@
 #   sp: plain thumbv7em-none-eabihf, FPv4 single-precision FPU, f64 in software
 #   dp: -C target-cpu=cortex-m7, FPv5 double-precision FPU, f64 in hardware
 # Installs qemu-system-arm (Debian, through apt as root or with sudo) if it is missing.
-# Exits non-zero if a build fails, an output differs, the program faults or QEMU times out.
+# Exits non-zero if a build fails, an output differs, the program faults or QEMU times out,
+# and (dp) if any one step takes more than 30k instructions (the real-time budget of issue 14,
+# DP_STEP_BUDGET_INSTRUCTIONS in the program).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$PWD

@@ -75,6 +75,11 @@ fn calibrate() -> f64 {
     f64::from(2 * N) / f64::from(counts)
 }
 
+/// Instructions any one `Controller::step` of the replay may take with the double-precision
+/// FPU (README "The real-time step": at most 30k per step). The software-`f64` build is not a
+/// real-time target and has no budget.
+const DP_STEP_BUDGET_INSTRUCTIONS: f64 = 30_000.0;
+
 #[entry]
 fn main() -> ! {
     // rustc exposes no cfg for the double-precision FPU: build.rs passes the flags on
@@ -215,9 +220,23 @@ fn main() -> ! {
         sp_main - low,
         stack_top - low
     );
+    // the real-time budget of issue 14, for the build that is a real-time target
+    let largest = f64::from(counts_max) * insn_per_count;
+    let over_budget = built_for_dp && largest > DP_STEP_BUDGET_INSTRUCTIONS;
+    if over_budget {
+        hprintln!(
+            "FAIL: the largest step took {:.0} instructions, over the budget of {:.0}",
+            largest,
+            DP_STEP_BUDGET_INSTRUCTIONS
+        );
+    }
     // a NaN deviation (NaN on one side) fails too, through the bit comparison
-    if mismatches == 0 && n > 0 {
-        hprintln!("PASS: bit-identical to the host");
+    if mismatches == 0 && n > 0 && !over_budget {
+        if built_for_dp {
+            hprintln!("PASS: bit-identical to the host, every step within the budget");
+        } else {
+            hprintln!("PASS: bit-identical to the host");
+        }
         debug::exit(debug::EXIT_SUCCESS);
     } else {
         hprintln!("FAIL");
