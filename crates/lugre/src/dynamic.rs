@@ -85,13 +85,33 @@ impl DynamicModel {
     ) -> f64 {
         let v_abs = libm::fabs(v_rel_m_s);
         if v_abs == 0.0 {
-            // w = 0: kappa = 2 / L
-            return match self {
-                Self::PointContact => 0.0,
-                Self::AverageLumped => 2.0 * libm::fabs(rim_speed_m_s) / params.patch_length_m,
-            };
+            return self.rate_at_zero_slip(params, rim_speed_m_s);
         }
-        let sliding = road_alpha * params.sigma0_per_m * v_abs / stribeck_g(params, v_rel_m_s);
+        let g = stribeck_g(params, v_rel_m_s);
+        self.rate_from_g(params, road_alpha, v_abs, g, rim_speed_m_s)
+    }
+
+    /// [`DynamicModel::relaxation_rate`] at `v_rel = 0` (`w = 0`: `kappa = 2 / L`).
+    #[inline(always)]
+    fn rate_at_zero_slip(self, params: &LugreParams, rim_speed_m_s: f64) -> f64 {
+        match self {
+            Self::PointContact => 0.0,
+            Self::AverageLumped => 2.0 * libm::fabs(rim_speed_m_s) / params.patch_length_m,
+        }
+    }
+
+    /// [`DynamicModel::relaxation_rate`] at `v_abs = |v_rel| > 0` with the Stribeck curve
+    /// `g = g(v_rel)` already evaluated.
+    #[inline(always)]
+    fn rate_from_g(
+        self,
+        params: &LugreParams,
+        road_alpha: f64,
+        v_abs: f64,
+        g: f64,
+        rim_speed_m_s: f64,
+    ) -> f64 {
+        let sliding = road_alpha * params.sigma0_per_m * v_abs / g;
         match self {
             Self::PointContact => sliding,
             Self::AverageLumped => {
@@ -173,23 +193,87 @@ impl DynamicModel {
         dt_s: f64,
     ) -> BristleStep {
         let a = self.relaxation_rate(params, road_alpha, v_rel_m_s, rim_speed_m_s);
-        let x = a * dt_s;
-        // q = (1 - e^-x) / x, fill_over_x = (1 - q) / x
-        let (q, fill_over_x, decay) = decay_terms(x);
-        let z_end = z0_m * decay + v_rel_m_s * dt_s * q;
-        // (1/dt) * integral of z: z0 q + v_rel dt (1 - q) / x
-        let z_mean = z0_m * q + v_rel_m_s * dt_s * fill_over_x;
-        let z_dot_mean = if dt_s > 0.0 {
-            // 1 / dt does not wait for the bristle step
-            (z_end - z0_m) * (1.0 / dt_s)
-        } else {
-            v_rel_m_s - a * z0_m
-        };
-        BristleStep {
-            z_end_m: z_end,
-            mu_mean: friction_mu(params, z_mean, z_dot_mean, v_rel_m_s),
-            rate_per_s: a,
+        bristle_step_at_rate(params, a, z0_m, v_rel_m_s, dt_s)
+    }
+
+    /// [`DynamicModel::advance`] of every element of `inputs` into `out` (the shorter of the
+    /// two sets the count), bit-identical to calling it on each. The points are computed
+    /// stage by stage in groups of [`BATCH_GROUP`] (the Stribeck curves of a group, then
+    /// their relaxation rates, then their bristle steps), so that the dependent chains of
+    /// `sqrt`, `exp` and divisions of different points are next to each other in the
+    /// instruction stream and overlap in an out-of-order processor; only the order in which
+    /// independent points are computed changes.
+    pub fn advance_all(
+        self,
+        params: &LugreParams,
+        inputs: &[BristleInputs],
+        dt_s: f64,
+        out: &mut [BristleStep],
+    ) {
+        for (group, steps) in inputs.chunks(BATCH_GROUP).zip(out.chunks_mut(BATCH_GROUP)) {
+            let mut g = [0.0; BATCH_GROUP];
+            for (gi, x) in g.iter_mut().zip(group) {
+                // g(0) = mu_s is not used at zero slip (no division by it)
+                *gi = stribeck_g(params, x.v_rel_m_s);
+            }
+            let mut a = [0.0; BATCH_GROUP];
+            for ((ai, gi), x) in a.iter_mut().zip(&g).zip(group) {
+                let v_abs = libm::fabs(x.v_rel_m_s);
+                *ai = if v_abs == 0.0 {
+                    self.rate_at_zero_slip(params, x.rim_speed_m_s)
+                } else {
+                    self.rate_from_g(params, x.road_alpha, v_abs, *gi, x.rim_speed_m_s)
+                };
+            }
+            for ((step, ai), x) in steps.iter_mut().zip(&a).zip(group) {
+                *step = bristle_step_at_rate(params, *ai, x.z0_m, x.v_rel_m_s, dt_s);
+            }
         }
+    }
+}
+
+/// Points per group of [`DynamicModel::advance_all`]: enough independent chains to fill an
+/// out-of-order window, few enough that the group's intermediates stay in registers.
+pub const BATCH_GROUP: usize = 4;
+
+/// The inputs of one [`DynamicModel::advance`] (the parameter set and the interval aside).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct BristleInputs {
+    /// Road parameter alpha.
+    pub road_alpha: f64,
+    /// Bristle deflection at the start of the interval (m).
+    pub z0_m: f64,
+    /// Relative (slip) speed `r2 omega2 - r1 omega1` (m/s), frozen over the interval.
+    pub v_rel_m_s: f64,
+    /// Rim speed `r1 omega1` (m/s), frozen over the interval.
+    pub rim_speed_m_s: f64,
+}
+
+/// The exact bristle step of [`DynamicModel::advance`] at the relaxation rate `a` (1/s).
+#[inline(always)]
+fn bristle_step_at_rate(
+    params: &LugreParams,
+    a: f64,
+    z0_m: f64,
+    v_rel_m_s: f64,
+    dt_s: f64,
+) -> BristleStep {
+    let x = a * dt_s;
+    // q = (1 - e^-x) / x, fill_over_x = (1 - q) / x
+    let (q, fill_over_x, decay) = decay_terms(x);
+    let z_end = z0_m * decay + v_rel_m_s * dt_s * q;
+    // (1/dt) * integral of z: z0 q + v_rel dt (1 - q) / x
+    let z_mean = z0_m * q + v_rel_m_s * dt_s * fill_over_x;
+    let z_dot_mean = if dt_s > 0.0 {
+        // 1 / dt does not wait for the bristle step
+        (z_end - z0_m) * (1.0 / dt_s)
+    } else {
+        v_rel_m_s - a * z0_m
+    };
+    BristleStep {
+        z_end_m: z_end,
+        mu_mean: friction_mu(params, z_mean, z_dot_mean, v_rel_m_s),
+        rate_per_s: a,
     }
 }
 
@@ -225,6 +309,55 @@ mod tests {
                     (step.mu_mean - mu_int / dt).abs() < 1e-6,
                     "{model:?} {alpha}"
                 );
+            }
+        }
+    }
+
+    #[test]
+    fn advance_all_is_advance_on_each_point_bit_for_bit() {
+        let p = LugreParams::RIG;
+        // zero slip, zero rim speed, negative slip, and groups that do not fill BATCH_GROUP
+        let mut inputs = [BristleInputs::default(); 11];
+        for (i, x) in inputs.iter_mut().enumerate() {
+            let f = i as f64;
+            *x = BristleInputs {
+                road_alpha: 0.11 + 0.09 * f,
+                z0_m: 1e-4 * (f - 3.0),
+                v_rel_m_s: match i {
+                    0 => 0.0,
+                    5 => -0.7,
+                    _ => 0.05 * f * f,
+                },
+                rim_speed_m_s: if i == 7 { 0.0 } else { 13.0 - f },
+            };
+        }
+        for model in [DynamicModel::PointContact, DynamicModel::AverageLumped] {
+            for n in [0, 1, BATCH_GROUP, BATCH_GROUP + 1, inputs.len()] {
+                let mut out = [BristleStep {
+                    z_end_m: f64::NAN,
+                    mu_mean: f64::NAN,
+                    rate_per_s: f64::NAN,
+                }; 11];
+                model.advance_all(&p, &inputs[..n], 1e-3, &mut out[..n]);
+                for (x, got) in inputs[..n].iter().zip(&out[..n]) {
+                    let one =
+                        model.advance(&p, x.road_alpha, x.z0_m, x.v_rel_m_s, x.rim_speed_m_s, 1e-3);
+                    assert_eq!(
+                        got.z_end_m.to_bits(),
+                        one.z_end_m.to_bits(),
+                        "{model:?} {x:?}"
+                    );
+                    assert_eq!(
+                        got.mu_mean.to_bits(),
+                        one.mu_mean.to_bits(),
+                        "{model:?} {x:?}"
+                    );
+                    assert_eq!(
+                        got.rate_per_s.to_bits(),
+                        one.rate_per_s.to_bits(),
+                        "{model:?}"
+                    );
+                }
             }
         }
     }

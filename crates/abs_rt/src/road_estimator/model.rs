@@ -27,6 +27,8 @@
 //! brake holds (if it can: holding torque `<= M`). The paper's Eq. (27) (forward Euler on
 //! everything) is available as [`Discretization::ForwardEuler`] only to show its instability.
 
+#[cfg(not(target_arch = "arm"))]
+use lugre::BristleInputs;
 use lugre::{BristleStep, DynamicModel};
 use nalgebra::{SMatrix, SVector};
 use rig_model::{ActuatorLag, RigModel, WheelLoads};
@@ -182,7 +184,9 @@ impl ProcessModel {
     ///
     /// Equality is tested on the bit patterns, so the shortcut never changes a result. The
     /// points are stepped pass by pass (every point's first pass, then every second pass),
-    /// which changes only the order in which independent points are computed.
+    /// and within a pass the bristle steps of all points at once, stage by stage
+    /// ([`DynamicModel::advance_all`]), which changes only the order in which independent
+    /// points are computed.
     pub fn transition_sigma_points(
         &self,
         sigmas: &SigmaPoints<STATE_DIM, STATE_DIM>,
@@ -195,12 +199,11 @@ impl ProcessModel {
         // the actuator's target torque is the same for every point
         let target = self.p.actuator.static_torque_nm(duty);
         let dt = self.p.period_s;
-        // Pass-major: the first passes of all points, then the second passes. Each point's
-        // operations are exactly those of `step_exact`; only their interleaving changes, so
-        // that consecutive bristle steps (chains of sqrt, exp and divisions) are independent
-        // and overlap in the processor.
+        // Pass-major: the first passes of all points, then the second passes
+        // (`both_passes`). Each point's operations are exactly those of `step_exact`; only
+        // their interleaving changes, so that the bristle steps (chains of sqrt, exp and
+        // divisions) of different points are independent and overlap in the processor.
         let mut sc = self.begin_step(xc, target);
-        self.step_pass(&mut sc, None, true);
         let torque_c = xc[IDX_TORQUE].to_bits();
         let points: [[f64; STATE_DIM]; 2 * STATE_DIM] = core::array::from_fn(|i| {
             if i < STATE_DIM {
@@ -209,25 +212,27 @@ impl ProcessModel {
                 sigmas.minus.data.0[i - STATE_DIM]
             }
         });
-        // `None`: only the angles differ from the centre (its result with its own angles)
+        // `None`: only the angles differ from the centre (its result with its own angles);
+        // `own_first`: the point needs its own first bristle step (its key differs from the
+        // centre's), otherwise it reuses the centre's
         let mut steps: [Option<Step>; 2 * STATE_DIM] = [None; 2 * STATE_DIM];
-        for (step, col) in steps.iter_mut().zip(points.iter()) {
-            let x = StateVector::from(*col);
-            let mut st = self.begin_step(&x, target);
+        let mut own_first = [false; 2 * STATE_DIM];
+        for ((step, own), col) in steps
+            .iter_mut()
+            .zip(own_first.iter_mut())
+            .zip(points.iter())
+        {
+            let st = self.begin_step(&StateVector::from(*col), target);
             if same_key(&st.key, &sc.key) {
-                if x[IDX_TORQUE].to_bits() == torque_c {
+                if col[IDX_TORQUE].to_bits() == torque_c {
                     continue;
                 }
-                self.step_pass(&mut st, Some(sc.first), true);
             } else {
-                self.step_pass(&mut st, None, true);
+                *own = true;
             }
             *step = Some(st);
         }
-        self.step_pass(&mut sc, None, false);
-        for st in steps.iter_mut().flatten() {
-            self.step_pass(st, None, false);
-        }
+        self.both_passes(&mut sc, &mut steps, &own_first);
         let center = self.finish_step(xc, &sc);
         let (w1_0, w2_0) = (sc.w1_0, sc.w2_0);
         let one = |col: &[f64; STATE_DIM], step: &Option<Step>| -> [f64; STATE_DIM] {
@@ -257,6 +262,83 @@ impl ProcessModel {
             center,
             plus,
             minus,
+        }
+    }
+
+    /// The two passes of `transition_sigma_points` on an out-of-order core: in each pass
+    /// the bristle steps of all points at once, stage by stage ([`DynamicModel::advance_all`],
+    /// so that the chains of `sqrt`, `exp` and divisions of different points overlap: -24% of
+    /// the host step's time, README "The real-time step"), then the wheels point by point.
+    /// `steps[i]` is `None` for a point that only takes the centre's result; `own_first[i]`
+    /// says whether it needs its own first bristle step (else it takes the centre's).
+    #[cfg(not(target_arch = "arm"))]
+    fn both_passes(
+        &self,
+        sc: &mut Step,
+        steps: &mut [Option<Step>; 2 * STATE_DIM],
+        own_first: &[bool; 2 * STATE_DIM],
+    ) {
+        let mut inputs = [NO_BRISTLE_INPUTS; 2 * STATE_DIM + 1];
+        let mut bristle = [NO_BRISTLE_STEP; 2 * STATE_DIM + 1];
+        // first pass: the centre and the points with their own key
+        inputs[0] = self.bristle_inputs(sc);
+        let mut n = 1;
+        for (st, own) in steps.iter().zip(own_first.iter()) {
+            if let (Some(st), true) = (st, *own) {
+                inputs[n] = self.bristle_inputs(st);
+                n += 1;
+            }
+        }
+        self.advance_all(&inputs[..n], &mut bristle[..n]);
+        self.step_pass(sc, Some(bristle[0]), true);
+        let mut k = 1;
+        for (st, own) in steps.iter_mut().zip(own_first.iter()) {
+            if let Some(st) = st {
+                let known = if *own {
+                    k += 1;
+                    bristle[k - 1]
+                } else {
+                    sc.first
+                };
+                self.step_pass(st, Some(known), true);
+            }
+        }
+        // second pass: every point at its mid speeds
+        inputs[0] = self.bristle_inputs(sc);
+        let mut n = 1;
+        for st in steps.iter().flatten() {
+            inputs[n] = self.bristle_inputs(st);
+            n += 1;
+        }
+        self.advance_all(&inputs[..n], &mut bristle[..n]);
+        self.step_pass(sc, Some(bristle[0]), false);
+        for (st, b) in steps.iter_mut().flatten().zip(bristle[1..n].iter()) {
+            self.step_pass(st, Some(*b), false);
+        }
+    }
+
+    /// The two passes of `transition_sigma_points` on 32-bit Arm (Cortex-M, in order): point
+    /// by point, which there takes fewer instructions than gathering the batches (1.3k per
+    /// step on the Cortex-M7 replay) and gains nothing from the overlap. The same
+    /// operations per point as the batched version, so the same bits (the Cortex-M7 replay
+    /// compares them with the host's).
+    #[cfg(target_arch = "arm")]
+    fn both_passes(
+        &self,
+        sc: &mut Step,
+        steps: &mut [Option<Step>; 2 * STATE_DIM],
+        own_first: &[bool; 2 * STATE_DIM],
+    ) {
+        self.step_pass(sc, None, true);
+        for (st, own) in steps.iter_mut().zip(own_first.iter()) {
+            if let Some(st) = st {
+                let known = if *own { None } else { Some(sc.first) };
+                self.step_pass(st, known, true);
+            }
+        }
+        self.step_pass(sc, None, false);
+        for st in steps.iter_mut().flatten() {
+            self.step_pass(st, None, false);
         }
     }
 
@@ -327,6 +409,29 @@ impl ProcessModel {
                 rate_per_s: 0.0,
             },
         }
+    }
+
+    /// The inputs of a point's bristle step in its current pass (the same expressions as
+    /// `step_pass` evaluates when the step is not known).
+    #[cfg(not(target_arch = "arm"))]
+    #[inline(always)]
+    fn bristle_inputs(&self, s: &Step) -> BristleInputs {
+        let r = &self.p.rig;
+        BristleInputs {
+            road_alpha: s.alpha,
+            z0_m: s.z0,
+            v_rel_m_s: r.lower_radius_m * s.w2_mid - r.upper_radius_m * s.w1_mid,
+            rim_speed_m_s: r.upper_radius_m * s.w1_mid,
+        }
+    }
+
+    /// The bristle steps of `inputs` over T ([`DynamicModel::advance_all`]).
+    #[cfg(not(target_arch = "arm"))]
+    #[inline(always)]
+    fn advance_all(&self, inputs: &[BristleInputs], out: &mut [BristleStep]) {
+        let p = &self.p;
+        p.friction_model
+            .advance_all(&p.lugre, inputs, p.period_s, out);
     }
 
     /// One pass of the predictor-corrector of `step_exact` (the bristle step at the mid
@@ -424,6 +529,21 @@ impl ProcessModel {
         out
     }
 }
+
+/// Placeholders of the fixed-size batches of `transition_sigma_points` (never read).
+#[cfg(not(target_arch = "arm"))]
+const NO_BRISTLE_INPUTS: BristleInputs = BristleInputs {
+    road_alpha: 0.0,
+    z0_m: 0.0,
+    v_rel_m_s: 0.0,
+    rim_speed_m_s: 0.0,
+};
+#[cfg(not(target_arch = "arm"))]
+const NO_BRISTLE_STEP: BristleStep = BristleStep {
+    z_end_m: 0.0,
+    mu_mean: 0.0,
+    rate_per_s: 0.0,
+};
 
 /// One point's `step_exact` between its stages (`begin_step`, two `step_pass`,
 /// `finish_step`).
