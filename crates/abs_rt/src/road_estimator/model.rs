@@ -205,23 +205,14 @@ impl ProcessModel {
         // divisions) of different points are independent and overlap in the processor.
         let mut sc = self.begin_step(xc, target);
         let torque_c = xc[IDX_TORQUE].to_bits();
-        let points: [[f64; STATE_DIM]; 2 * STATE_DIM] = core::array::from_fn(|i| {
-            if i < STATE_DIM {
-                sigmas.plus.data.0[i]
-            } else {
-                sigmas.minus.data.0[i - STATE_DIM]
-            }
-        });
+        // the points in filterpy order: `plus` columns, then `minus` columns
+        let points = || sigmas.plus.data.0.iter().chain(sigmas.minus.data.0.iter());
         // `None`: only the angles differ from the centre (its result with its own angles);
         // `own_first`: the point needs its own first bristle step (its key differs from the
         // centre's), otherwise it reuses the centre's
         let mut steps: [Option<Step>; 2 * STATE_DIM] = [None; 2 * STATE_DIM];
         let mut own_first = [false; 2 * STATE_DIM];
-        for ((step, own), col) in steps
-            .iter_mut()
-            .zip(own_first.iter_mut())
-            .zip(points.iter())
-        {
+        for ((step, own), col) in steps.iter_mut().zip(own_first.iter_mut()).zip(points()) {
             let st = self.begin_step(&StateVector::from(*col), target);
             if same_key(&st.key, &sc.key) {
                 if col[IDX_TORQUE].to_bits() == torque_c {
@@ -250,18 +241,12 @@ impl ProcessModel {
                 }
             }
         };
-        let mut plus = SMatrix::<f64, STATE_DIM, STATE_DIM>::zeros();
-        let mut minus = SMatrix::<f64, STATE_DIM, STATE_DIM>::zeros();
-        for (i, out) in plus.data.0.iter_mut().enumerate() {
-            *out = one(&points[i], &steps[i]);
-        }
-        for (i, out) in minus.data.0.iter_mut().enumerate() {
-            *out = one(&points[STATE_DIM + i], &steps[STATE_DIM + i]);
-        }
+        let plus = core::array::from_fn(|i| one(&sigmas.plus.data.0[i], &steps[i]));
+        let minus = core::array::from_fn(|i| one(&sigmas.minus.data.0[i], &steps[STATE_DIM + i]));
         SigmaPoints {
             center,
-            plus,
-            minus,
+            plus: SMatrix::from_data(nalgebra::ArrayStorage(plus)),
+            minus: SMatrix::from_data(nalgebra::ArrayStorage(minus)),
         }
     }
 
