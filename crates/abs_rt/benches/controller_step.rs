@@ -4,6 +4,10 @@
 //! 300, which a link kept from it (`iter_batched_ref`: the copy is made in the untimed setup
 //! and the step works on it in place, so neither the copy nor a move of the 5.5 KB
 //! controller is timed).
+//!
+//! `<kind>-consecutive`: one copy of the warmed controller steps through the recorded inputs
+//! of the next 200 ticks (timed from the first to the last), so that no step starts on a
+//! freshly copied controller.
 
 use abs_rt::controller::{Controller, ControllerKind, ControllerParams, Inputs};
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
@@ -47,7 +51,7 @@ fn warmed(kind: ControllerKind) -> (Controller, Inputs) {
     (*engine.controller(), engine.link().kept.unwrap())
 }
 
-/// The warmed-up controller and the inputs of the `STEPS` ticks after the warm-up.
+/// The warmed-up controller and the inputs of the `steps` ticks after the warm-up.
 fn warmed_run(kind: ControllerKind, steps: usize) -> (Controller, Vec<Inputs>) {
     let scenario = Scenario::builtin("wet").unwrap();
     let period = scenario.plant.period_s;

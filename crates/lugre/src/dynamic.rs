@@ -355,7 +355,7 @@ mod tests {
                     assert_eq!(
                         got.rate_per_s.to_bits(),
                         one.rate_per_s.to_bits(),
-                        "{model:?}"
+                        "{model:?} {x:?}"
                     );
                 }
             }

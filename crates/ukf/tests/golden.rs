@@ -143,3 +143,36 @@ fn the_construction_factor_is_the_one_predict_computes() {
         }
     }
 }
+
+/// The same for a correlated covariance set by `reset_covariance` and for an update before
+/// any predict (which draws its points from the kept factor), compared bit for bit.
+#[test]
+fn the_kept_factor_serves_updates_before_a_predict_and_correlated_resets() {
+    let p_corr = Matrix3::new(0.2, 0.05, 0.01, 0.05, 0.5, -0.02, 0.01, -0.02, 0.01);
+    let z = Vector2::new(0.7, 0.1);
+    let bits = |f: &Ukf<3, 2>| -> Vec<u64> {
+        f.x()
+            .iter()
+            .chain(f.p().iter())
+            .map(|v| v.to_bits())
+            .collect()
+    };
+    for mode in [
+        UpdateSigmas::Redraw,
+        UpdateSigmas::ReusePropagated,
+        UpdateSigmas::Deferred,
+    ] {
+        let mut kept = filter(mode);
+        kept.reset_covariance(p_corr).unwrap();
+        let mut fresh = filter(mode);
+        fresh.reset_covariance(p_corr).unwrap();
+        let params = *fresh.params();
+        fresh.set_params(params).unwrap();
+        for f in [&mut kept, &mut fresh] {
+            f.update(&Pendulum::GOLDEN, &z).unwrap();
+            f.predict(&Pendulum::GOLDEN, &0.3, 0.01).unwrap();
+            f.update(&Pendulum::GOLDEN, &z).unwrap();
+        }
+        assert_eq!(bits(&kept), bits(&fresh), "{mode:?}");
+    }
+}

@@ -76,8 +76,9 @@ fn calibrate() -> f64 {
 }
 
 /// Instructions any one `Controller::step` of the replay may take with the double-precision
-/// FPU (README "The real-time step": at most 30k per step). The software-`f64` build is not a
-/// real-time target and has no budget.
+/// FPU (README "The real-time step": at most 30k per step). The recorded run has nominal
+/// ticks only: a degraded tick (a skipped update, lost samples) costs more and is not covered.
+/// The software-`f64` build is not a real-time target and has no budget.
 const DP_STEP_BUDGET_INSTRUCTIONS: f64 = 30_000.0;
 
 #[entry]

@@ -27,9 +27,7 @@
 //! brake holds (if it can: holding torque `<= M`). The paper's Eq. (27) (forward Euler on
 //! everything) is available as [`Discretization::ForwardEuler`] only to show its instability.
 
-#[cfg(not(target_arch = "arm"))]
-use lugre::BristleInputs;
-use lugre::{BristleStep, DynamicModel};
+use lugre::{BristleInputs, BristleStep, DynamicModel};
 use nalgebra::{SMatrix, SVector};
 use rig_model::{ActuatorLag, RigModel, WheelLoads};
 use ukf::{SigmaPoints, UkfModel};
@@ -192,6 +190,18 @@ impl ProcessModel {
         sigmas: &SigmaPoints<STATE_DIM, STATE_DIM>,
         duty: f64,
     ) -> SigmaPoints<STATE_DIM, STATE_DIM> {
+        self.transition_sigma_points_with(sigmas, duty, !IN_ORDER_CORE)
+    }
+
+    /// [`ProcessModel::transition_sigma_points`] with the passes batched
+    /// (`both_passes_batched`) or point by point (`both_passes_point_by_point`); the two give
+    /// the same bits (tested).
+    fn transition_sigma_points_with(
+        &self,
+        sigmas: &SigmaPoints<STATE_DIM, STATE_DIM>,
+        duty: f64,
+        batched: bool,
+    ) -> SigmaPoints<STATE_DIM, STATE_DIM> {
         if self.p.discretization != Discretization::ExactBristleMidpoint {
             return sigmas.map(|x| self.transition(x, duty));
         }
@@ -223,7 +233,11 @@ impl ProcessModel {
             }
             *step = Some(st);
         }
-        self.both_passes(&mut sc, &mut steps, &own_first);
+        if batched {
+            self.both_passes_batched(&mut sc, &mut steps, &own_first);
+        } else {
+            self.both_passes_point_by_point(&mut sc, &mut steps, &own_first);
+        }
         let center = self.finish_step(xc, &sc);
         let (w1_0, w2_0) = (sc.w1_0, sc.w2_0);
         let one = |col: &[f64; STATE_DIM], step: &Option<Step>| -> [f64; STATE_DIM] {
@@ -256,8 +270,7 @@ impl ProcessModel {
     /// the host step's time, README "The real-time step"), then the wheels point by point.
     /// `steps[i]` is `None` for a point that only takes the centre's result; `own_first[i]`
     /// says whether it needs its own first bristle step (else it takes the centre's).
-    #[cfg(not(target_arch = "arm"))]
-    fn both_passes(
+    fn both_passes_batched(
         &self,
         sc: &mut Step,
         steps: &mut [Option<Step>; 2 * STATE_DIM],
@@ -302,13 +315,12 @@ impl ProcessModel {
         }
     }
 
-    /// The two passes of `transition_sigma_points` on 32-bit Arm (Cortex-M, in order): point
-    /// by point, which there takes fewer instructions than gathering the batches (1.3k per
-    /// step on the Cortex-M7 replay) and gains nothing from the overlap. The same
-    /// operations per point as the batched version, so the same bits (the Cortex-M7 replay
-    /// compares them with the host's).
-    #[cfg(target_arch = "arm")]
-    fn both_passes(
+    /// The two passes of `transition_sigma_points` on an in-order core ([`IN_ORDER_CORE`]):
+    /// point by point, which there takes fewer instructions than gathering the batches (1.3k
+    /// per step on the Cortex-M7 replay) and gains nothing from the overlap. The same
+    /// operations per point as the batched version, so the same bits (a unit test here; the
+    /// Cortex-M7 replay compares them with the host's record).
+    fn both_passes_point_by_point(
         &self,
         sc: &mut Step,
         steps: &mut [Option<Step>; 2 * STATE_DIM],
@@ -398,7 +410,6 @@ impl ProcessModel {
 
     /// The inputs of a point's bristle step in its current pass (the same expressions as
     /// `step_pass` evaluates when the step is not known).
-    #[cfg(not(target_arch = "arm"))]
     #[inline(always)]
     fn bristle_inputs(&self, s: &Step) -> BristleInputs {
         let r = &self.p.rig;
@@ -411,7 +422,6 @@ impl ProcessModel {
     }
 
     /// The bristle steps of `inputs` over T ([`DynamicModel::advance_all`]).
-    #[cfg(not(target_arch = "arm"))]
     #[inline(always)]
     fn advance_all(&self, inputs: &[BristleInputs], out: &mut [BristleStep]) {
         let p = &self.p;
@@ -515,15 +525,18 @@ impl ProcessModel {
     }
 }
 
+/// Bare-metal 32-bit Arm (Cortex-M): in-order cores, where `transition_sigma_points` steps
+/// the points one by one instead of in batches (fewer instructions, no overlap to gain).
+/// Out-of-order cores, 32-bit Arm Linux (Cortex-A) included, take the batches.
+const IN_ORDER_CORE: bool = cfg!(all(target_arch = "arm", target_os = "none"));
+
 /// Placeholders of the fixed-size batches of `transition_sigma_points` (never read).
-#[cfg(not(target_arch = "arm"))]
 const NO_BRISTLE_INPUTS: BristleInputs = BristleInputs {
     road_alpha: 0.0,
     z0_m: 0.0,
     v_rel_m_s: 0.0,
     rim_speed_m_s: 0.0,
 };
-#[cfg(not(target_arch = "arm"))]
 const NO_BRISTLE_STEP: BristleStep = BristleStep {
     z_end_m: 0.0,
     mu_mean: 0.0,
@@ -622,5 +635,60 @@ mod tests {
         let upper: SVector<f64, 1> = UkfModel::<STATE_DIM, 1>::h(&model, &x);
         assert_eq!(H_BOTH_ENCODERS * x, both);
         assert_eq!(H_UPPER_ENCODER * x, upper);
+    }
+
+    /// A covariance with the given standard deviations and every pair correlated (the
+    /// correlation of states `i`, `j` is `0.6^|i - j|`, positive definite).
+    fn correlated(sd: [f64; STATE_DIM]) -> StateMatrix {
+        StateMatrix::from_fn(|i, j| sd[i] * sd[j] * 0.6f64.powi((i as i32 - j as i32).abs()))
+    }
+
+    fn state(z: f64, w1: f64, w2: f64, alpha: f64, torque: f64) -> StateVector {
+        StateVector::from([z, w1, w2, alpha, torque, 123.4, 125.6])
+    }
+
+    #[test]
+    fn batched_point_by_point_and_single_point_steps_give_the_same_bits() {
+        let model = ProcessModel::new(&EstimatorParams::DEFAULT);
+        let merwe = EstimatorParams::DEFAULT.merwe;
+        let typical = [2e-5, 0.5, 0.3, 0.05, 0.2, 1e-3, 1e-3];
+        let cases = [
+            // braking at slip 0.2, 40 km/h
+            (state(4e-4, 89.4, 111.7, 0.5, 3.0), typical),
+            // zero slip at the centre (r1 w1 = r2 w2)
+            (state(0.0, 111.7 * 0.0995 / 0.099, 111.7, 0.5, 0.0), typical),
+            // a locked wheel with points on both sides of 0
+            (
+                state(1e-3, 0.0, 60.0, 1.0, 8.0),
+                [2e-5, 0.2, 0.3, 0.05, 0.2, 1e-3, 1e-3],
+            ),
+            // negative zero bristle, wide spread (points clamp speeds and alpha)
+            (
+                state(-0.0, 2.0, 3.0, 0.11, 1.0),
+                [1e-4, 3.0, 4.0, 0.5, 2.0, 1e-2, 1e-2],
+            ),
+        ];
+        for (x, sd) in cases {
+            let sigmas = ukf::merwe_sigma_points(&x, &correlated(sd), &merwe).unwrap();
+            for duty in [0.0, 0.48, 1.0] {
+                let single = sigmas.map(|p| model.transition(p, duty));
+                for batched in [true, false] {
+                    let got = model.transition_sigma_points_with(&sigmas, duty, batched);
+                    let entries = |m: &SigmaPoints<STATE_DIM, STATE_DIM>| {
+                        let c: [f64; STATE_DIM] = m.center.into();
+                        let p: [[f64; STATE_DIM]; STATE_DIM] = m.plus.into();
+                        let n: [[f64; STATE_DIM]; STATE_DIM] = m.minus.into();
+                        c.into_iter().chain(p.into_iter().chain(n).flatten())
+                    };
+                    let first_difference = entries(&got)
+                        .zip(entries(&single))
+                        .position(|(a, b)| a.to_bits() != b.to_bits());
+                    assert_eq!(
+                        first_difference, None,
+                        "{x:?} duty {duty} batched {batched}"
+                    );
+                }
+            }
+        }
     }
 }
