@@ -83,35 +83,32 @@ impl DynamicModel {
         v_rel_m_s: f64,
         rim_speed_m_s: f64,
     ) -> f64 {
-        let v_abs = libm::fabs(v_rel_m_s);
-        if v_abs == 0.0 {
-            return self.rate_at_zero_slip(params, rim_speed_m_s);
-        }
-        let g = stribeck_g(params, v_rel_m_s);
-        self.rate_from_g(params, road_alpha, v_abs, g, rim_speed_m_s)
+        self.rate_with_g(params, road_alpha, v_rel_m_s, rim_speed_m_s, || {
+            stribeck_g(params, v_rel_m_s)
+        })
     }
 
-    /// [`DynamicModel::relaxation_rate`] at `v_rel = 0` (`w = 0`: `kappa = 2 / L`).
+    /// [`DynamicModel::relaxation_rate`] with the Stribeck curve `g(v_rel)` from `g`, which
+    /// is called only when it is needed (not at zero slip), so that a batch can evaluate the
+    /// curves of several points first ([`DynamicModel::advance_all`]).
     #[inline(always)]
-    fn rate_at_zero_slip(self, params: &LugreParams, rim_speed_m_s: f64) -> f64 {
-        match self {
-            Self::PointContact => 0.0,
-            Self::AverageLumped => 2.0 * libm::fabs(rim_speed_m_s) / params.patch_length_m,
-        }
-    }
-
-    /// [`DynamicModel::relaxation_rate`] at `v_abs = |v_rel| > 0` with the Stribeck curve
-    /// `g = g(v_rel)` already evaluated.
-    #[inline(always)]
-    fn rate_from_g(
+    fn rate_with_g(
         self,
         params: &LugreParams,
         road_alpha: f64,
-        v_abs: f64,
-        g: f64,
+        v_rel_m_s: f64,
         rim_speed_m_s: f64,
+        g: impl FnOnce() -> f64,
     ) -> f64 {
-        let sliding = road_alpha * params.sigma0_per_m * v_abs / g;
+        let v_abs = libm::fabs(v_rel_m_s);
+        if v_abs == 0.0 {
+            // w = 0: kappa = 2 / L
+            return match self {
+                Self::PointContact => 0.0,
+                Self::AverageLumped => 2.0 * libm::fabs(rim_speed_m_s) / params.patch_length_m,
+            };
+        }
+        let sliding = road_alpha * params.sigma0_per_m * v_abs / g();
         match self {
             Self::PointContact => sliding,
             Self::AverageLumped => {
@@ -218,12 +215,7 @@ impl DynamicModel {
             }
             let mut a = [0.0; BATCH_GROUP];
             for ((ai, gi), x) in a.iter_mut().zip(&g).zip(group) {
-                let v_abs = libm::fabs(x.v_rel_m_s);
-                *ai = if v_abs == 0.0 {
-                    self.rate_at_zero_slip(params, x.rim_speed_m_s)
-                } else {
-                    self.rate_from_g(params, x.road_alpha, v_abs, *gi, x.rim_speed_m_s)
-                };
+                *ai = self.rate_with_g(params, x.road_alpha, x.v_rel_m_s, x.rim_speed_m_s, || *gi);
             }
             for ((step, ai), x) in steps.iter_mut().zip(&a).zip(group) {
                 *step = bristle_step_at_rate(params, *ai, x.z0_m, x.v_rel_m_s, dt_s);

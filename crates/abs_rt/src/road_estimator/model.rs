@@ -210,33 +210,30 @@ impl ProcessModel {
         let target = self.p.actuator.static_torque_nm(duty);
         let dt = self.p.period_s;
         // Pass-major: the first passes of all points, then the second passes
-        // (`both_passes`). Each point's operations are exactly those of `step_exact`; only
+        // (`both_passes_batched`, `both_passes_point_by_point`). Each point's operations are exactly those of `step_exact`; only
         // their interleaving changes, so that the bristle steps (chains of sqrt, exp and
         // divisions) of different points are independent and overlap in the processor.
         let mut sc = self.begin_step(xc, target);
         let torque_c = xc[IDX_TORQUE].to_bits();
         // the points in filterpy order: `plus` columns, then `minus` columns
         let points = || sigmas.plus.data.0.iter().chain(sigmas.minus.data.0.iter());
-        // `None`: only the angles differ from the centre (its result with its own angles);
-        // `own_first`: the point needs its own first bristle step (its key differs from the
-        // centre's), otherwise it reuses the centre's
+        // `None`: only the angles differ from the centre (its result with its own angles)
         let mut steps: [Option<Step>; 2 * STATE_DIM] = [None; 2 * STATE_DIM];
-        let mut own_first = [false; 2 * STATE_DIM];
-        for ((step, own), col) in steps.iter_mut().zip(own_first.iter_mut()).zip(points()) {
-            let st = self.begin_step(&StateVector::from(*col), target);
+        for (step, col) in steps.iter_mut().zip(points()) {
+            let mut st = self.begin_step(&StateVector::from(*col), target);
             if same_key(&st.key, &sc.key) {
                 if col[IDX_TORQUE].to_bits() == torque_c {
                     continue;
                 }
             } else {
-                *own = true;
+                st.own_first = true;
             }
             *step = Some(st);
         }
         if batched {
-            self.both_passes_batched(&mut sc, &mut steps, &own_first);
+            self.both_passes_batched(&mut sc, &mut steps);
         } else {
-            self.both_passes_point_by_point(&mut sc, &mut steps, &own_first);
+            self.both_passes_point_by_point(&mut sc, &mut steps);
         }
         let center = self.finish_step(xc, &sc);
         let (w1_0, w2_0) = (sc.w1_0, sc.w2_0);
@@ -268,38 +265,31 @@ impl ProcessModel {
     /// the bristle steps of all points at once, stage by stage ([`DynamicModel::advance_all`],
     /// so that the chains of `sqrt`, `exp` and divisions of different points overlap: -24% of
     /// the host step's time, README "The real-time step"), then the wheels point by point.
-    /// `steps[i]` is `None` for a point that only takes the centre's result; `own_first[i]`
-    /// says whether it needs its own first bristle step (else it takes the centre's).
-    fn both_passes_batched(
-        &self,
-        sc: &mut Step,
-        steps: &mut [Option<Step>; 2 * STATE_DIM],
-        own_first: &[bool; 2 * STATE_DIM],
-    ) {
+    /// `steps[i]` is `None` for a point that only takes the centre's result.
+    fn both_passes_batched(&self, sc: &mut Step, steps: &mut [Option<Step>; 2 * STATE_DIM]) {
         let mut inputs = [NO_BRISTLE_INPUTS; 2 * STATE_DIM + 1];
         let mut bristle = [NO_BRISTLE_STEP; 2 * STATE_DIM + 1];
         // first pass: the centre and the points with their own key
         inputs[0] = self.bristle_inputs(sc);
         let mut n = 1;
-        for (st, own) in steps.iter().zip(own_first.iter()) {
-            if let (Some(st), true) = (st, *own) {
+        for st in steps.iter().flatten() {
+            if st.own_first {
                 inputs[n] = self.bristle_inputs(st);
                 n += 1;
             }
         }
         self.advance_all(&inputs[..n], &mut bristle[..n]);
         self.step_pass(sc, Some(bristle[0]), true);
+        // the points with their own key take their steps in the order they were gathered
         let mut k = 1;
-        for (st, own) in steps.iter_mut().zip(own_first.iter()) {
-            if let Some(st) = st {
-                let known = if *own {
-                    k += 1;
-                    bristle[k - 1]
-                } else {
-                    sc.first
-                };
-                self.step_pass(st, Some(known), true);
-            }
+        for st in steps.iter_mut().flatten() {
+            let known = if st.own_first {
+                k += 1;
+                bristle[k - 1]
+            } else {
+                sc.first
+            };
+            self.step_pass(st, Some(known), true);
         }
         // second pass: every point at its mid speeds
         inputs[0] = self.bristle_inputs(sc);
@@ -320,18 +310,11 @@ impl ProcessModel {
     /// per step on the Cortex-M7 replay) and gains nothing from the overlap. The same
     /// operations per point as the batched version, so the same bits (a unit test here; the
     /// Cortex-M7 replay compares them with the host's record).
-    fn both_passes_point_by_point(
-        &self,
-        sc: &mut Step,
-        steps: &mut [Option<Step>; 2 * STATE_DIM],
-        own_first: &[bool; 2 * STATE_DIM],
-    ) {
+    fn both_passes_point_by_point(&self, sc: &mut Step, steps: &mut [Option<Step>; 2 * STATE_DIM]) {
         self.step_pass(sc, None, true);
-        for (st, own) in steps.iter_mut().zip(own_first.iter()) {
-            if let Some(st) = st {
-                let known = if *own { None } else { Some(sc.first) };
-                self.step_pass(st, known, true);
-            }
+        for st in steps.iter_mut().flatten() {
+            let known = if st.own_first { None } else { Some(sc.first) };
+            self.step_pass(st, known, true);
         }
         self.step_pass(sc, None, false);
         for st in steps.iter_mut().flatten() {
@@ -399,6 +382,7 @@ impl ProcessModel {
                 w2_0.to_bits(),
                 alpha.to_bits(),
             ],
+            own_first: false,
             // overwritten by the first pass
             first: BristleStep {
                 z_end_m: z0,
@@ -560,6 +544,9 @@ struct Step {
     w2_new: f64,
     /// Bit patterns of the first pass's inputs (`z`, clamped speeds, clamped alpha).
     key: [u64; 4],
+    /// The point needs its own first bristle step: its key differs from the centre's (a
+    /// sigma point's; `false` for the centre and for points that reuse its step).
+    own_first: bool,
     /// The first pass's bristle step.
     first: BristleStep,
 }
