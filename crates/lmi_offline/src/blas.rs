@@ -27,13 +27,6 @@ pub fn blas_coretype_pinned() -> bool {
     std::env::var("OPENBLAS_CORETYPE").is_ok_and(|v| v == BLAS_CORETYPE)
 }
 
-/// The OpenBLAS kernel set the checked-in gain table was made with: [`BLAS_CORETYPE`], which
-/// every process cargo starts and the `lmi_offline` binary run with. The tests that compare a
-/// regeneration with the checked-in table run where OpenBLAS reports these kernels (it does
-/// wherever `OPENBLAS_CORETYPE` is honoured, every x86-64 CPU) and say why they do not
-/// elsewhere (crate README, "Solver").
-pub const TABLE_BLAS_CORE: &str = BLAS_CORETYPE;
-
 /// The name of the kernel set OpenBLAS picked when it loaded into this process
 /// (`openblas_get_corename`, for example `Zen`, `Haswell`, `SkylakeX`).
 #[allow(unsafe_code)]
@@ -52,22 +45,25 @@ pub fn blas_core_name() -> String {
         .to_string()
 }
 
-/// Whether OpenBLAS runs the kernels the checked-in table was made with ([`TABLE_BLAS_CORE`]):
-/// only then does the direct solve reproduce it.
+/// Whether OpenBLAS runs the kernels the checked-in table was made with ([`BLAS_CORETYPE`],
+/// which every process cargo starts and the `lmi_offline` binary run with): only then does a
+/// regeneration reproduce it byte for byte. OpenBLAS reports them wherever
+/// `OPENBLAS_CORETYPE` is honoured (every x86-64 CPU); the tests that compare a regeneration
+/// with the table say why they do not elsewhere (crate README, "Solver").
 pub fn table_kernels_here() -> bool {
-    blas_core_name().eq_ignore_ascii_case(TABLE_BLAS_CORE)
+    blas_core_name().eq_ignore_ascii_case(BLAS_CORETYPE)
 }
 
 /// Why a regeneration here cannot be compared with the checked-in table, if it cannot: the
-/// kernels OpenBLAS runs are not [`TABLE_BLAS_CORE`].
+/// kernels OpenBLAS runs are not [`BLAS_CORETYPE`].
 pub fn table_kernels_mismatch() -> Option<String> {
     (!table_kernels_here()).then(|| {
         format!(
             "OpenBLAS runs its {} kernels here; the checked-in table was made with {} \
-             (lmi_offline::TABLE_BLAS_CORE), and the direct solve's answer depends on the \
+             (lmi_offline::BLAS_CORETYPE), and the direct solve's answer depends on the \
              kernels (crate README, \"Solver\")",
             blas_core_name(),
-            TABLE_BLAS_CORE
+            BLAS_CORETYPE
         )
     })
 }

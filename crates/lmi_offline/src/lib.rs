@@ -22,8 +22,8 @@ mod table;
 mod verify;
 
 pub use blas::{
-    BLAS_CORETYPE, TABLE_BLAS_CORE, blas_core_name, blas_coretype_pinned, blas_threads,
-    set_blas_threads, table_kernels_here, table_kernels_mismatch,
+    BLAS_CORETYPE, blas_core_name, blas_coretype_pinned, blas_threads, set_blas_threads,
+    table_kernels_here, table_kernels_mismatch,
 };
 pub use descriptor::{Descriptor, N_ALG, N_DESC, N_PHYS};
 pub use model::{
