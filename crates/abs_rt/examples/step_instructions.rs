@@ -12,28 +12,16 @@
 //! Usage: `step_instructions steps|closed-loop`; prints the number of steps or ticks run,
 //! which the guard divides the collected count by.
 
-use abs_rt::controller::{Controller, ControllerKind, ControllerParams, Inputs};
-use rig_loop::{ClosedLoop, Recorder, RunOptions};
-use rig_sim::{Scenario, StopConditions};
-use std::hint::black_box;
+#[path = "../benches/common/wet_stop.rs"]
+mod wet_stop;
 
-/// Ticks of the warm-up of the controller-step workload.
-const WARM_UP_TICKS: usize = 300;
+use abs_rt::controller::{Controller, ControllerKind, Inputs};
+use rig_loop::ClosedLoop;
+use std::hint::black_box;
+use wet_stop::{warmed_on_wet, wet_stop};
+
 /// Controller steps counted.
 const STEPS: usize = 200;
-
-fn options(time_limit_s: f64) -> RunOptions {
-    let scenario = Scenario::builtin("wet").unwrap();
-    let stop = StopConditions {
-        time_limit_s,
-        ..scenario.stop_conditions()
-    };
-    RunOptions::with_controller(
-        scenario,
-        ControllerParams::with_kind(ControllerKind::GainScheduled),
-    )
-    .stop_conditions(stop)
-}
 
 #[inline(never)]
 fn measured_controller_steps(controller: &mut Controller, inputs: &[Inputs]) -> f64 {
@@ -53,30 +41,13 @@ fn main() {
     let what = std::env::args().nth(1).unwrap_or_default();
     match what.as_str() {
         "steps" => {
-            let period = Scenario::builtin("wet").unwrap().plant.period_s;
-            let total = WARM_UP_TICKS + STEPS;
-            let mut run = Recorder::default();
-            ClosedLoop::new(options(total as f64 * period))
-                .unwrap()
-                .run(&mut run);
-            let inputs: Vec<Inputs> = run
-                .records
-                .iter()
-                .map(|r| r.delivered.expect("every sample is delivered"))
-                .collect();
-            assert_eq!(inputs.len(), total, "the stop ended before the window");
-            let mut controller =
-                Controller::new(ControllerParams::with_kind(ControllerKind::GainScheduled))
-                    .unwrap();
-            for i in &inputs[..WARM_UP_TICKS] {
-                controller.step(i);
-            }
-            let acc = measured_controller_steps(&mut controller, &inputs[WARM_UP_TICKS..]);
+            let (mut controller, inputs) = warmed_on_wet(ControllerKind::GainScheduled, STEPS);
+            let acc = measured_controller_steps(&mut controller, &inputs);
             assert!(acc.is_finite());
             println!("{STEPS}");
         }
         "closed-loop" => {
-            let mut engine = ClosedLoop::new(options(1.0)).unwrap();
+            let mut engine = ClosedLoop::new(wet_stop(ControllerKind::GainScheduled, 1.0)).unwrap();
             let ticks = measured_closed_loop_second(&mut engine);
             println!("{ticks}");
         }
