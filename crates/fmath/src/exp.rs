@@ -15,6 +15,8 @@
 //! `libm::exp` (within 1 ulp of each other) over the same ranges. Deterministic: plain IEEE
 //! `f64` operations without fused multiply-add, bit-identical on every target.
 
+use wide::{f64x2, u64x2};
+
 /// `log2(N)`.
 const TABLE_BITS: u32 = 7;
 /// Table size `N`.
@@ -193,6 +195,38 @@ pub fn exp(x: f64) -> f64 {
     scale + scale * tmp
 }
 
+/// [`exp()`] of two numbers at once (`wide`'s `f64x2`: one SSE2 register on x86-64),
+/// **bit-identical to [`exp()`] on each lane**: the same operations in the same order, each
+/// correctly rounded whether packed or not, and the table read lane by lane. A lane off the
+/// fast path (`|x| >= 512`, NaN, infinities) is recomputed by [`exp()`] itself. Used through
+/// [`crate::Lanes::exp`].
+#[inline(always)]
+pub(crate) fn exp_x2(x: f64x2) -> f64x2 {
+    let kd = f64x2::splat(INV_LN2_N) * x + f64x2::splat(SHIFT);
+    let ki = kd.to_bits();
+    let kd = kd - f64x2::splat(SHIFT);
+    let r = x + kd * f64x2::splat(NEG_LN2_HI_N) + kd * f64x2::splat(NEG_LN2_LO_N);
+    let [k0, k1] = ki.to_array();
+    let ([t0, h0], [t1, h1]) = (TABLE[(k0 % N) as usize], TABLE[(k1 % N) as usize]);
+    let tail = f64x2::from_bits(u64x2::new([t0, t1]));
+    let head = u64x2::new([h0, h1]);
+    // wrapping, as in `exp`
+    let scale = f64x2::from_bits(head + (ki << (52 - TABLE_BITS)));
+    let r2 = r * r;
+    let tmp = tail
+        + r
+        + r2 * (f64x2::splat(C2) + r * f64x2::splat(C3))
+        + r2 * r2 * (f64x2::splat(C4) + r * f64x2::splat(C5));
+    let y = scale + scale * tmp;
+    // `exp`'s test `abs_top >= 0x408` is `!(|x| < 512)` (NaN included)
+    if x.abs().simd_lt(f64x2::splat(512.0)).all() {
+        y
+    } else {
+        let [x0, x1] = x.to_array();
+        f64x2::new([exp(x0), exp(x1)])
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -203,16 +237,20 @@ mod tests {
         (a - b).abs() / ulp
     }
 
-    #[test]
-    fn within_one_ulp_of_libm_over_the_model_ranges() {
-        // a cheap deterministic sequence
-        let mut s = 0x2545_f491_4f6c_dd1du64;
-        let mut next = || {
+    /// A cheap deterministic sequence of numbers in `[0, 1)` (xorshift64).
+    fn uniform(seed: u64) -> impl FnMut() -> f64 {
+        let mut s = seed;
+        move || {
             s ^= s << 13;
             s ^= s >> 7;
             s ^= s << 17;
             (s >> 11) as f64 / (1u64 << 53) as f64
-        };
+        }
+    }
+
+    #[test]
+    fn within_one_ulp_of_libm_over_the_model_ranges() {
+        let mut next = uniform(0x2545_f491_4f6c_dd1d);
         let mut worst: f64 = 0.0;
         for i in 0..300_000 {
             let u = next();
@@ -244,5 +282,41 @@ mod tests {
         assert!(ulps(exp(511.999), libm::exp(511.999)) <= 1.0);
         assert!(ulps(exp(-511.999), libm::exp(-511.999)) <= 1.0);
         assert!(ulps(exp(1e-300), 1.0) == 0.0);
+    }
+
+    #[test]
+    fn lanes_exp_is_exp_on_each_lane_bit_for_bit() {
+        let mut next = uniform(0x9e37_79b9_7f4a_7c15);
+        let special = [
+            0.0,
+            -0.0,
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            -512.0,
+            511.999,
+            -600.0,
+            800.0,
+            1e-300,
+            -5e-324,
+        ];
+        for i in 0..40_000 {
+            let mut lanes = [0.0; 4];
+            for (l, x) in lanes.iter_mut().enumerate() {
+                let u = next();
+                *x = match (i + l) % 4 {
+                    0 => -1.2 * u,
+                    1 => -0.04 - 19.96 * u,
+                    2 => -511.0 + 1022.0 * u,
+                    // one lane in ten off the fast path, so that mixed vectors are covered
+                    _ if i % 10 == 0 => special[i / 10 % special.len()],
+                    _ => -700.0 + 1400.0 * u,
+                };
+            }
+            let got = crate::Lanes::<2>::from_fn(|i| lanes[i]).exp();
+            for (i, x) in lanes.iter().enumerate() {
+                assert_eq!(got.lane(i).to_bits(), exp(*x).to_bits(), "x = {x:e}");
+            }
+        }
     }
 }

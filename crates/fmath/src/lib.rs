@@ -5,6 +5,9 @@
 //!
 //! * [`exp()`]: a table-driven `exp` without division, at most 0.511 ulp (module [`mod@exp`]);
 //!   the bristle step of `lugre` calls it three times per friction evaluation.
+//! * [`Lanes`]: `2 K` numbers as `K` two-lane vectors in lockstep (`+ - * / sqrt exp`,
+//!   comparisons, selections), each lane bit-identical to the scalar operation, so that
+//!   several independent dependency chains interleave in the instruction stream.
 //! * [`sqrt()`]: the correctly rounded square root, bit-identical to IEEE 754 `sqrt` (and to
 //!   `libm::sqrt`) everywhere. On x86-64 and aarch64 that is `libm::sqrt`, one instruction;
 //!   on 32-bit Arm, where `libm::sqrt` is a software routine even when the FPU has a
@@ -16,7 +19,10 @@
 #![deny(missing_docs)]
 
 pub mod exp;
+mod lanes;
 mod sqrt;
 
 pub use exp::exp;
+pub use lanes::Lanes;
 pub use sqrt::{sqrt, sqrt_fpu};
+pub use wide::f64x2;
