@@ -1,6 +1,7 @@
 //! Dynamic LuGre models: the point-contact model of Eq. (1)-(2) and Canudas-de-Wit's average
 //! lumped model (ERRATA 3), with an exact exponential bristle update.
 
+use crate::lanes::BristleInputLanes;
 use crate::patch::decay_terms;
 use crate::{LugreParams, patch_kappa_factor, patch_number, steady_state_mu, stribeck_g};
 
@@ -83,23 +84,6 @@ impl DynamicModel {
         v_rel_m_s: f64,
         rim_speed_m_s: f64,
     ) -> f64 {
-        self.rate_with_g(params, road_alpha, v_rel_m_s, rim_speed_m_s, || {
-            stribeck_g(params, v_rel_m_s)
-        })
-    }
-
-    /// [`DynamicModel::relaxation_rate`] with the Stribeck curve `g(v_rel)` from `g`, which
-    /// is called only when it is needed (not at zero slip), so that a batch can evaluate the
-    /// curves of several points first ([`DynamicModel::advance_all`]).
-    #[inline(always)]
-    fn rate_with_g(
-        self,
-        params: &LugreParams,
-        road_alpha: f64,
-        v_rel_m_s: f64,
-        rim_speed_m_s: f64,
-        g: impl FnOnce() -> f64,
-    ) -> f64 {
         let v_abs = libm::fabs(v_rel_m_s);
         if v_abs == 0.0 {
             // w = 0: kappa = 2 / L
@@ -108,7 +92,7 @@ impl DynamicModel {
                 Self::AverageLumped => 2.0 * libm::fabs(rim_speed_m_s) / params.patch_length_m,
             };
         }
-        let sliding = road_alpha * params.sigma0_per_m * v_abs / g();
+        let sliding = road_alpha * params.sigma0_per_m * v_abs / stribeck_g(params, v_rel_m_s);
         match self {
             Self::PointContact => sliding,
             Self::AverageLumped => {
@@ -194,12 +178,10 @@ impl DynamicModel {
     }
 
     /// [`DynamicModel::advance`] of every element of `inputs` into `out` (the shorter of the
-    /// two sets the count), bit-identical to calling it on each. The points are computed
-    /// stage by stage in groups of [`BATCH_GROUP`] (the Stribeck curves of a group, then
-    /// their relaxation rates, then their bristle steps), so that the dependent chains of
-    /// `sqrt`, `exp` and divisions of different points are next to each other in the
-    /// instruction stream and overlap in an out-of-order processor; only the order in which
-    /// independent points are computed changes.
+    /// two sets the count), bit-identical to calling it on each (a NaN result is a NaN in
+    /// both): eight points at a time through [`DynamicModel::advance_lanes`], which runs the
+    /// average lumped model with `beta = 0.5` in lanes (the dependent chains of `sqrt`, `exp`
+    /// and divisions of different points interleaved) and anything else point by point.
     pub fn advance_all(
         self,
         params: &LugreParams,
@@ -207,26 +189,14 @@ impl DynamicModel {
         dt_s: f64,
         out: &mut [BristleStep],
     ) {
-        for (group, steps) in inputs.chunks(BATCH_GROUP).zip(out.chunks_mut(BATCH_GROUP)) {
-            let mut g = [0.0; BATCH_GROUP];
-            for (gi, x) in g.iter_mut().zip(group) {
-                // g(0) = mu_s is not used at zero slip (no division by it)
-                *gi = stribeck_g(params, x.v_rel_m_s);
-            }
-            let mut a = [0.0; BATCH_GROUP];
-            for ((ai, gi), x) in a.iter_mut().zip(&g).zip(group) {
-                *ai = self.rate_with_g(params, x.road_alpha, x.v_rel_m_s, x.rim_speed_m_s, || *gi);
-            }
-            for ((step, ai), x) in steps.iter_mut().zip(&a).zip(group) {
-                *step = bristle_step_at_rate(params, *ai, x.z0_m, x.v_rel_m_s, dt_s);
+        for (group, steps) in inputs.chunks(8).zip(out.chunks_mut(8)) {
+            let lanes = self.advance_lanes::<4>(params, &BristleInputLanes::gather(group), dt_s);
+            for (i, step) in steps.iter_mut().enumerate() {
+                *step = lanes.step(i);
             }
         }
     }
 }
-
-/// Points per group of [`DynamicModel::advance_all`]: enough independent chains to fill an
-/// out-of-order window, few enough that the group's intermediates stay in registers.
-pub const BATCH_GROUP: usize = 4;
 
 /// The inputs of one [`DynamicModel::advance`] (the parameter set and the interval aside).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -308,7 +278,7 @@ mod tests {
     #[test]
     fn advance_all_is_advance_on_each_point_bit_for_bit() {
         let p = LugreParams::RIG;
-        // zero slip, zero rim speed, negative slip, and groups that do not fill BATCH_GROUP
+        // zero slip, zero rim speed, negative slip, and groups that do not fill a lane computation
         let mut inputs = [BristleInputs::default(); 11];
         for (i, x) in inputs.iter_mut().enumerate() {
             let f = i as f64;
@@ -324,7 +294,7 @@ mod tests {
             };
         }
         for model in [DynamicModel::PointContact, DynamicModel::AverageLumped] {
-            for n in [0, 1, BATCH_GROUP, BATCH_GROUP + 1, inputs.len()] {
+            for n in [0, 1, 8, 9, inputs.len()] {
                 let mut out = [BristleStep {
                     z_end_m: f64::NAN,
                     mu_mean: f64::NAN,

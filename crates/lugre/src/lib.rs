@@ -45,14 +45,15 @@
 
 pub mod curve;
 mod dynamic;
+mod lanes;
 mod params;
 mod patch;
 mod steady;
 
 pub use curve::{CurvePeak, fill_curve, find_peak};
-pub use dynamic::{
-    BATCH_GROUP, BristleInputs, BristleStep, DynamicModel, friction_mu, kappa_per_m,
-};
+pub use dynamic::{BristleInputs, BristleStep, DynamicModel, friction_mu, kappa_per_m};
+pub use fmath::Lanes;
+pub use lanes::{BristleInputLanes, BristleStepLanes};
 pub use params::{ALPHA_MAX, ALPHA_MIN, LugreParams, ParamError, RIG_FRICTION_SCALE, RoadPreset};
 pub use patch::{patch_fill, patch_kappa_factor};
 pub use steady::{patch_number, steady_state_mu, steady_state_z};

@@ -8,7 +8,7 @@
 //! Its mean over the patch is `(g / (alpha sigma0)) * patch_fill(w)`.
 
 /// Below this `w` the series are used (their truncation error is below 1e-16 relative).
-const SERIES_BELOW: f64 = 0.05;
+pub(crate) const SERIES_BELOW: f64 = 0.05;
 
 /// `(1 - exp(-w)) / w`, with the limit 1 at `w = 0` and 0 at `w = inf`.
 pub(crate) fn decay_mean(w: f64) -> f64 {
