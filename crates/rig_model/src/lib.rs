@@ -42,6 +42,7 @@
 #![deny(missing_docs)]
 
 mod actuator;
+mod lanes;
 mod loads;
 mod mechanics;
 mod slip;

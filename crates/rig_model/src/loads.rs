@@ -12,8 +12,8 @@ use crate::mechanics::{Lever, LeverDenominator, RigMechanics};
 pub struct RigModel {
     mech: RigMechanics,
     lever: Lever,
-    inv_j1: f64,
-    inv_j2: f64,
+    pub(crate) inv_j1: f64,
+    pub(crate) inv_j2: f64,
 }
 
 /// Normal force, transmitted brake torque and wheel accelerations at one friction value.

@@ -155,6 +155,11 @@ impl Lever {
         self.cos_phi
     }
 
+    /// The floor of the lever's denominator (m): [`LEVER_FLOOR_FRACTION`] of `L sin phi`.
+    pub fn floor_m(&self) -> f64 {
+        self.floor_m
+    }
+
     /// `L (sin phi - mu cos phi)` unguarded.
     fn raw_denominator(&self, mu: f64) -> f64 {
         self.length_m * (self.sin_phi - mu * self.cos_phi)
