@@ -116,13 +116,22 @@ pub(crate) fn all_finite<const R: usize, const C: usize>(a: &SMatrix<f64, R, C>)
 }
 
 /// All entries finite, without a branch per entry: `v * 0` is `0` for a finite `v` and NaN
-/// for an infinity or a NaN, and a NaN anywhere makes the sum NaN.
+/// for an infinity or a NaN, and a NaN anywhere makes a sum NaN. The terms go into eight
+/// sums (the order does not matter: a sum of zeros is zero, a sum with a NaN is NaN), so
+/// that the check of a 7 x 7 matrix is a chain of 7 additions rather than 49 (a check is a
+/// branch the processor cannot retire before its sum is done).
 pub(crate) fn all_finite_slice(v: &[f64]) -> bool {
-    let mut acc = 0.0;
-    for x in v {
-        acc += *x * 0.0;
+    let mut acc = [0.0f64; 8];
+    let mut chunks = v.chunks_exact(8);
+    for c in &mut chunks {
+        for (a, x) in acc.iter_mut().zip(c) {
+            *a += *x * 0.0;
+        }
     }
-    acc == 0.0
+    for (a, x) in acc.iter_mut().zip(chunks.remainder()) {
+        *a += *x * 0.0;
+    }
+    ((acc[0] + acc[1]) + (acc[2] + acc[3])) + ((acc[4] + acc[5]) + (acc[6] + acc[7])) == 0.0
 }
 
 /// Largest absolute entry (0 for an empty matrix).
@@ -171,6 +180,24 @@ pub(crate) fn is_psd_ish<const D: usize>(a: &SMatrix<f64, D, D>) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn all_finite_slice_finds_every_non_finite_entry() {
+        let ordinary = [1.0, -0.0, 0.0, -3.5e300, 5e-324, 7.0, -1e-10, 2.0, 0.5, 9.0];
+        for len in 0..=20 {
+            let v: [f64; 20] = core::array::from_fn(|i| ordinary[i % ordinary.len()]);
+            assert!(all_finite_slice(&v[..len]), "len {len}");
+            for at in 0..len {
+                for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY, -f64::NAN] {
+                    let mut w = v;
+                    w[at] = bad;
+                    assert!(!all_finite_slice(&w[..len]), "len {len}, {bad} at {at}");
+                }
+            }
+        }
+        // infinities of both signs together (inf * 0 is NaN, not a cancelling pair)
+        assert!(!all_finite_slice(&[f64::INFINITY, f64::NEG_INFINITY]));
+    }
     use nalgebra::{Matrix3, Vector3};
 
     #[test]

@@ -206,13 +206,7 @@ impl<const D: usize, const N: usize> SigmaPoints<D, N> {
     /// `center`, `plus`, `minus`).
     fn deviations(&self, mean: &SVector<f64, D>) -> ([f64; D], [[f64; D]; N], [[f64; D]; N]) {
         let m = &mean.data.0[0];
-        let dev = |c: &[f64; D]| {
-            let mut d = [0.0; D];
-            for ((di, ci), mi) in d.iter_mut().zip(c.iter()).zip(m.iter()) {
-                *di = *ci - *mi;
-            }
-            d
-        };
+        let dev = |c: &[f64; D]| deviation(c, m);
         let center = dev(&self.center.data.0[0]);
         let mut plus = [[0.0; D]; N];
         let mut minus = [[0.0; D]; N];
@@ -285,11 +279,15 @@ impl<const D: usize, const N: usize> SigmaPoints<D, N> {
         cov: &mut SMatrix<f64, D, D>,
     ) -> SVector<f64, D> {
         let mean = self.mean(w);
-        let (d0, dp, dm) = self.deviations(&mean);
+        let m = &mean.data.0[0];
+        // the deviations of the points as they are needed (not stored: two fewer copies of
+        // N points)
+        let d0 = deviation(&self.center.data.0[0], m);
         // acc[j][i] = sum over the points 1 ..= 2N of d_i d_j, for i <= j (column-major,
         // upper triangle), summed in point order
         let mut acc = [[0.0; D]; D];
-        for d in dp.iter().chain(dm.iter()) {
+        for col in self.plus.data.0.iter().chain(self.minus.data.0.iter()) {
+            let d = deviation(col, m);
             for (j, aj) in acc.iter_mut().enumerate() {
                 let dj = d[j];
                 for (aij, di) in aj.iter_mut().zip(d.iter()).take(j + 1) {
@@ -310,6 +308,16 @@ impl<const D: usize, const N: usize> SigmaPoints<D, N> {
         }
         mean
     }
+}
+
+/// `chi - mean`, coordinate by coordinate.
+#[inline(always)]
+fn deviation<const D: usize>(chi: &[f64; D], mean: &[f64; D]) -> [f64; D] {
+    let mut d = [0.0; D];
+    for ((di, ci), mi) in d.iter_mut().zip(chi.iter()).zip(mean.iter()) {
+        *di = *ci - *mi;
+    }
+    d
 }
 
 /// Scaled sigma points of `(x, P)` exactly as filterpy 2.0.0's
