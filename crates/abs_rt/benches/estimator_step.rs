@@ -1,5 +1,7 @@
 //! One road-estimator step (UKF predict + update, 7 states, 2 angle measurements) on a
-//! braking state, both measurement modes.
+//! braking state, both measurement modes; and its stages (`estimator_stages/*`: the sigma
+//! points of the posterior with their Cholesky factor, the process model on all 15 points,
+//! one predict, one linear update), to see where a change of the step's time comes from.
 
 use abs_rt::road_estimator::MeasurementMode;
 use abs_rt::{EstimatorInput, EstimatorParams, RoadEstimator};
@@ -52,9 +54,60 @@ fn estimator_step(c: &mut Criterion) {
     group.finish();
 }
 
+fn estimator_stages(c: &mut Criterion) {
+    let (est, _) = warmed_up(MeasurementMode::BothEncoders);
+    let params = EstimatorParams::DEFAULT;
+    let (x, p) = (est.state(), est.covariance());
+    let model = *est.model();
+    let duty = 0.48;
+    let mut group = c.benchmark_group("estimator_stages");
+    group.bench_function("sigma_points", |b| {
+        b.iter(|| ukf::merwe_sigma_points(black_box(&x), black_box(&p), &params.merwe))
+    });
+    let sigmas = ukf::merwe_sigma_points(&x, &p, &params.merwe).unwrap();
+    group.bench_function("transition", |b| {
+        b.iter(|| model.transition_sigma_points(black_box(&sigmas), black_box(duty)))
+    });
+    // a filter at the warmed-up posterior with the estimator's noise and update mode
+    let n = &params.noise;
+    let q = ukf::nalgebra::SMatrix::<f64, 7, 7>::from_diagonal(&ukf::nalgebra::SVector::from(
+        [
+            n.bristle_z_m,
+            n.upper_omega_rad_s,
+            n.lower_omega_rad_s,
+            n.road_alpha,
+            n.brake_torque_nm,
+            n.angle_rad,
+            n.angle_rad,
+        ]
+        .map(|s| s * s),
+    ));
+    let r = ukf::nalgebra::SMatrix::<f64, 2, 2>::identity()
+        * (n.angle_measurement_rad * n.angle_measurement_rad);
+    let mut filter = ukf::Ukf::<7, 2>::new(x, p, q, r, params.merwe).unwrap();
+    filter.set_update_sigmas(ukf::UpdateSigmas::Deferred);
+    group.bench_function("predict", |b| {
+        b.iter_batched_ref(
+            || filter,
+            |f| black_box(f.predict(&model, &duty, params.period_s)),
+            criterion::BatchSize::SmallInput,
+        )
+    });
+    filter.predict(&model, &duty, params.period_s).unwrap();
+    let z = ukf::nalgebra::SVector::<f64, 2>::new(x[5] + 1e-3, x[6] - 1e-3);
+    group.bench_function("update_linear", |b| {
+        b.iter_batched_ref(
+            || filter,
+            |f| black_box(f.update_linear(&abs_rt::road_estimator::H_BOTH_ENCODERS, &z)),
+            criterion::BatchSize::SmallInput,
+        )
+    });
+    group.finish();
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(50).measurement_time(std::time::Duration::from_secs(3));
-    targets = estimator_step
+    targets = estimator_step, estimator_stages
 }
 criterion_main!(benches);

@@ -58,6 +58,7 @@
 //! with a symmetrized/jittered covariance; if it still fails the state is kept and the
 //! covariance is reset to its initial value ([`EstimatorHealth::covariance_reset`]).
 
+mod batch;
 mod encoder_gate;
 mod filter;
 mod model;

@@ -27,7 +27,7 @@
 //! brake holds (if it can: holding torque `<= M`). The paper's Eq. (27) (forward Euler on
 //! everything) is available as [`Discretization::ForwardEuler`] only to show its instability.
 
-use lugre::{BristleInputs, BristleStep, DynamicModel};
+use lugre::{BristleStep, DynamicModel};
 use nalgebra::{SMatrix, SVector};
 use rig_model::{ActuatorLag, RigModel, WheelLoads};
 use ukf::{SigmaPoints, UkfModel};
@@ -181,10 +181,10 @@ impl ProcessModel {
     ///   first bristle step.
     ///
     /// Equality is tested on the bit patterns, so the shortcut never changes a result. The
-    /// points are stepped pass by pass (every point's first pass, then every second pass),
-    /// and within a pass the bristle steps of all points at once, stage by stage
-    /// ([`DynamicModel::advance_all`]), which changes only the order in which independent
-    /// points are computed.
+    /// points are stepped pass by pass (every point's first pass, then every second pass);
+    /// on an out-of-order core each pass of all points in one lane computation (module
+    /// `batch`), which changes only the order in which independent points are computed; on
+    /// an in-order core (bare-metal 32-bit Arm) point by point.
     pub fn transition_sigma_points(
         &self,
         sigmas: &SigmaPoints<STATE_DIM, STATE_DIM>,
@@ -193,8 +193,8 @@ impl ProcessModel {
         self.transition_sigma_points_with(sigmas, duty, !IN_ORDER_CORE)
     }
 
-    /// [`ProcessModel::transition_sigma_points`] with the passes batched
-    /// (`both_passes_batched`) or point by point (`both_passes_point_by_point`); the two give
+    /// [`ProcessModel::transition_sigma_points`] with the passes in lane vectors
+    /// (`transition_batched`) or point by point (`transition_point_by_point`); the two give
     /// the same bits (tested).
     fn transition_sigma_points_with(
         &self,
@@ -205,14 +205,26 @@ impl ProcessModel {
         if self.p.discretization != Discretization::ExactBristleMidpoint {
             return sigmas.map(|x| self.transition(x, duty));
         }
-        let xc = &sigmas.center;
         // the actuator's target torque is the same for every point
         let target = self.p.actuator.static_torque_nm(duty);
-        let dt = self.p.period_s;
-        // Pass-major: the first passes of all points, then the second passes
-        // (`both_passes_batched`, `both_passes_point_by_point`). Each point's operations are exactly those of `step_exact`; only
-        // their interleaving changes, so that the bristle steps (chains of sqrt, exp and
-        // divisions) of different points are independent and overlap in the processor.
+        if batched {
+            self.transition_batched(sigmas, target)
+        } else {
+            self.transition_point_by_point(sigmas, target)
+        }
+    }
+
+    /// `transition_sigma_points` point by point (an in-order core, [`IN_ORDER_CORE`]): each
+    /// point's two passes with the `Step` of `step_exact`, the first pass's bristle step
+    /// shared with the centre where the inputs are the centre's; fewer instructions than
+    /// gathering lane vectors where nothing overlaps (1.3k per step on the Cortex-M7 replay
+    /// for the batches of an earlier version).
+    fn transition_point_by_point(
+        &self,
+        sigmas: &SigmaPoints<STATE_DIM, STATE_DIM>,
+        target: f64,
+    ) -> SigmaPoints<STATE_DIM, STATE_DIM> {
+        let xc = &sigmas.center;
         let mut sc = self.begin_step(xc, target);
         let torque_c = xc[IDX_TORQUE].to_bits();
         // the points in filterpy order: `plus` columns, then `minus` columns
@@ -230,26 +242,21 @@ impl ProcessModel {
             }
             *step = Some(st);
         }
-        if batched {
-            self.both_passes_batched(&mut sc, &mut steps);
-        } else {
-            self.both_passes_point_by_point(&mut sc, &mut steps);
+        self.step_pass(&mut sc, None, true);
+        for st in steps.iter_mut().flatten() {
+            let known = if st.own_first { None } else { Some(sc.first) };
+            self.step_pass(st, known, true);
+        }
+        self.step_pass(&mut sc, None, false);
+        for st in steps.iter_mut().flatten() {
+            self.step_pass(st, None, false);
         }
         let center = self.finish_step(xc, &sc);
-        let (w1_0, w2_0) = (sc.w1_0, sc.w2_0);
         let one = |col: &[f64; STATE_DIM], step: &Option<Step>| -> [f64; STATE_DIM] {
             let x = StateVector::from(*col);
             match step {
                 Some(st) => self.finish_step(&x, st).data.0[0],
-                None => {
-                    // only the angles differ: same expressions as `step_exact`
-                    let mut out = center;
-                    // the raw alpha (the key holds the clamped one) is carried along
-                    out[IDX_ALPHA] = x[IDX_ALPHA];
-                    out[IDX_TH1] = x[IDX_TH1] + dt * 0.5 * (w1_0 + center[IDX_W1]);
-                    out[IDX_TH2] = x[IDX_TH2] + dt * 0.5 * (w2_0 + center[IDX_W2]);
-                    out.data.0[0]
-                }
+                None => self.angles_only(&x, &center, sc.w1_0, sc.w2_0).data.0[0],
             }
         };
         let plus = core::array::from_fn(|i| one(&sigmas.plus.data.0[i], &steps[i]));
@@ -261,65 +268,23 @@ impl ProcessModel {
         }
     }
 
-    /// The two passes of `transition_sigma_points` on an out-of-order core: in each pass
-    /// the bristle steps of all points at once, stage by stage ([`DynamicModel::advance_all`],
-    /// so that the chains of `sqrt`, `exp` and divisions of different points overlap: -24% of
-    /// the host step's time, README "The real-time step"), then the wheels point by point.
-    /// `steps[i]` is `None` for a point that only takes the centre's result.
-    fn both_passes_batched(&self, sc: &mut Step, steps: &mut [Option<Step>; 2 * STATE_DIM]) {
-        let mut inputs = [NO_BRISTLE_INPUTS; 2 * STATE_DIM + 1];
-        let mut bristle = [NO_BRISTLE_STEP; 2 * STATE_DIM + 1];
-        // first pass: the centre and the points with their own key
-        inputs[0] = self.bristle_inputs(sc);
-        let mut n = 1;
-        for st in steps.iter().flatten() {
-            if st.own_first {
-                inputs[n] = self.bristle_inputs(st);
-                n += 1;
-            }
-        }
-        self.advance_all(&inputs[..n], &mut bristle[..n]);
-        self.step_pass(sc, Some(bristle[0]), true);
-        // the points with their own key take their steps in the order they were gathered
-        let mut k = 1;
-        for st in steps.iter_mut().flatten() {
-            let known = if st.own_first {
-                k += 1;
-                bristle[k - 1]
-            } else {
-                sc.first
-            };
-            self.step_pass(st, Some(known), true);
-        }
-        // second pass: every point at its mid speeds
-        inputs[0] = self.bristle_inputs(sc);
-        let mut n = 1;
-        for st in steps.iter().flatten() {
-            inputs[n] = self.bristle_inputs(st);
-            n += 1;
-        }
-        self.advance_all(&inputs[..n], &mut bristle[..n]);
-        self.step_pass(sc, Some(bristle[0]), false);
-        for (st, b) in steps.iter_mut().flatten().zip(bristle[1..n].iter()) {
-            self.step_pass(st, Some(*b), false);
-        }
-    }
-
-    /// The two passes of `transition_sigma_points` on an in-order core ([`IN_ORDER_CORE`]):
-    /// point by point, which there takes fewer instructions than gathering the batches (1.3k
-    /// per step on the Cortex-M7 replay) and gains nothing from the overlap. The same
-    /// operations per point as the batched version, so the same bits (a unit test here; the
-    /// Cortex-M7 replay compares them with the host's record).
-    fn both_passes_point_by_point(&self, sc: &mut Step, steps: &mut [Option<Step>; 2 * STATE_DIM]) {
-        self.step_pass(sc, None, true);
-        for st in steps.iter_mut().flatten() {
-            let known = if st.own_first { None } else { Some(sc.first) };
-            self.step_pass(st, known, true);
-        }
-        self.step_pass(sc, None, false);
-        for st in steps.iter_mut().flatten() {
-            self.step_pass(st, None, false);
-        }
+    /// The step of a point whose `z, omega1, omega2, alpha, M` are the centre's (an angle
+    /// column): the centre's result `center` with the point's own angles (and raw alpha;
+    /// `w1_0`, `w2_0` are the centre's clamped start speeds): the expressions of `step_exact`.
+    pub(super) fn angles_only(
+        &self,
+        x: &StateVector,
+        center: &StateVector,
+        w1_0: f64,
+        w2_0: f64,
+    ) -> StateVector {
+        let dt = self.p.period_s;
+        let mut out = *center;
+        // the raw alpha (the key holds the clamped one) is carried along
+        out[IDX_ALPHA] = x[IDX_ALPHA];
+        out[IDX_TH1] = x[IDX_TH1] + dt * 0.5 * (w1_0 + center[IDX_W1]);
+        out[IDX_TH2] = x[IDX_TH2] + dt * 0.5 * (w2_0 + center[IDX_W2]);
+        out
     }
 
     fn step_exact(&self, x: &StateVector, duty: f64) -> StateVector {
@@ -355,7 +320,7 @@ impl ProcessModel {
     /// The part of `step_exact` before its two passes: the clamped inputs and the exact
     /// actuator.
     #[inline(always)]
-    fn begin_step(&self, x: &StateVector, target: f64) -> Step {
+    pub(super) fn begin_step(&self, x: &StateVector, target: f64) -> Step {
         let alpha = self.friction_alpha(x[IDX_ALPHA]);
         let z0 = x[IDX_Z];
         let w1_0 = nonneg(x[IDX_W1]);
@@ -392,27 +357,6 @@ impl ProcessModel {
         }
     }
 
-    /// The inputs of a point's bristle step in its current pass (the same expressions as
-    /// `step_pass` evaluates when the step is not known).
-    #[inline(always)]
-    fn bristle_inputs(&self, s: &Step) -> BristleInputs {
-        let r = &self.p.rig;
-        BristleInputs {
-            road_alpha: s.alpha,
-            z0_m: s.z0,
-            v_rel_m_s: r.lower_radius_m * s.w2_mid - r.upper_radius_m * s.w1_mid,
-            rim_speed_m_s: r.upper_radius_m * s.w1_mid,
-        }
-    }
-
-    /// The bristle steps of `inputs` over T ([`DynamicModel::advance_all`]).
-    #[inline(always)]
-    fn advance_all(&self, inputs: &[BristleInputs], out: &mut [BristleStep]) {
-        let p = &self.p;
-        p.friction_model
-            .advance_all(&p.lugre, inputs, p.period_s, out);
-    }
-
     /// One pass of the predictor-corrector of `step_exact` (the bristle step at the mid
     /// speeds, then the wheels), with the bristle step given if it is known.
     #[inline(always)]
@@ -438,9 +382,33 @@ impl ProcessModel {
         if first_pass {
             s.first = bristle;
         }
-        let (w1_0, w2_0, w1_mid, w2_mid, cap_mean) =
-            (s.w1_0, s.w2_0, s.w1_mid, s.w2_mid, s.cap_mean);
-        let mu = bristle.mu_mean;
+        let (w1n, w2n) = self.wheels(
+            bristle.mu_mean,
+            (s.w1_0, s.w1_mid),
+            (s.w2_0, s.w2_mid),
+            s.cap_mean,
+        );
+        s.z_end = bristle.z_end_m;
+        s.w1_new = w1n;
+        s.w2_new = w2n;
+        s.w1_mid = 0.5 * (s.w1_0 + s.w1_new);
+        s.w2_mid = 0.5 * (s.w2_0 + s.w2_new);
+    }
+
+    /// The wheels' part of a pass of `step_exact`: `(omega1, omega2)` at the end of the step
+    /// (rad/s) from the mean friction `mu` of the pass's bristle step, each wheel's speed at
+    /// the start and at which the loads are evaluated `(w_0, w_mid)`, and the mean brake
+    /// capacity (N m). Stiction: a stopped upper wheel stays held if the brake can hold it;
+    /// one that would pass below 0 within the step stops and is held.
+    #[inline(always)]
+    pub(super) fn wheels(
+        &self,
+        mu: f64,
+        (w1_0, w1_mid): (f64, f64),
+        (w2_0, w2_mid): (f64, f64),
+        cap_mean: f64,
+    ) -> (f64, f64) {
+        let dt = self.p.period_s;
         let held = if w1_0 == 0.0 {
             self.rig.locked_loads(mu, w2_mid, cap_mean)
         } else {
@@ -460,24 +428,35 @@ impl ProcessModel {
                 }
             }
         };
-        s.z_end = bristle.z_end_m;
-        s.w1_new = w1n;
-        s.w2_new = nonneg(w2_0 + dt * loads.lower_accel_rad_s2);
-        s.w1_mid = 0.5 * (w1_0 + s.w1_new);
-        s.w2_mid = 0.5 * (w2_0 + s.w2_new);
+        (w1n, nonneg(w2_0 + dt * loads.lower_accel_rad_s2))
     }
 
     /// The state after the two passes of `step_exact`.
     #[inline(always)]
     fn finish_step(&self, x: &StateVector, s: &Step) -> StateVector {
+        self.finish_with(x, s.z_end, (s.w1_0, s.w1_new), (s.w2_0, s.w2_new), s.m_end)
+    }
+
+    /// The state after the two passes of `step_exact` from the point's state at the start
+    /// `x`, its bristle deflection at the end, each wheel's speed at the start and the end
+    /// `(w_0, w_new)` and the brake capacity at the end: the angles by the trapezoid rule.
+    #[inline(always)]
+    pub(super) fn finish_with(
+        &self,
+        x: &StateVector,
+        z_end: f64,
+        (w1_0, w1_new): (f64, f64),
+        (w2_0, w2_new): (f64, f64),
+        m_end: f64,
+    ) -> StateVector {
         let dt = self.p.period_s;
         let mut out = *x;
-        out[IDX_Z] = s.z_end;
-        out[IDX_W1] = s.w1_new;
-        out[IDX_W2] = s.w2_new;
-        out[IDX_TORQUE] = s.m_end;
-        out[IDX_TH1] = x[IDX_TH1] + dt * 0.5 * (s.w1_0 + s.w1_new);
-        out[IDX_TH2] = x[IDX_TH2] + dt * 0.5 * (s.w2_0 + s.w2_new);
+        out[IDX_Z] = z_end;
+        out[IDX_W1] = w1_new;
+        out[IDX_W2] = w2_new;
+        out[IDX_TORQUE] = m_end;
+        out[IDX_TH1] = x[IDX_TH1] + dt * 0.5 * (w1_0 + w1_new);
+        out[IDX_TH2] = x[IDX_TH2] + dt * 0.5 * (w2_0 + w2_new);
         out
     }
 
@@ -514,36 +493,23 @@ impl ProcessModel {
 /// Out-of-order cores, 32-bit Arm Linux (Cortex-A) included, take the batches.
 const IN_ORDER_CORE: bool = cfg!(all(target_arch = "arm", target_os = "none"));
 
-/// Placeholders of the fixed-size batches of `transition_sigma_points` (never read).
-const NO_BRISTLE_INPUTS: BristleInputs = BristleInputs {
-    road_alpha: 0.0,
-    z0_m: 0.0,
-    v_rel_m_s: 0.0,
-    rim_speed_m_s: 0.0,
-};
-const NO_BRISTLE_STEP: BristleStep = BristleStep {
-    z_end_m: 0.0,
-    mu_mean: 0.0,
-    rate_per_s: 0.0,
-};
-
 /// One point's `step_exact` between its stages (`begin_step`, two `step_pass`,
 /// `finish_step`).
 #[derive(Debug, Clone, Copy)]
-struct Step {
-    alpha: f64,
-    z0: f64,
-    w1_0: f64,
-    w2_0: f64,
-    m_end: f64,
-    cap_mean: f64,
+pub(super) struct Step {
+    pub(super) alpha: f64,
+    pub(super) z0: f64,
+    pub(super) w1_0: f64,
+    pub(super) w2_0: f64,
+    pub(super) m_end: f64,
+    pub(super) cap_mean: f64,
     w1_mid: f64,
     w2_mid: f64,
     z_end: f64,
     w1_new: f64,
     w2_new: f64,
     /// Bit patterns of the first pass's inputs (`z`, clamped speeds, clamped alpha).
-    key: [u64; 4],
+    pub(super) key: [u64; 4],
     /// The point needs its own first bristle step: its key differs from the centre's (a
     /// sigma point's; `false` for the centre and for points that reuse its step).
     own_first: bool,
@@ -562,7 +528,7 @@ struct FirstPass {
 /// `a == b` for first-pass keys, element by element (an array comparison of `[u64; 4]`
 /// becomes a byte-wise `memcmp` call on a 32-bit core).
 #[inline(always)]
-fn same_key(a: &[u64; 4], b: &[u64; 4]) -> bool {
+pub(super) fn same_key(a: &[u64; 4], b: &[u64; 4]) -> bool {
     a[0] == b[0] && a[1] == b[1] && a[2] == b[2] && a[3] == b[3]
 }
 
