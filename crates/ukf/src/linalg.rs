@@ -120,6 +120,7 @@ pub(crate) fn all_finite<const R: usize, const C: usize>(a: &SMatrix<f64, R, C>)
 /// sums (the order does not matter: a sum of zeros is zero, a sum with a NaN is NaN), so
 /// that the check of a 7 x 7 matrix is a chain of 7 additions rather than 49 (a check is a
 /// branch the processor cannot retire before its sum is done).
+#[inline(always)]
 pub(crate) fn all_finite_slice(v: &[f64]) -> bool {
     let mut acc = [0.0f64; 8];
     let mut chunks = v.chunks_exact(8);
