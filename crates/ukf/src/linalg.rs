@@ -19,8 +19,6 @@ pub(crate) fn cholesky_lower<const D: usize>(a: &SMatrix<f64, D, D>) -> Option<S
 /// Every off-diagonal entry `L[i][j]` enters the pivot of row `i` squared, so a non-finite
 /// entry makes that pivot `-inf` or NaN and the factorization fails: a returned factor is
 /// always finite.
-// index loops on purpose: they compile to fewer instructions than the iterator chains here
-#[allow(clippy::needless_range_loop)]
 pub(crate) fn cholesky_lower_scaled<const D: usize>(
     a: &SMatrix<f64, D, D>,
     scale: f64,
@@ -28,38 +26,87 @@ pub(crate) fn cholesky_lower_scaled<const D: usize>(
     // column-major storage: a[c][r] is entry (r, c)
     let a = &a.data.0;
     // u[i][k] = L(i, k) (row i of L), which is column i of U = L^T: the storage of U.
-    // Plain index loops over the const dimension (fully unrolled for small D); every entry
-    // is the same sequence of operations as the textbook column-by-column factorization.
     let mut u = [[0.0f64; D]; D];
-    for j in 0..D {
-        let mut d = a[j][j] * scale;
-        for k in 0..j {
-            d -= u[j][k] * u[j][k];
-        }
-        // rejects d <= 0, NaN and +inf
-        if !positive_finite(d) {
-            return None;
-        }
-        // correctly rounded either way; fmath's is the FPU's on 32-bit Arm
-        let ljj = fmath::sqrt(d);
-        u[j][j] = ljj;
-        for i in (j + 1)..D {
-            // entry (j, i) of the upper triangle
-            let mut s = a[i][j] * scale;
-            for k in 0..j {
-                s -= u[i][k] * u[j][k];
-            }
-            u[i][j] = s / ljj;
-        }
+    if !factor_all(a, scale, &mut u, D <= UNROLLED_MAX_DIM) {
+        return None;
     }
     // L = U^T, column-major: column k of L holds L(i, k) = u[i][k]
     let mut l = [[0.0f64; D]; D];
-    for k in 0..D {
-        for i in k..D {
-            l[k][i] = u[i][k];
+    for (k, lk) in l.iter_mut().enumerate() {
+        for (i, lik) in lk.iter_mut().enumerate().skip(k) {
+            *lik = u[i][k];
         }
     }
     Some(SMatrix::from_data(nalgebra::ArrayStorage(l)))
+}
+
+/// All columns of the factorization into `u` (see [`cholesky_lower_scaled`]), `false` at the
+/// first pivot that is not positive and finite. `unrolled` (only for `D <=`
+/// [`UNROLLED_MAX_DIM`]) gives the same operations in straight-line code.
+#[inline(always)]
+fn factor_all<const D: usize>(
+    a: &[[f64; D]; D],
+    scale: f64,
+    u: &mut [[f64; D]; D],
+    unrolled: bool,
+) -> bool {
+    if unrolled {
+        // one call per column, each inlined with its constant index, so that every loop has
+        // a constant trip count and the whole factorization becomes straight-line code with
+        // its entries in registers (the compiler does not unroll the column loop by itself:
+        // its inner loops' trip counts depend on the column). Columns past `D` do nothing.
+        factor_column(a, scale, u, 0)
+            && factor_column(a, scale, u, 1)
+            && factor_column(a, scale, u, 2)
+            && factor_column(a, scale, u, 3)
+            && factor_column(a, scale, u, 4)
+            && factor_column(a, scale, u, 5)
+            && factor_column(a, scale, u, 6)
+            && factor_column(a, scale, u, 7)
+    } else {
+        (0..D).all(|j| factor_column(a, scale, u, j))
+    }
+}
+
+/// The largest dimension [`cholesky_lower_scaled`] factors in straight-line code (the
+/// estimator's 7 states and its 1- or 2-entry innovations are below it).
+const UNROLLED_MAX_DIM: usize = 8;
+
+/// Column `j` of the textbook column-by-column factorization: the pivot of row `j` and the
+/// entries `L(i, j)`, `i > j`, from the columns before it. `false` if the pivot is not
+/// positive and finite; `true` (nothing done) for `j >= D`.
+// index loops on purpose: they compile to fewer instructions than the iterator chains here
+#[allow(clippy::needless_range_loop)]
+#[inline(always)]
+fn factor_column<const D: usize>(
+    a: &[[f64; D]; D],
+    scale: f64,
+    u: &mut [[f64; D]; D],
+    j: usize,
+) -> bool {
+    if j >= D {
+        return true;
+    }
+    let mut d = a[j][j] * scale;
+    for k in 0..j {
+        d -= u[j][k] * u[j][k];
+    }
+    // rejects d <= 0, NaN and +inf
+    if !positive_finite(d) {
+        return false;
+    }
+    // correctly rounded either way; fmath's is the FPU's on 32-bit Arm
+    let ljj = fmath::sqrt(d);
+    u[j][j] = ljj;
+    for i in (j + 1)..D {
+        // entry (j, i) of the upper triangle
+        let mut s = a[i][j] * scale;
+        for k in 0..j {
+            s -= u[i][k] * u[j][k];
+        }
+        u[i][j] = s / ljj;
+    }
+    true
 }
 
 /// Solves `L L^T X = B` for `X` given the lower Cholesky factor `L`.
@@ -200,6 +247,57 @@ mod tests {
         assert!(!all_finite_slice(&[f64::INFINITY, f64::NEG_INFINITY]));
     }
     use nalgebra::{Matrix3, Vector3};
+    use proptest::prelude::*;
+
+    /// `factor_all` both ways on `a` (D x D); the same answer and, when factored, the same
+    /// bits in every entry.
+    fn unrolled_matches_loops<const D: usize>(a: &[[f64; D]; D], scale: f64) {
+        let (mut u1, mut u2) = ([[0.0; D]; D], [[0.0; D]; D]);
+        let ok1 = factor_all(a, scale, &mut u1, true);
+        let ok2 = factor_all(a, scale, &mut u2, false);
+        assert_eq!(ok1, ok2);
+        if ok1 {
+            for i in 0..D {
+                for k in 0..D {
+                    assert_eq!(u1[i][k].to_bits(), u2[i][k].to_bits(), "({i}, {k})");
+                }
+            }
+        }
+    }
+
+    /// `B B^T + shift I` from the entries of `B`, column-major.
+    fn gram<const D: usize>(b: &[f64], shift: f64) -> [[f64; D]; D] {
+        let mut a = [[0.0; D]; D];
+        for c in 0..D {
+            for r in 0..D {
+                a[c][r] = (0..D).map(|k| b[r * D + k] * b[c * D + k]).sum::<f64>();
+            }
+            a[c][c] += shift;
+        }
+        a
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 512, rng_seed: proptest::test_runner::RngSeed::Fixed(17), ..ProptestConfig::default() })]
+        /// The straight-line factorization is the loop one, bit for bit, on positive
+        /// definite, nearly singular and indefinite matrices, with a non-finite entry anywhere.
+        #[test]
+        fn unrolled_factorization_is_the_loop_one(
+            b in proptest::collection::vec(-3.0f64..3.0, 64),
+            shift in prop_oneof![Just(0.0), Just(1e-12), -0.5f64..2.0],
+            scale in prop_oneof![Just(1.0), 0.1f64..10.0],
+            bad in proptest::option::of((0usize..64, prop_oneof![Just(f64::NAN), Just(f64::INFINITY), Just(f64::NEG_INFINITY)])),
+        ) {
+            let mut b = b;
+            if let Some((at, v)) = bad {
+                b[at] = v;
+            }
+            unrolled_matches_loops(&gram::<7>(&b, shift), scale);
+            unrolled_matches_loops(&gram::<8>(&b, shift), scale);
+            unrolled_matches_loops(&gram::<2>(&b, shift), scale);
+            unrolled_matches_loops(&gram::<1>(&b, shift), scale);
+        }
+    }
 
     #[test]
     fn cholesky_matches_hand_factor_and_solves() {
