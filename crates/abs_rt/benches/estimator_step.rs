@@ -69,21 +69,9 @@ fn estimator_stages(c: &mut Criterion) {
         b.iter(|| model.transition_sigma_points(black_box(&sigmas), black_box(duty)))
     });
     // a filter at the warmed-up posterior with the estimator's noise and update mode
-    let n = &params.noise;
-    let q = ukf::nalgebra::SMatrix::<f64, 7, 7>::from_diagonal(&ukf::nalgebra::SVector::from(
-        [
-            n.bristle_z_m,
-            n.upper_omega_rad_s,
-            n.lower_omega_rad_s,
-            n.road_alpha,
-            n.brake_torque_nm,
-            n.angle_rad,
-            n.angle_rad,
-        ]
-        .map(|s| s * s),
-    ));
+    let q = params.noise.process_covariance();
     let r = ukf::nalgebra::SMatrix::<f64, 2, 2>::identity()
-        * (n.angle_measurement_rad * n.angle_measurement_rad);
+        * params.noise.angle_measurement_variance_rad2();
     let mut filter = ukf::Ukf::<7, 2>::new(x, p, q, r, params.merwe).unwrap();
     filter.set_update_sigmas(ukf::UpdateSigmas::Deferred);
     group.bench_function("predict", |b| {

@@ -278,7 +278,13 @@ mod tests {
     }
 
     proptest! {
-        #![proptest_config(ProptestConfig { cases: 512, rng_seed: proptest::test_runner::RngSeed::Fixed(17), ..ProptestConfig::default() })]
+        // seeded, no regression files: every run checks the same cases
+        #![proptest_config(ProptestConfig {
+            cases: 512,
+            failure_persistence: None,
+            rng_seed: proptest::test_runner::RngSeed::Fixed(17),
+            ..ProptestConfig::default()
+        })]
         /// The straight-line factorization is the loop one, bit for bit, on positive
         /// definite, nearly singular and indefinite matrices, with a non-finite entry anywhere.
         #[test]

@@ -21,7 +21,7 @@
 use lugre::{BristleInputLanes, Lanes};
 use ukf::SigmaPoints;
 
-use super::model::{IDX_TORQUE, ProcessModel, STATE_DIM, StateVector, Step, same_key};
+use super::model::{IDX_TORQUE, ProcessModel, STATE_DIM, StateVector, Step, needs_own_step};
 
 /// Two-lane vectors per pass computation.
 const VECTORS: usize = 6;
@@ -72,22 +72,23 @@ struct PassEnd {
 }
 
 impl PointBatch {
-    /// A batch holding the centre's step `centre` (point 0) and room for the others.
+    /// A batch holding the centre's step `centre` (point 0) and room for the others. Every
+    /// slot starts as a copy of the centre, so that the lanes after the last point compute a
+    /// real point (whose result is not used) rather than zeros, which would send them to the
+    /// scalar fallbacks.
     fn new(centre: &Step) -> Self {
-        let mut b = Self {
-            len: 0,
-            alpha: [0.0; CAP],
-            z0: [0.0; CAP],
-            w1_0: [0.0; CAP],
-            w2_0: [0.0; CAP],
-            m_end: [0.0; CAP],
-            cap_mean: [0.0; CAP],
+        Self {
+            len: 1,
+            alpha: [centre.alpha; CAP],
+            z0: [centre.z0; CAP],
+            w1_0: [centre.w1_0; CAP],
+            w2_0: [centre.w2_0; CAP],
+            m_end: [centre.m_end; CAP],
+            cap_mean: [centre.cap_mean; CAP],
             z_end: [0.0; CAP],
             w1_new: [0.0; CAP],
             w2_new: [0.0; CAP],
-        };
-        b.push(centre);
-        b
+        }
     }
 
     /// Appends a point at the start of its step (after `begin_step`); returns its index.
@@ -103,22 +104,6 @@ impl PointBatch {
         self.cap_mean[j] = s.cap_mean;
         self.len = j + 1;
         j
-    }
-
-    /// Fills the lanes after the last point with copies of the centre, so that the lanes of
-    /// a partial vector compute a real point (whose result is not used) rather than zeros,
-    /// which would send them to the scalar fallbacks.
-    fn pad(&mut self) {
-        // up to the end of the last computation that holds a point
-        let end = self.len.div_ceil(WIDTH) * WIDTH;
-        for j in self.len..end.min(CAP) {
-            self.alpha[j] = self.alpha[0];
-            self.z0[j] = self.z0[0];
-            self.w1_0[j] = self.w1_0[0];
-            self.w2_0[j] = self.w2_0[0];
-            self.m_end[j] = self.m_end[0];
-            self.cap_mean[j] = self.cap_mean[0];
-        }
     }
 
     /// Lanes `g` of `a` (points `WIDTH g ..`).
@@ -153,12 +138,11 @@ impl ProcessModel {
         let columns = || sigmas.plus.data.0.iter().chain(sigmas.minus.data.0.iter());
         let mut slot = [None; 2 * STATE_DIM];
         for (k, col) in columns().enumerate() {
-            let st = self.begin_step(&StateVector::from(*col), target);
-            if !(same_key(&st.key, &sc.key) && col[IDX_TORQUE].to_bits() == torque_c) {
+            let mut st = self.begin_step(&StateVector::from(*col), target);
+            if needs_own_step(&mut st, &sc, col[IDX_TORQUE].to_bits(), torque_c) {
                 slot[k] = Some(batch.push(&st));
             }
         }
-        batch.pad();
         self.both_passes(&mut batch);
         let b = &batch;
         let finish = |x: &StateVector, j: usize| {

@@ -61,9 +61,7 @@ fn configured<const M: usize>(
     p0: StateMatrix,
     q: StateMatrix,
 ) -> Result<Ukf<STATE_DIM, M>, EstimatorError> {
-    let n = &params.noise;
-    let rv = n.angle_measurement_rad * n.angle_measurement_rad;
-    let r = SMatrix::<f64, M, M>::identity() * rv;
+    let r = SMatrix::<f64, M, M>::identity() * params.noise.angle_measurement_variance_rad2();
     let mut f = Ukf::new(x0, p0, q, r, params.merwe).map_err(EstimatorError::Filter)?;
     let inf = f64::INFINITY;
     let lower = SVector::from([-inf, 0.0, 0.0, params.alpha_min, 0.0, -inf, -inf]);

@@ -261,16 +261,7 @@ impl RoadEstimator {
     pub fn new(params: EstimatorParams) -> Result<Self, EstimatorError> {
         params.validate()?;
         let model = ProcessModel::new(&params);
-        let n = &params.noise;
-        let q = SMatrix::<f64, STATE_DIM, STATE_DIM>::from_diagonal(&SVector::from([
-            n.bristle_z_m * n.bristle_z_m,
-            n.upper_omega_rad_s * n.upper_omega_rad_s,
-            n.lower_omega_rad_s * n.lower_omega_rad_s,
-            n.road_alpha * n.road_alpha,
-            n.brake_torque_nm * n.brake_torque_nm,
-            n.angle_rad * n.angle_rad,
-            n.angle_rad * n.angle_rad,
-        ]));
+        let q = params.noise.process_covariance();
         let count_rad = core::f64::consts::TAU / f64::from(params.encoder_counts_per_rev);
         let speed_quantum = count_rad / params.period_s;
         let p0 = SMatrix::<f64, STATE_DIM, STATE_DIM>::from_diagonal(&SVector::from([

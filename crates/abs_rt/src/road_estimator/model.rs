@@ -233,14 +233,9 @@ impl ProcessModel {
         let mut steps: [Option<Step>; 2 * STATE_DIM] = [None; 2 * STATE_DIM];
         for (step, col) in steps.iter_mut().zip(points()) {
             let mut st = self.begin_step(&StateVector::from(*col), target);
-            if same_key(&st.key, &sc.key) {
-                if col[IDX_TORQUE].to_bits() == torque_c {
-                    continue;
-                }
-            } else {
-                st.own_first = true;
+            if needs_own_step(&mut st, &sc, col[IDX_TORQUE].to_bits(), torque_c) {
+                *step = Some(st);
             }
-            *step = Some(st);
         }
         self.step_pass(&mut sc, None, true);
         for st in steps.iter_mut().flatten() {
@@ -509,7 +504,7 @@ pub(super) struct Step {
     w1_new: f64,
     w2_new: f64,
     /// Bit patterns of the first pass's inputs (`z`, clamped speeds, clamped alpha).
-    pub(super) key: [u64; 4],
+    key: [u64; 4],
     /// The point needs its own first bristle step: its key differs from the centre's (a
     /// sigma point's; `false` for the centre and for points that reuse its step).
     own_first: bool,
@@ -525,10 +520,24 @@ struct FirstPass {
     bristle: BristleStep,
 }
 
+/// Whether a sigma point whose `begin_step` is `st` (its raw torque's bits `torque`) needs a
+/// step of its own next to the centre's `sc` (`torque_c`): not if only its angles differ
+/// (it takes the centre's result with its own angles, `ProcessModel::angles_only`). Sets
+/// `st.own_first` where its first bristle step is not the centre's.
+#[inline(always)]
+pub(super) fn needs_own_step(st: &mut Step, sc: &Step, torque: u64, torque_c: u64) -> bool {
+    if same_key(&st.key, &sc.key) {
+        torque != torque_c
+    } else {
+        st.own_first = true;
+        true
+    }
+}
+
 /// `a == b` for first-pass keys, element by element (an array comparison of `[u64; 4]`
 /// becomes a byte-wise `memcmp` call on a 32-bit core).
 #[inline(always)]
-pub(super) fn same_key(a: &[u64; 4], b: &[u64; 4]) -> bool {
+fn same_key(a: &[u64; 4], b: &[u64; 4]) -> bool {
     a[0] == b[0] && a[1] == b[1] && a[2] == b[2] && a[3] == b[3]
 }
 

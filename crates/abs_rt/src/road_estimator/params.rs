@@ -4,6 +4,7 @@ use lugre::{DynamicModel, LugreParams};
 use ukf::MerweParams;
 
 use super::EstimatorError;
+use super::model::StateMatrix;
 
 /// Rig mechanics as the estimator believes them (Eq. 5, 6, 8; ERRATA rig table): the
 /// shared [`rig_model::RigMechanics`] (the plant's type too; lever angle in degrees,
@@ -84,6 +85,27 @@ impl NoiseTuning {
         // q / sqrt(12) = 4.4e-4 rad
         angle_measurement_rad: Self::COUNT_RAD / 3.464_101_615_137_754_6,
     };
+}
+
+impl NoiseTuning {
+    /// The process noise `Q = diag(sd^2)` (state order `[z, omega1, omega2, alpha, M,
+    /// theta1, theta2]`).
+    pub fn process_covariance(&self) -> StateMatrix {
+        StateMatrix::from_diagonal(&nalgebra::SVector::from([
+            self.bristle_z_m * self.bristle_z_m,
+            self.upper_omega_rad_s * self.upper_omega_rad_s,
+            self.lower_omega_rad_s * self.lower_omega_rad_s,
+            self.road_alpha * self.road_alpha,
+            self.brake_torque_nm * self.brake_torque_nm,
+            self.angle_rad * self.angle_rad,
+            self.angle_rad * self.angle_rad,
+        ]))
+    }
+
+    /// The variance of one measured angle (rad^2): `R = angle_measurement_rad^2 I`.
+    pub fn angle_measurement_variance_rad2(&self) -> f64 {
+        self.angle_measurement_rad * self.angle_measurement_rad
+    }
 }
 
 impl Default for NoiseTuning {
