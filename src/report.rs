@@ -24,12 +24,13 @@ pub struct Header {
 
 /// `schema_minor` of each command's report (see [`Header`]): `run` added `stop_reason`,
 /// `stop_speed_kmh`, `slip_window_ticks`, `mismatches` and `warnings` (1), then `log_path`,
-/// `log_dropped` and `log_lost` (2); `compare` added `scenarios[].reachability` and
-/// `checks[].status` (1).
+/// `log_dropped` and `log_lost` (2), then `law_invalid_ticks`, `longest_release_s` and
+/// `supervised` (3); `compare` added `scenarios[].reachability` and `checks[].status` (1),
+/// then the runs' keys of `run`'s minor 3 (2).
 fn schema_minor(command: &str) -> u32 {
     match command {
-        "run" => 2,
-        "compare" => 1,
+        "run" => 3,
+        "compare" => 2,
         _ => 0,
     }
 }

@@ -15,14 +15,9 @@ use crate::bound::{LOCK_MARGIN_S, release_at_changes};
 use crate::draw::DrawValue;
 use crate::spec::Spec;
 
-/// Brake torque capacity (the actuator's state, `Truth::brake_capacity_nm`) below which the
-/// brake counts as released (N m), for
-/// [`RunResult::longest_release_s`].
-pub const RELEASED_TORQUE_NM: f64 = 0.05;
-
-/// A release at least this long while braking is requested counts as coasting (s): the
-/// controller let go of the wheel for good (see [`RunResult::longest_release_s`]).
-pub const COAST_S: f64 = 1.0;
+/// Brake torque capacity below which the brake counts as released, and the release that
+/// counts as coasting: the run summary's definitions (`RunSummary::longest_release_s`).
+pub use rig_loop::metrics::{COAST_S, RELEASED_TORQUE_NM};
 
 /// How a controller's run on a draw went.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -135,14 +130,10 @@ fn finite(x: f64) -> Option<f64> {
     x.is_finite().then_some(x)
 }
 
-/// Counts what the summary does not: degraded estimator ticks, the longest release.
+/// Counts what the summary does not: degraded estimator ticks.
 #[derive(Debug, Clone, Default)]
 struct Watch {
-    stop_speed_m_s: f64,
-    period_s: f64,
     degraded: u64,
-    released_run: u64,
-    longest_release: u64,
 }
 
 impl Observer for Watch {
@@ -150,12 +141,6 @@ impl Observer for Watch {
         if r.stepped() && r.outputs.flags.estimator_degraded {
             self.degraded += 1;
         }
-        let t = &r.sample.truth;
-        let released = r.brake_request
-            && t.road_speed_m_s > self.stop_speed_m_s
-            && t.brake_capacity_nm < RELEASED_TORQUE_NM;
-        self.released_run = if released { self.released_run + 1 } else { 0 };
-        self.longest_release = self.longest_release.max(self.released_run);
     }
 }
 
@@ -207,7 +192,7 @@ fn result_of(summary: &RunSummary, watch: &Watch) -> RunResult {
         mu_hat_abs_err_rms: finite(summary.mu_hat_abs_err_rms),
         faults: summary.faults,
         degraded_ticks: watch.degraded,
-        longest_release_s: Some(watch.longest_release as f64 * watch.period_s),
+        longest_release_s: finite(summary.longest_release_s),
         non_finite: summary
             .non_finite_figures()
             .into_iter()
@@ -226,11 +211,7 @@ fn run_controller(scenario: &Scenario, kind: ControllerKind) -> RunResult {
         let options =
             RunOptions::from_scenario(scenario.clone(), Some(name)).map_err(|e| e.to_string())?;
         let mut engine = ClosedLoop::new(options).map_err(|e| e.to_string())?;
-        let mut watch = Watch {
-            stop_speed_m_s: scenario.stop.speed_kmh / 3.6,
-            period_s: scenario.plant.period_s,
-            ..Watch::default()
-        };
+        let mut watch = Watch::default();
         let summary = engine.run(&mut watch);
         Ok::<_, String>(result_of(&summary, &watch))
     }));

@@ -11,7 +11,7 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
-use abs_rt::controller::{Controller, Flags, Inputs, Outputs, Phase};
+use abs_rt::controller::{BrakeController, Controller, Flags, Inputs, Outputs, Phase, SlipLaw};
 use rig_sim::{Command, Sample};
 
 use crate::clock::{Pacing, WallClock};
@@ -26,14 +26,16 @@ use crate::record::TickRecord;
 use crate::summary::RunSummary;
 
 /// The closed-loop engine. [`ClosedLoop::run`] runs the scenario from brake onset (a fresh
-/// simulator and controller each call) to its stop condition.
+/// simulator and a reset controller each call) to its stop condition.
+///
+/// The controller is `abs_rt`'s [`Controller`] with the built-in law of the options
+/// ([`ClosedLoop::new`]), with any other slip law ([`ClosedLoop::with_law`]), or any
+/// [`BrakeController`] ([`ClosedLoop::with_controller`]).
 #[derive(Debug, Clone)]
-pub struct ClosedLoop<L = Direct> {
+pub struct ClosedLoop<L = Direct, C = Controller> {
     options: RunOptions,
-    /// The controller as built from the options, copied at the start of every run.
-    fresh: Controller,
-    /// The controller as the last run left it.
-    controller: Controller,
+    /// The controller as the last run left it (reset at the start of every run).
+    controller: C,
     link: L,
     /// The scenario's encoder faults ([`crate::config::sensor_faults`]), next to the rig
     /// (before `link`); its plant faults are the simulator's.
@@ -53,6 +55,26 @@ impl ClosedLoop<Direct> {
     pub fn new(options: RunOptions) -> Result<Self, SetupError> {
         options.scenario.validate()?;
         let controller = Controller::new(options.controller)?;
+        Self::with_controller(options, controller)
+    }
+}
+
+impl<S: SlipLaw> ClosedLoop<Direct, Controller<S>> {
+    /// A run of `options` whose controller runs `law` on its braking ticks (everything else
+    /// as [`ClosedLoop::new`]: `options.controller` configures the controller around it).
+    pub fn with_law(options: RunOptions, law: S) -> Result<Self, SetupError> {
+        options.scenario.validate()?;
+        let controller = Controller::with_law(options.controller, law)?;
+        Self::with_controller(options, controller)
+    }
+}
+
+impl<C: BrakeController> ClosedLoop<Direct, C> {
+    /// A run of `options` with `controller` in the loop (`options.controller` still says
+    /// what the run's checks and metrics assume of it: the target slip, its model of the
+    /// rig). Refused as [`ClosedLoop::new`] refuses.
+    pub fn with_controller(options: RunOptions, controller: C) -> Result<Self, SetupError> {
+        options.scenario.validate()?;
         let stop = options.stop();
         envelope::check_stop_conditions(&stop)?;
         let mut warnings =
@@ -65,7 +87,6 @@ impl ClosedLoop<Direct> {
         let sensor_faults = crate::config::sensor_faults(&options.scenario);
         Ok(Self {
             options,
-            fresh: controller,
             controller,
             link: Direct,
             sensor_faults,
@@ -75,12 +96,11 @@ impl ClosedLoop<Direct> {
     }
 }
 
-impl<L: Link> ClosedLoop<L> {
+impl<L: Link, C: BrakeController> ClosedLoop<L, C> {
     /// The same run with `link` between the rig and the controller.
-    pub fn with_link<M: Link>(self, link: M) -> ClosedLoop<M> {
+    pub fn with_link<M: Link>(self, link: M) -> ClosedLoop<M, C> {
         ClosedLoop {
             options: self.options,
-            fresh: self.fresh,
             controller: self.controller,
             link,
             sensor_faults: self.sensor_faults,
@@ -114,8 +134,13 @@ impl<L: Link> ClosedLoop<L> {
 
     /// The controller as the last run left it (its state at the stop), or as built before
     /// the first run.
-    pub fn controller(&self) -> &Controller {
+    pub fn controller(&self) -> &C {
         &self.controller
+    }
+
+    /// The controller, to change it between runs.
+    pub fn controller_mut(&mut self) -> &mut C {
+        &mut self.controller
     }
 
     /// Run to the stop, reporting every tick to `observer`; returns the summary.
@@ -126,11 +151,12 @@ impl<L: Link> ClosedLoop<L> {
         // with the scenario's plant faults
         let mut sim = scenario.simulator_until(opts.stop());
         let controller = &mut self.controller;
-        *controller = self.fresh;
+        controller.reset();
         let lugre = scenario.plant.friction.lugre;
         let target = opts.controller.target_slip;
-        let mut metrics =
-            RunMetrics::new(scenario, &opts.controller).with_warnings(self.warnings.clone());
+        let mut metrics = RunMetrics::new(scenario, &opts.controller)
+            .labelled(controller.name(), controller.policy())
+            .with_warnings(self.warnings.clone());
         let mut timing = StepTiming::default();
         let mut events = EventTracker::new(scenario.road.initial_alpha);
         let stop = opts.stop();
@@ -185,9 +211,7 @@ impl<L: Link> ClosedLoop<L> {
                 true_mu_sched: true_mu,
                 delivered,
                 outputs,
-                estimator: delivered
-                    .is_some()
-                    .then(|| *controller.estimator().last_output()),
+                estimator: delivered.and(controller.last_estimate()).copied(),
                 step_ns,
                 late_ns,
             };

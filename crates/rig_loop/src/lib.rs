@@ -17,6 +17,10 @@
 //! * [`OpenLoop`] drives the rig with a command source instead of the controller, with the
 //!   road estimator optionally attached; [`run_open_loop`], [`run_ideal_slip`] and
 //!   [`find_lock_threshold`] are the plant's reference runs.
+//! * [`Contender`] is a controller chosen at run time: a built-in, or a user slip law
+//!   (`abs_rt::controller::SlipLaw`) made fresh for each run by a [`LawFactory`];
+//!   [`ClosedLoop::with_law`] and [`ClosedLoop::with_controller`] put any law or whole
+//!   controller in the loop.
 //! * [`fields`] is the one definition of a tick's telemetry columns, from which every
 //!   table and log derives.
 //!
@@ -44,6 +48,7 @@
 pub mod clock;
 pub mod closed_loop;
 pub mod config;
+pub mod contender;
 pub mod csv;
 pub mod driver;
 pub mod envelope;
@@ -64,6 +69,7 @@ pub mod summary;
 
 pub use clock::{Pacing, RealtimeReport};
 pub use closed_loop::{ClosedLoop, controller_inputs};
+pub use contender::{BoxedLaw, Contender, LawFactory};
 pub use driver::BrakeSchedule;
 pub use error::SetupError;
 pub use link::{Direct, Fault, FaultKind, Link, LinkExt};

@@ -10,8 +10,8 @@ use crate::mismatch::Mismatch;
 pub struct RunSummary {
     /// Scenario name.
     pub scenario: String,
-    /// Controller name.
-    pub controller: &'static str,
+    /// Controller name (its law's: a built-in's, or a user law's own).
+    pub controller: String,
     /// Noise seed of the plant.
     pub seed: u64,
     /// Control period (s).
@@ -62,6 +62,15 @@ pub struct RunSummary {
     pub saturated_frac: f64,
     /// Controller steps with a fault flag.
     pub faults: u64,
+    /// Controller steps whose law gave an invalid command (not finite, or a duty outside
+    /// [0, 1]), each answered by the safe action (`Flags::law_invalid`).
+    pub law_invalid_ticks: u64,
+    /// Longest stretch with braking requested and the brake released while the road is
+    /// faster than the stop speed (s): the rig coasting under a brake request.
+    pub longest_release_s: f64,
+    /// The supervision checks and their fallback applied: `false` for a law declared an
+    /// unsupervised baseline (`none`).
+    pub supervised: bool,
     /// Where the controller's model of the rig differs from the plant (sensors and timing
     /// only when a scenario asks for it explicitly; mechanics, actuator, friction on purpose).
     pub mismatches: Vec<Mismatch>,
@@ -97,6 +106,7 @@ impl RunSummary {
             ("alpha_settle_s", self.alpha_settle_s.unwrap_or(0.0), false),
             ("mu_hat_abs_err_rms", self.mu_hat_abs_err_rms, false),
             ("saturated_frac", self.saturated_frac, false),
+            ("longest_release_s", self.longest_release_s, false),
         ];
         figures
             .into_iter()

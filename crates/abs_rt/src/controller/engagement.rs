@@ -1,7 +1,8 @@
 //! Engagement: whether this tick brakes under control (brake request, cut-off release), the
 //! road prior at brake onset, and the slip reference ramped from onset.
 
-use super::{Controller, Phase};
+use super::torque_law::SlipIntegral;
+use super::{Core, Phase};
 use crate::road_estimator::EstimatorOutput;
 
 /// What the brake request and the phase leave to do this tick.
@@ -31,7 +32,7 @@ pub(super) struct SlipReference {
     pub(super) error: f64,
 }
 
-impl Controller {
+impl Core {
     /// At brake onset (the first request since idle) the road estimate restarts from its
     /// prior (`RoadEstimator::reset_road_prior`): what alpha did while rolling free is no
     /// information about the road. On success `est` becomes the reset estimate. Returns
@@ -72,8 +73,8 @@ impl Controller {
         }
     }
 
-    /// Engagement. Without a brake request the integrator and the ramp are reset and the
-    /// next request will restart the road prior. Below the cut-off road speed slip is
+    /// Engagement. Without a brake request the fallback's integrator and the ramp are reset
+    /// and the next request will restart the road prior (and reset the law). Below the cut-off road speed slip is
     /// ill-defined, so once braking has reached it the brake stays released until the
     /// request is withdrawn; but only on a trusted speed estimate: once a supervision check
     /// has tripped (`trusted` false) the fallback brakes, released or not, until the request
@@ -88,9 +89,7 @@ impl Controller {
             self.road_prior_pending = true;
             self.phase = Phase::Idle;
             self.braking_ticks = 0;
-            self.integral_s = 0.0;
-            self.onset = true;
-            self.slip_rise.reset();
+            self.fallback_integral = SlipIntegral::default();
             return Engagement::Idle;
         }
         if !trusted {

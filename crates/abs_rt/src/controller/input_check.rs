@@ -1,6 +1,6 @@
 //! The inputs of one tick and the first stage of a tick: is the sample new?
 
-use super::{Controller, Flags, Outputs};
+use super::{Core, Flags, Outputs};
 
 /// Inputs of one tick.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -31,7 +31,7 @@ pub(super) enum TickCheck {
     },
 }
 
-impl Controller {
+impl Core {
     /// Input check: accepts a sample whose tick is later than the last accepted one (the
     /// first sample always) and counts the stale ones in a row, for `hold_stale`.
     pub(super) fn check_tick(&mut self, tick: u64) -> TickCheck {

@@ -1,7 +1,17 @@
 //! The fixed-step ABS slip controller: `Controller::step(&mut self, &Inputs) -> Outputs`,
 //! sans-I/O, no allocation, no panics; one call per control period T.
 //!
-//! ## One tick of the gain-scheduled controller (`ControllerKind::GainScheduled`)
+//! ## The law and what is around it
+//!
+//! A [`Controller`] runs a slip law ([`SlipLaw`], module `law`) on its braking ticks and
+//! keeps everything else: the input check, the estimator, the supervision and its fallback,
+//! the engagement, the friction estimate and the output guarantees. The six built-in laws
+//! (`gs`, `oracle`, `lqr-fixed`, `pi`, `bang-bang`, `none`) are [`BuiltinLaw`], which
+//! [`Controller::new`] runs for `ControllerParams::kind`; [`Controller::with_law`] runs any
+//! other. The pieces the LQ laws are made of (schedule, feedforward, anti-windup, onset
+//! governor, slip-rise guard) are public in [`torque_law`].
+//!
+//! ## One tick (the gain-scheduled law, `gs`)
 //!
 //! `Controller::step` runs these stages in order; each is one function below (or in the
 //! submodule named).
@@ -20,20 +30,26 @@
 //!    the encoder-stop check (an encoder's counts stand still while its wheel must turn) and
 //!    the count-rate checks (`count_rate`: an encoder's count rate steps faster than its
 //!    wheel can change speed). A check that trips is flagged (`Flags::work_implausible`,
-//!    `Flags::encoder_stopped`) and latched until the request is withdrawn.
+//!    `Flags::encoder_stopped`) and latched until the request is withdrawn. A law that
+//!    declares itself an unsupervised baseline (`LawPolicy::supervised` false, as `none`)
+//!    is never flagged.
 //! 3. **Engagement** (`engagement`). Without a brake request the duty is 0 and the
-//!    integrator is reset. At the request the road estimate restarts from its prior
-//!    (`RoadEstimator::reset_road_prior`). Below the cut-off road speed (default 10 km/h),
-//!    where slip is ill-defined, the brake is released until the request is withdrawn; but
-//!    only once the brake-work check has verified the speed estimate. After a check tripped
-//!    the fallback brakes instead (`Phase::Fallback`, `laws`): the fixed-gain LQ law on the
-//!    estimated slip, or open loop at a fraction of `tau*` without a road-wheel encoder, and
-//!    no cut-off: a wrong speed estimate never releases the brake for good.
+//!    fallback's integrator is reset. At the request the road estimate restarts from its
+//!    prior (`RoadEstimator::reset_road_prior`) and the law is reset (`SlipLaw::reset`).
+//!    Below the cut-off road speed (default 10 km/h), where slip is ill-defined, the brake is
+//!    released until the request is withdrawn; but only once the brake-work check has
+//!    verified the speed estimate. After a check tripped the fallback brakes instead
+//!    (`Phase::Fallback`, `fallback`): the fixed-gain LQ law on the estimated slip, or open
+//!    loop at a fraction of `tau*` without a road-wheel encoder, and no cut-off: a wrong
+//!    speed estimate never releases the brake for good.
 //! 4. **Friction estimate** (`scheduling`). `mu_hat` is the estimator's scheduling friction
-//!    mu(lambda*, v, alpha_hat), or the true friction for `Oracle`, rate-limited to
-//!    `mu_rate_limit_per_s`. When the estimator is degraded or returns non-finite values, the
-//!    last good `mu_hat` is held.
-//! 5. **Schedule** (`scheduling`). The scheduling parameters come from the model:
+//!    mu(lambda*, v, alpha_hat), or the true friction for a law on `MuSource::True`
+//!    (`oracle`), rate-limited to `mu_rate_limit_per_s`. When the estimator is degraded or
+//!    returns non-finite values, the last good `mu_hat` is held.
+//! 5. **Reference** (`engagement`). `lambda_ref` ramps linearly from 0 to lambda* over
+//!    `slip_ramp_s` after brake onset (the shaped start).
+//! 6. **Law** ([`SlipLaw::command`] on a [`LawContext`]). For `gs` ([`LqLaw`],
+//!    [`torque_law`]): the scheduling parameters come from the model:
 //!    - theta1 = omega2_hat;
 //!    - theta2 = S(mu_hat) (Eq. 13);
 //!    - theta3 = omega2 g*(S);
@@ -41,59 +57,74 @@
 //!    - theta5 and theta6 are the rates of the rate-limited S and of theta3.
 //!
 //!    They are clamped into the box (flagged), and the gain is `K = Y1 X11^-1` from the
-//!    interpolated decision matrices ([`crate::schedule`]).
-//! 6. **Reference** (`engagement`). `lambda_ref` ramps linearly from 0 to lambda* over
-//!    `slip_ramp_s` after brake onset (the shaped start). The feedforward `tau*(mu_hat)` of
-//!    Eq. (15) ramps with it.
-//! 7. **Control law** (`laws`). `tau_cmd = tau* + K [x1, lambda_hat - lambda_ref, M_hat -
-//!    tau*]`. `x1` is the integral of the slip error (Eq. 18) and `M_hat` the estimator's
-//!    brake-torque state. Anti-windup: `x1` is not integrated while the command is saturated
-//!    in the direction the error pushes. `Oracle` and `LqrFixed` share this law with another
-//!    friction or a fixed gain; `Pi`, `BangBang` and `None` have their own. Until the slip
-//!    first reaches lambda*, the onset governor of the LQ laws holds the command at the
-//!    torque that keeps the slip where it is while the brake impulse still pending
-//!    (commanded less delivered, the same for any actuator lag) would carry it past. After
-//!    the onset, while the brake is at full duty, the slip-rise guard (`slip_rise`) releases
-//!    it for as long as the slip rises fast enough to pass lambda* within the actuator's time
-//!    constant: a road turning icy under a saturated brake (the friction estimate lags).
-//! 8. **Actuator inverse** (`laws`). The duty is `b^-1(tau_cmd) = (tau + offset) / gain` of
-//!    the estimator's actuator model, clamped to [0, 1]. Commands inside the dead zone round to 0 or to the threshold duty.
+//!    interpolated decision matrices ([`crate::schedule`]). The feedforward `tau*(mu_hat)`
+//!    of Eq. (15) ramps with the reference, and `tau_cmd = tau* + K [x1, lambda_hat -
+//!    lambda_ref, M_hat - tau*]`. `x1` is the integral of the slip error (Eq. 18) and
+//!    `M_hat` the estimator's brake-torque state. Anti-windup: `x1` is not integrated while
+//!    the command is saturated in the direction the error pushes. `oracle` and `lqr-fixed`
+//!    share this law with another friction or a fixed gain; `pi`, `bang-bang` and `none`
+//!    have their own. Until the slip first reaches lambda*, the onset governor of the LQ
+//!    laws holds the command at the torque that keeps the slip where it is while the brake
+//!    impulse still pending (commanded less delivered, the same for any actuator lag) would
+//!    carry it past. After the onset, while the brake is at full duty, the slip-rise guard
+//!    (`slip_rise`) releases it for as long as the slip rises fast enough to pass lambda*
+//!    within the actuator's time constant: a road turning icy under a saturated brake (the
+//!    friction estimate lags).
+//! 7. **Command applied** (`fallback`). A torque command's duty is `b^-1(tau_cmd) = (tau +
+//!    offset) / gain` of the estimator's actuator model, clamped to [0, 1] (commands inside
+//!    the dead zone round to 0 or to the threshold duty); a duty command is applied as it
+//!    is. An invalid command (not finite, a duty outside [0, 1]) gets the fixed-gain LQ law
+//!    for that tick, flagged `law_invalid`.
 //!
 //! Outputs are always finite, and the duty is always in [0, 1]: a non-finite result becomes
 //! 0 (brake released) and is flagged `non_finite`.
 
 mod brake_follow;
+mod builtin;
 mod count_rate;
 mod engagement;
+mod fallback;
 mod input_check;
-mod laws;
+mod law;
 mod outputs;
 mod params;
 mod radius_calibration;
 mod scheduling;
 mod slip_rise;
 mod supervision;
+pub mod torque_law;
 
+pub use builtin::{BangBangLaw, BuiltinLaw, FullBrakeLaw, LqGain, LqLaw, PiLaw, torque_output};
 pub use input_check::Inputs;
+pub use law::{BrakeCommand, BrakeController, LawContext, LawOutput, LawPolicy, MuSource, SlipLaw};
 pub use outputs::{Flags, Outputs, Phase};
 pub use params::{ControllerError, ControllerKind, ControllerParams, PiParams};
 
 use brake_follow::{BrakeFollowCheck, BrakeTick};
 use count_rate::{CountRateCheck, Wheel, accel_bound_rad_s2};
-use engagement::{Engagement, estimate_usable};
+use engagement::{Engagement, SlipReference, estimate_usable};
 use input_check::TickCheck;
 use radius_calibration::RadiusCalibration;
-use slip_rise::SlipRiseGuard;
 use supervision::{BrakeWorkCheck, EncoderStopCheck, RecentTorque};
+use torque_law::{LqSchedule, SlipIntegral, initial_mu, vertex_gain};
 
-use crate::gain_table;
 use crate::road_estimator::{EstimatorInput, EstimatorOutput, RoadEstimator};
-use crate::schedule::{gain_from_decision, s_of_mu};
 
-/// The controller. Plain `Copy` data; no allocation; no panics.
+/// The controller: everything around a slip law `L` ([`SlipLaw`]; the built-in laws by
+/// default). Plain data (`Copy` when the law is); no allocation; no panics.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Controller {
+pub struct Controller<L = BuiltinLaw> {
+    core: Core,
+    law: L,
+}
+
+/// Everything of the controller but its law: the stages of a tick (module docs) and their
+/// state, the same whatever law runs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Core {
     p: ControllerParams,
+    /// What the law declares (taken when the controller is built).
+    policy: LawPolicy,
     estimator: RoadEstimator,
     last_tick: Option<u64>,
     stale_ticks: u32,
@@ -101,12 +132,12 @@ pub struct Controller {
     braking_ticks: u64,
     /// The next brake request starts the road estimate from its prior (set while idle).
     road_prior_pending: bool,
-    integral_s: f64,
     mu_hat: f64,
-    last_s: f64,
-    last_theta3: f64,
-    gain: [f64; 3],
+    /// The gain of `lqr_vertex`: the fallback law's.
     fixed_gain: [f64; 3],
+    /// The fallback law's integral and schedule, continued from the law's outputs.
+    fallback_integral: SlipIntegral,
+    fallback_schedule: LqSchedule,
     /// The wheels' radius ratio measured while rolling free (`radius_calibration`).
     calibration: RadiusCalibration,
     /// Supervision (`supervision`): the brake-work and encoder-stop checks.
@@ -119,89 +150,102 @@ pub struct Controller {
     recent_torque: RecentTorque,
     /// The brake-follow check (`brake_follow`).
     brake_follow: BrakeFollowCheck,
-    /// The onset of a brake application: until the estimated slip first reaches lambda*
-    /// (the onset governor of `laws`).
-    onset: bool,
-    /// The slip-rise guard of the LQ laws (`slip_rise`).
-    slip_rise: SlipRiseGuard,
-    /// The torque the open-loop fallback holds, once taken (`laws`).
+    /// The torque the open-loop fallback holds, once taken (`fallback`).
     open_loop_torque_nm: Option<f64>,
     last: Outputs,
 }
 
-impl Controller {
-    /// Build a controller.
+impl Controller<BuiltinLaw> {
+    /// The controller with the built-in law `params.kind` names.
     pub fn new(params: ControllerParams) -> Result<Self, ControllerError> {
-        let estimator = RoadEstimator::new(params.estimator).map_err(ControllerError::Estimator)?;
-        params.validate()?;
-        let fixed_gain = gain_from_decision(
-            &nalgebra::Matrix3::from_row_slice(&gain_table::X11[params.lqr_vertex]),
-            &nalgebra::RowVector3::from_row_slice(&gain_table::Y1[params.lqr_vertex]),
-        )
-        .ok_or(ControllerError::Invalid(
-            "lqr_vertex (X11 not positive definite)",
-        ))?;
-        let mu0 = 0.5 * (gain_table::MU_BOUNDS[0] + gain_table::MU_BOUNDS[1]);
-        Ok(Self {
-            p: params,
-            estimator,
-            last_tick: None,
-            stale_ticks: 0,
-            phase: Phase::Idle,
-            braking_ticks: 0,
-            road_prior_pending: true,
-            integral_s: 0.0,
-            mu_hat: mu0,
-            last_s: s_of_mu(mu0).unwrap_or(0.0),
-            last_theta3: 0.0,
-            gain: fixed_gain,
-            fixed_gain,
-            calibration: RadiusCalibration::default(),
-            work_check: BrakeWorkCheck::for_estimator(&params.estimator),
-            encoder_stop: EncoderStopCheck::default(),
-            upper_rate: CountRateCheck::default(),
-            lower_rate: CountRateCheck::default(),
-            recent_torque: RecentTorque::default(),
-            brake_follow: BrakeFollowCheck::default(),
-            onset: true,
-            slip_rise: SlipRiseGuard::default(),
-            open_loop_torque_nm: None,
-            last: Outputs::IDLE,
-        })
+        let core = Core::new(params)?;
+        let law = BuiltinLaw::new(&params, core.fixed_gain);
+        Ok(Self::from_parts(core, law))
+    }
+}
+
+impl<L: SlipLaw> Controller<L> {
+    /// A controller that runs `law` on its braking ticks, with everything else configured by
+    /// `params` (`params.kind` is not read: the law says what it is).
+    pub fn with_law(params: ControllerParams, law: L) -> Result<Self, ControllerError> {
+        Ok(Self::from_parts(Core::new(params)?, law))
+    }
+
+    fn from_parts(mut core: Core, law: L) -> Self {
+        core.policy = law.policy();
+        Self { core, law }
     }
 
     /// The parameters.
     pub fn params(&self) -> &ControllerParams {
-        &self.p
+        &self.core.p
     }
 
     /// The estimator (for logging).
     pub fn estimator(&self) -> &RoadEstimator {
-        &self.estimator
+        &self.core.estimator
+    }
+
+    /// The law.
+    pub fn law(&self) -> &L {
+        &self.law
+    }
+
+    /// The law, to change it between runs (call [`Controller::reset`] after).
+    pub fn law_mut(&mut self) -> &mut L {
+        &mut self.law
+    }
+
+    /// What the law declared when the controller was built (or last reset).
+    pub fn policy(&self) -> LawPolicy {
+        self.core.policy
+    }
+
+    /// Back to the state it was built in (estimator, supervision, counters), and the law
+    /// reset ([`SlipLaw::reset`]).
+    pub fn reset(&mut self) {
+        // `Core::new` accepted these parameters when the controller was built
+        if let Ok(core) = Core::new(self.core.p) {
+            self.core = core;
+        }
+        self.law.reset();
+        self.core.policy = self.law.policy();
     }
 
     /// One control tick.
+    #[inline]
     pub fn step(&mut self, inputs: &Inputs) -> Outputs {
+        L::step_controller(self, inputs)
+    }
+
+    /// [`Controller::step`] for any law (what [`SlipLaw::step_controller`] runs).
+    #[inline]
+    pub(crate) fn step_with_law(&mut self, inputs: &Inputs) -> Outputs {
         let out = self.step_inner(inputs).made_safe();
-        self.last = out;
+        self.core.last = out;
         out
     }
 
     /// The stages of a tick (module docs), up to the final guard of `step`.
+    #[inline]
     fn step_inner(&mut self, inputs: &Inputs) -> Outputs {
-        let elapsed = match self.check_tick(inputs.tick) {
-            TickCheck::Stale => return self.hold_stale(),
+        let Self { core, law } = self;
+        let elapsed = match core.check_tick(inputs.tick) {
+            TickCheck::Stale => return core.hold_stale(),
             TickCheck::Advanced { elapsed } => elapsed,
         };
-        self.calibration.update(
+        core.calibration.update(
             !inputs.brake_request,
             inputs.upper_counts,
             inputs.lower_counts,
         );
-        let mut est = self.run_estimator(inputs, elapsed);
-        let supervision = self.supervise(inputs, elapsed, &est);
-        let prior_reset_failed = self.reset_road_prior_at_onset(inputs.brake_request, &mut est);
-        let mut out = self.estimate_outputs(
+        let mut est = core.run_estimator(inputs, elapsed);
+        let supervision = core.supervise(inputs, elapsed, &est);
+        if inputs.brake_request && core.road_prior_pending {
+            law.reset();
+        }
+        let prior_reset_failed = core.reset_road_prior_at_onset(inputs.brake_request, &mut est);
+        let mut out = core.estimate_outputs(
             &est,
             Flags {
                 // a forward jump (lost samples) re-synchronized on the new tick
@@ -211,7 +255,7 @@ impl Controller {
             },
         );
         let trusted = !(supervision.work_implausible || supervision.encoder_stopped);
-        match self.engage(inputs.brake_request, out.road_speed_hat_m_s, trusted) {
+        match core.engage(inputs.brake_request, out.road_speed_hat_m_s, trusted) {
             Engagement::Idle => {
                 return Outputs {
                     phase: Phase::Idle,
@@ -226,26 +270,118 @@ impl Controller {
                 };
             }
             Engagement::Braking => {}
-            Engagement::Fallback => return self.fallback(&est, out),
+            Engagement::Fallback => return core.fallback(&est, out),
         }
         if !estimate_usable(&est) {
             out.flags.non_finite = true;
             return out;
         }
-        let reference = self.begin_braking_tick(est.slip);
-        self.update_mu_hat(&est, inputs, &mut out.flags);
+        let reference = core.begin_braking_tick(est.slip);
+        core.update_mu_hat(&est, inputs, &mut out.flags);
         let out = Outputs {
             slip_ref: reference.slip,
-            mu_hat: self.mu_hat,
+            mu_hat: core.mu_hat,
             phase: Phase::Braking,
             ..out
         };
-        self.control_law(&est, &reference, out)
+        let command = law.command(&core.law_context(&est, &reference, inputs.true_mu));
+        core.apply_law(&est, &reference, &command, out)
+    }
+}
+
+impl<L: SlipLaw> BrakeController for Controller<L> {
+    fn name(&self) -> &str {
+        self.law.name()
+    }
+
+    fn policy(&self) -> LawPolicy {
+        self.core.policy
+    }
+
+    fn reset(&mut self) {
+        Controller::reset(self);
+    }
+
+    fn step(&mut self, inputs: &Inputs) -> Outputs {
+        Controller::step(self, inputs)
+    }
+
+    fn last_estimate(&self) -> Option<&EstimatorOutput> {
+        Some(self.core.estimator.last_output())
+    }
+}
+
+impl Core {
+    /// The state before the first tick.
+    fn new(params: ControllerParams) -> Result<Self, ControllerError> {
+        let estimator = RoadEstimator::new(params.estimator).map_err(ControllerError::Estimator)?;
+        params.validate()?;
+        let fixed_gain = vertex_gain(params.lqr_vertex).ok_or(ControllerError::Invalid(
+            "lqr_vertex (X11 not positive definite)",
+        ))?;
+        Ok(Self {
+            p: params,
+            policy: LawPolicy::SUPERVISED,
+            estimator,
+            last_tick: None,
+            stale_ticks: 0,
+            phase: Phase::Idle,
+            braking_ticks: 0,
+            road_prior_pending: true,
+            mu_hat: initial_mu(),
+            fixed_gain,
+            fallback_integral: SlipIntegral::default(),
+            fallback_schedule: LqSchedule::new(fixed_gain),
+            calibration: RadiusCalibration::default(),
+            work_check: BrakeWorkCheck::for_estimator(&params.estimator),
+            encoder_stop: EncoderStopCheck::default(),
+            upper_rate: CountRateCheck::default(),
+            lower_rate: CountRateCheck::default(),
+            recent_torque: RecentTorque::default(),
+            brake_follow: BrakeFollowCheck::default(),
+            open_loop_torque_nm: None,
+            last: Outputs::IDLE,
+        })
+    }
+
+    /// What the law sees on this braking tick.
+    fn law_context<'a>(
+        &'a self,
+        est: &'a EstimatorOutput,
+        reference: &SlipReference,
+        true_mu: f64,
+    ) -> LawContext<'a> {
+        let period_s = self.p.estimator.period_s;
+        LawContext {
+            period_s,
+            braking_ticks: self.braking_ticks,
+            time_since_onset_s: self.braking_ticks as f64 * period_s,
+            slip: est.slip,
+            slip_ref: reference.slip,
+            target_slip: self.p.target_slip,
+            ramp: reference.ramp,
+            upper_omega_rad_s: est.state.upper_omega_rad_s,
+            lower_omega_rad_s: est.state.lower_omega_rad_s,
+            road_speed_m_s: est.state.lower_omega_rad_s * self.p.estimator.rig.lower_radius_m,
+            lower_accel_rad_s2: est.lower_accel_rad_s2,
+            alpha_hat: est.road_alpha,
+            mu_hat: self.mu_hat,
+            instantaneous_mu: est.instantaneous_mu,
+            brake_torque_hat_nm: est.state.brake_torque_nm,
+            normal_force_n: est.normal_force_n,
+            last_duty: self.last.duty,
+            torque_least_nm: self.work_check.torque_least_nm(),
+            torque_largest_nm: self.work_check.torque_bound_nm(),
+            pending_impulse_nm_s: self.work_check.pending_nm_s(),
+            true_mu,
+            estimate: est,
+            params: &self.p,
+        }
     }
 
     /// Supervision stage (`supervision`): the checks restart at brake onset and see every
-    /// accepted tick; the flags of those that tripped (none for `ControllerKind::None`,
-    /// which brakes fully whatever the estimate).
+    /// accepted tick; the flags of those that tripped (none for a law that declares itself
+    /// an unsupervised baseline, as `none` does: it brakes fully whatever the estimate).
     fn supervise(&mut self, inputs: &Inputs, elapsed: u32, est: &EstimatorOutput) -> Flags {
         if inputs.brake_request && self.road_prior_pending {
             self.work_check.reset();
@@ -290,7 +426,7 @@ impl Controller {
                 },
                 &self.p.estimator.actuator,
             );
-        let supervised = inputs.brake_request && self.p.kind != ControllerKind::None;
+        let supervised = inputs.brake_request && self.policy.supervised;
         Flags {
             work_implausible: (work || follow) && supervised,
             encoder_stopped: (stopped || rates) && supervised,
@@ -336,63 +472,5 @@ impl Controller {
             phase: self.phase,
             ..Outputs::IDLE
         }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn inputs(tick: u64) -> Inputs {
-        // road wheel at 100 rad/s, upper wheel 10% slower, 4096 counts per revolution
-        let t = tick as f64 * 1e-3;
-        let per_rad = 4096.0 / core::f64::consts::TAU;
-        Inputs {
-            tick,
-            upper_counts: (90.5 * t * per_rad) as i64,
-            lower_counts: (100.0 * t * per_rad) as i64,
-            brake_request: true,
-            true_mu: f64::NAN,
-        }
-    }
-
-    #[test]
-    fn repeated_ticks_hold_then_release_and_forward_jumps_resynchronize() {
-        let mut c = Controller::new(ControllerParams::DEFAULT).unwrap();
-        let mut last = None;
-        for k in 1..=200 {
-            last = Some(c.step(&inputs(k)));
-        }
-        let held = last.unwrap().duty;
-        assert!(held > 0.0);
-        for n in 1..=ControllerParams::DEFAULT.stale_hold_ticks + 2 {
-            let out = c.step(&inputs(200));
-            assert!(out.flags.stale_input);
-            let expect = if n <= ControllerParams::DEFAULT.stale_hold_ticks {
-                held
-            } else {
-                0.0
-            };
-            assert_eq!(out.duty, expect, "stale tick {n}");
-        }
-        // lost samples: 201..205 never arrive
-        let out = c.step(&inputs(206));
-        // these synthetic wheels never slow down under the brake: the brake-work check has
-        // tripped, and the fallback brakes
-        assert!(out.flags.stale_input && out.phase == Phase::Fallback);
-        assert!(out.flags.work_implausible && out.duty > 0.0);
-        let out = c.step(&inputs(207));
-        assert!(!out.flags.stale_input, "{out:?}");
-    }
-
-    #[test]
-    fn no_request_means_no_brake_and_cutoff_releases() {
-        let mut c = Controller::new(ControllerParams::DEFAULT).unwrap();
-        let mut i = inputs(1);
-        i.brake_request = false;
-        let out = c.step(&i);
-        assert_eq!((out.duty, out.phase), (0.0, Phase::Idle));
-        assert!(ControllerKind::from_name("gs") == Some(ControllerKind::GainScheduled));
-        assert!(ControllerKind::from_name("abs").is_none());
     }
 }

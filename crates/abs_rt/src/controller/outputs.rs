@@ -26,6 +26,9 @@ pub struct Flags {
     /// wheel must turn, or its count rate stepped faster than its wheel can change speed.
     /// Latched until the request is withdrawn; the open-loop fallback runs.
     pub encoder_stopped: bool,
+    /// The law's command was not finite (or a duty outside [0, 1]): the tick ran the safe
+    /// action, the fixed-gain LQ law of the fallback (`SlipLaw`, module `law`).
+    pub law_invalid: bool,
 }
 
 impl Flags {
@@ -37,6 +40,7 @@ impl Flags {
             || self.gain_held
             || self.work_implausible
             || self.encoder_stopped
+            || self.law_invalid
     }
 }
 
@@ -126,7 +130,10 @@ impl Outputs {
             u8::from(f.work_implausible),
             u8::from(f.encoder_stopped),
         ];
-        eat(h, &small)
+        let h = eat(h, &small);
+        // a byte more only when set, so that the digests of the laws that never set it (every
+        // built-in) stay those of the target-replay record
+        if f.law_invalid { eat(h, &[1]) } else { h }
     }
 
     /// Brake released, nothing estimated yet: the outputs before the first tick, and the
@@ -154,6 +161,7 @@ impl Outputs {
             gain_held: false,
             work_implausible: false,
             encoder_stopped: false,
+            law_invalid: false,
         },
     };
 
@@ -199,7 +207,7 @@ mod tests {
         let base = Outputs::IDLE;
         let d = base.bits_digest();
         assert_eq!(d, Outputs::IDLE.bits_digest());
-        let changed: [fn(&mut Outputs); 10] = [
+        let changed: [fn(&mut Outputs); 11] = [
             |o| o.duty = 1e-300,
             |o| o.integral_s = -0.0,
             |o| o.gain[2] = 1.0,
@@ -210,6 +218,7 @@ mod tests {
             |o| o.flags.clamped = true,
             |o| o.flags.work_implausible = true,
             |o| o.phase = Phase::Fallback,
+            |o| o.flags.law_invalid = true,
         ];
         for (i, change) in changed.iter().enumerate() {
             let mut o = base;

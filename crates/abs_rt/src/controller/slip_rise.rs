@@ -20,9 +20,11 @@ pub(super) const SLIP_SPEED_RATE_MIN_M_S2: f64 = 10.0;
 /// How far the extrapolated slip may pass `lambda_ref` before the guard releases.
 pub(super) const MARGIN: f64 = 0.1;
 
-/// The last slip estimates of a brake application (module docs).
+/// The slip-rise guard of the LQ laws (the `slip_rise` module of `abs_rt::controller`): the
+/// last slip estimates of a brake application, and whether the guard released on the last
+/// tick. [`SlipRiseGuard::guard`] is its use in a torque law.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub(super) struct SlipRiseGuard {
+pub struct SlipRiseGuard {
     history: [f64; RATE_TICKS],
     len: usize,
     next: usize,
@@ -32,7 +34,7 @@ pub(super) struct SlipRiseGuard {
 
 impl SlipRiseGuard {
     /// Brake onset: no history.
-    pub(super) fn reset(&mut self) {
+    pub fn reset(&mut self) {
         *self = Self::default();
     }
 

@@ -16,7 +16,12 @@
 //! * `mu_hat_abs_err_rms`: the controller's scheduling friction against the true
 //!   `mu(lambda*, v, alpha)`, over every tick from onset; `steps` counts those ticks.
 //! * `saturated_frac`: the share of braking controller steps with the torque command at a
-//!   limit; `faults`: controller steps with a fault flag.
+//!   limit; `faults`: controller steps with a fault flag; `law_invalid_ticks`: controller
+//!   steps whose law gave an invalid command (answered by the safe action).
+//! * `longest_release_s`: the longest stretch with braking requested, the road faster than
+//!   the stop speed and the brake's torque capacity below [`RELEASED_TORQUE_NM`]: the rig
+//!   coasting under a brake request (at least [`COAST_S`]: it let go for good).
+//! * `supervised`: `false` for a law declared an unsupervised baseline (`none`).
 
 use abs_rt::AlphaSettle;
 use abs_rt::controller::{ControllerParams, Phase};
@@ -31,6 +36,15 @@ use crate::observer::Observer;
 use crate::record::{Event, EventKind, TickRecord};
 use crate::summary::RunSummary;
 
+/// Brake torque capacity (the actuator's state, `Truth::brake_capacity_nm`) below which the
+/// brake counts as released (N m), for `longest_release_s`.
+pub const RELEASED_TORQUE_NM: f64 = 0.05;
+
+/// A release at least this long while braking is requested counts as coasting (s): the
+/// controller let go of the wheel for good (`longest_release_s`; the campaign's `coast_runs`,
+/// the law conformance check).
+pub const COAST_S: f64 = 1.0;
+
 /// Brake onset: where the times and distances of the summary start.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Onset {
@@ -44,7 +58,9 @@ struct Onset {
 #[derive(Debug, Clone)]
 pub struct RunMetrics {
     scenario: Scenario,
-    controller: &'static str,
+    controller: String,
+    /// The law declared itself an unsupervised baseline.
+    unsupervised: bool,
     target: f64,
     period_s: f64,
     onset: Option<Onset>,
@@ -62,6 +78,10 @@ pub struct RunMetrics {
     braking: u64,
     saturated: u64,
     faults: u64,
+    law_invalid: u64,
+    /// Ticks in a row (up to this one) with the rig coasting under a brake request.
+    released_run: u64,
+    longest_release: u64,
     last: Option<TickRecord>,
     warnings: Vec<String>,
     mismatches: Vec<crate::mismatch::Mismatch>,
@@ -72,7 +92,8 @@ impl RunMetrics {
     pub fn new(scenario: &Scenario, params: &ControllerParams) -> Self {
         Self {
             scenario: scenario.clone(),
-            controller: params.kind.name(),
+            controller: params.kind.name().to_string(),
+            unsupervised: false,
             target: params.target_slip,
             period_s: scenario.plant.period_s,
             onset: None,
@@ -89,10 +110,21 @@ impl RunMetrics {
             braking: 0,
             saturated: 0,
             faults: 0,
+            law_invalid: 0,
+            released_run: 0,
+            longest_release: 0,
             last: None,
             warnings: Vec::new(),
             mismatches: crate::mismatch::mismatches(&scenario.plant, &params.estimator),
         }
+    }
+
+    /// The same, for the controller named `name` with `policy` (by default the built-in of
+    /// `params.kind`).
+    pub fn labelled(mut self, name: &str, policy: abs_rt::controller::LawPolicy) -> Self {
+        name.clone_into(&mut self.controller);
+        self.unsupervised = !policy.supervised;
+        self
     }
 
     /// The same, with warnings found before the run (they come first in the summary's).
@@ -115,7 +147,7 @@ impl RunMetrics {
         let steps = last.tick - onset.tick_before;
         RunSummary {
             scenario: self.scenario.name.clone(),
-            controller: self.controller,
+            controller: self.controller.clone(),
             seed: self.scenario.plant.noise.seed,
             period_s: self.period_s,
             stop_distance_m: t.road_distance_m - onset.distance_m,
@@ -148,6 +180,9 @@ impl RunMetrics {
                 0.0
             },
             faults: self.faults,
+            law_invalid_ticks: self.law_invalid,
+            longest_release_s: self.longest_release as f64 * self.period_s,
+            supervised: !self.unsupervised,
             mismatches: self.mismatches.clone(),
             realtime,
             warnings: self
@@ -162,7 +197,7 @@ impl RunMetrics {
     fn empty_summary(&self, timing: StepTimes, realtime: Option<RealtimeReport>) -> RunSummary {
         RunSummary {
             scenario: self.scenario.name.clone(),
-            controller: self.controller,
+            controller: self.controller.clone(),
             seed: self.scenario.plant.noise.seed,
             period_s: self.period_s,
             stop_distance_m: 0.0,
@@ -186,6 +221,9 @@ impl RunMetrics {
             step_ns_max: timing.max_ns,
             saturated_frac: 0.0,
             faults: 0,
+            law_invalid_ticks: 0,
+            longest_release_s: 0.0,
+            supervised: !self.unsupervised,
             mismatches: self.mismatches.clone(),
             realtime,
             warnings: self.warnings.clone(),
@@ -247,6 +285,19 @@ impl RunMetrics {
         self.braking += u64::from(matches!(out.phase, Phase::Braking | Phase::Fallback));
         self.saturated += u64::from(out.flags.saturated);
         self.faults += u64::from(out.flags.fault());
+        self.law_invalid += u64::from(out.flags.law_invalid);
+    }
+
+    /// The rig coasting: braking requested, the road faster than the stop speed, and the
+    /// brake's torque capacity below [`RELEASED_TORQUE_NM`] (a locked wheel held by the brake
+    /// is not released).
+    fn record_release(&mut self, r: &TickRecord) {
+        let t = &r.sample.truth;
+        let released = r.brake_request
+            && t.road_speed_m_s > self.scenario.stop.speed_kmh / 3.6
+            && t.brake_capacity_nm < RELEASED_TORQUE_NM;
+        self.released_run = if released { self.released_run + 1 } else { 0 };
+        self.longest_release = self.longest_release.max(self.released_run);
     }
 }
 
@@ -264,6 +315,7 @@ impl Observer for RunMetrics {
 
     fn on_tick(&mut self, r: &TickRecord) {
         let t = &r.sample.truth;
+        self.record_release(r);
         if r.brake_request && !self.prev_request {
             self.engaged_tick_before = r.tick - 1;
             self.onset.get_or_insert(Onset {
