@@ -40,7 +40,7 @@ pub mod summary;
 
 pub use draw::{Draw, DrawValue};
 pub use error::{CampaignError, SpecError};
-pub use row::{BoundResult, Row, RunResult, Status, run_draw};
+pub use row::{BoundResult, Row, RunResult, Status, run_draw, run_draw_with};
 pub use spec::{DEFAULT_SPEC, Dist, Spec};
 pub use summary::{ControllerSummary, Distribution, Summary, summarize};
 
@@ -59,6 +59,18 @@ pub fn run_indices(
     jobs: usize,
     progress: &(dyn Fn(&Row) + Sync),
 ) -> Result<Vec<Row>, CampaignError> {
+    run_indices_with(spec, seed, indices, jobs, &[], progress)
+}
+
+/// [`run_indices`] with user laws compared too ([`run_draw_with`]).
+pub fn run_indices_with(
+    spec: &Spec,
+    seed: u64,
+    indices: &[u64],
+    jobs: usize,
+    laws: &[rig_loop::LawFactory],
+    progress: &(dyn Fn(&Row) + Sync),
+) -> Result<Vec<Row>, CampaignError> {
     if jobs == 0 || jobs > MAX_JOBS {
         return Err(CampaignError::Request {
             what: "jobs",
@@ -75,7 +87,7 @@ pub fn run_indices(
         indices
             .par_iter()
             .map(|&index| {
-                let row = run_draw(spec, seed, index);
+                let row = run_draw_with(spec, seed, index, laws);
                 progress(&row);
                 row
             })

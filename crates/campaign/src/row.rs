@@ -5,9 +5,8 @@
 use std::collections::BTreeMap;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
-use abs_rt::controller::ControllerKind;
 use rig_loop::reachability::target_slip_reachability;
-use rig_loop::{ClosedLoop, Observer, RunOptions, RunSummary, TickRecord};
+use rig_loop::{ClosedLoop, Contender, LawFactory, Observer, RunOptions, RunSummary, TickRecord};
 use rig_sim::Scenario;
 use serde::{Deserialize, Serialize};
 
@@ -204,15 +203,15 @@ fn result_of(summary: &RunSummary, watch: &Watch) -> RunResult {
     }
 }
 
-/// Controller `kind` on `scenario`, under `catch_unwind`.
-fn run_controller(scenario: &Scenario, kind: ControllerKind) -> RunResult {
-    let name = kind.name();
+/// One contender on `scenario`, under `catch_unwind`.
+fn run_controller(scenario: &Scenario, contender: &Contender) -> RunResult {
+    let name = contender.name();
     let outcome = catch_unwind(AssertUnwindSafe(|| {
-        let options =
-            RunOptions::from_scenario(scenario.clone(), Some(name)).map_err(|e| e.to_string())?;
-        let mut engine = ClosedLoop::new(options).map_err(|e| e.to_string())?;
+        let options = contender.options(scenario).map_err(|e| e.to_string())?;
         let mut watch = Watch::default();
-        let summary = engine.run(&mut watch);
+        let summary = contender
+            .run_with(options, rig_loop::Direct, &mut watch)
+            .map_err(|e| e.to_string())?;
         Ok::<_, String>(result_of(&summary, &watch))
     }));
     match outcome {
@@ -263,6 +262,12 @@ fn ratio(a: Option<f64>, b: Option<f64>) -> Option<f64> {
 /// Run `index` of the campaign of `spec` with seed `seed`: the draw, each controller, the
 /// bound.
 pub fn run_draw(spec: &Spec, seed: u64, index: u64) -> Row {
+    run_draw_with(spec, seed, index, &[])
+}
+
+/// [`run_draw`] with user laws compared too: after the spec's controllers, before `oracle`
+/// and `none` (each law made fresh for its run; its row is named by its factory).
+pub fn run_draw_with(spec: &Spec, seed: u64, index: u64, laws: &[LawFactory]) -> Row {
     let draw = spec.draw(seed, index);
     let mut row = Row {
         run: index,
@@ -287,9 +292,9 @@ pub fn run_draw(spec: &Spec, seed: u64, index: u64) -> Row {
     row.reachable = Some(target_slip_reachability(&scenario, target).reachable);
     row.road_changes = scenario.road.changes.len() as u64;
     row.results = spec
-        .all_kinds()
-        .into_iter()
-        .map(|kind| run_controller(&scenario, kind))
+        .contenders(laws)
+        .iter()
+        .map(|c| run_controller(&scenario, c))
         .collect();
     let oracle = row.result("oracle").cloned();
     let bound = if scenario.road.changes.is_empty() {

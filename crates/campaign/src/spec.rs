@@ -428,6 +428,19 @@ impl Spec {
         Ok(())
     }
 
+    /// Every controller a draw runs with `laws` compared too: the spec's, then the laws,
+    /// then `oracle` and `none` ([`Spec::all_kinds`]).
+    pub fn contenders(&self, laws: &[rig_loop::LawFactory]) -> Vec<rig_loop::Contender> {
+        let kinds = self.all_kinds();
+        let (compared, references) = kinds.split_at(self.controllers.len());
+        compared
+            .iter()
+            .map(|k| rig_loop::Contender::Builtin(*k))
+            .chain(laws.iter().cloned().map(rig_loop::Contender::Law))
+            .chain(references.iter().map(|k| rig_loop::Contender::Builtin(*k)))
+            .collect()
+    }
+
     /// Every controller a draw runs: the compared ones, then `oracle` and `none` (for the
     /// stop-distance ratios and the bound) unless compared already.
     pub fn all_kinds(&self) -> Vec<ControllerKind> {
