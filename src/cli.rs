@@ -148,23 +148,7 @@ pub struct LogInfoArgs {
     pub json: bool,
 }
 
-/// Which encoders the estimator uses.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum MeasureArg {
-    /// Both wheel encoders (default).
-    Both,
-    /// The upper wheel only (the paper's Eq. 22).
-    Upper,
-}
-
-/// The estimator's friction model.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum ModelArg {
-    /// The plant's average lumped model (default).
-    Lumped,
-    /// The paper's point-contact Eq. (23).
-    PointContact,
-}
+pub use studies::{MeasureArg, ModelArg, SPEED_KMH_MAX, SPEED_KMH_MIN};
 
 /// Arguments of `absrig estimate`.
 #[derive(Debug, Args)]
@@ -289,15 +273,6 @@ fn parse_alpha(text: &str) -> Result<f64, String> {
 fn parse_duty(text: &str) -> Result<f64, String> {
     parse_in_range(text, 0.0, false, 1.0)
 }
-
-/// Lowest road speed of `curves --speed-kmh` (km/h). The curve changes little below it (on
-/// wet, mu(0.2) is 0.2007 at 0.1 km/h and 0.2024 in the limit of zero speed), while an open
-/// bound at 0 lets a subnormal speed through that underflows to 0 m/s and gives mu = 0
-/// everywhere. 0.1 km/h is also well below the smallest stop speed of a scenario (0.5 km/h).
-pub const SPEED_KMH_MIN: f64 = 0.1;
-
-/// Highest road speed of `curves --speed-kmh` (km/h), as for scenarios.
-pub const SPEED_KMH_MAX: f64 = 200.0;
 
 fn parse_speed_kmh(text: &str) -> Result<f64, String> {
     parse_in_range(text, SPEED_KMH_MIN, false, SPEED_KMH_MAX)

@@ -5,14 +5,8 @@
 //! ## Output
 //!
 //! * Text (default): the counts and the distributions per controller, as Markdown tables.
-//! * `--json`: one object, `version`, `schema_version`, `schema_minor`, `command` =
-//!   "campaign", `spec_origin` (the spec file, or the built-in default), then the keys of
-//!   `campaign::Summary`: `spec`, `seed`, `runs`, `invalid_draws`, `reachable_runs`,
-//!   `road_change_runs`, `bound`, and `controllers.<name>` with `runs`, `lock_runs`,
-//!   `lock_runs_beyond_bound`, `nan_runs`, `panic_runs`, `error_runs`, `fault_runs`,
-//!   `degraded_runs`, `time_limit_runs`, `coast_runs` and the distributions `slip_rmse`,
-//!   `slip_rmse_reachable`, `max_slip`, `recovery_s`, `wheel_lock_s`, `stop_vs_oracle`,
-//!   `stop_vs_none` as `{median, p95, max, count}` (`schemas/campaign.schema.json`).
+//! * `--json`: one object, `studies::campaign::CampaignReport` (its module docs list the
+//!   keys; `schemas/campaign.schema.json`).
 //! * `--out DIR`: `rows.jsonl` (one `campaign::Row` per line, with the draw and its scenario
 //!   file), `rows.csv` (`campaign::csv`), `summary.json` (the `--json` object).
 //! * `--replay-run K`: run K alone; prints its row (`--json`: exactly its line of
@@ -29,13 +23,9 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::Context;
-use campaign::{Row, Spec, Summary};
-use serde::Serialize;
+use campaign::{Row, Spec};
 
-use crate::report::Header;
-
-/// Schema version of the `campaign` report.
-pub const SCHEMA_VERSION: u32 = 1;
+pub use studies::campaign::{CampaignReport, SCHEMA_VERSION, report};
 
 /// What `absrig campaign` was asked.
 #[derive(Debug, Clone)]
@@ -48,28 +38,6 @@ pub struct CampaignRequest<'a> {
     pub seed: u64,
     /// `--jobs J`; `None`: the machine's parallelism.
     pub jobs: Option<usize>,
-}
-
-/// The campaign's report: the header, where the spec came from, the summary.
-#[derive(Debug, Clone, Serialize)]
-pub struct CampaignReport {
-    /// Common header.
-    #[serde(flatten)]
-    pub header: Header,
-    /// The spec file, or the built-in default.
-    pub spec_origin: String,
-    /// The summary.
-    #[serde(flatten)]
-    pub summary: Summary,
-    /// The rows (written with `--out`, not printed).
-    #[serde(skip)]
-    pub rows: Vec<Row>,
-    /// Wall time of the runs (s); not in the JSON.
-    #[serde(skip)]
-    pub wall_s: f64,
-    /// Threads used; not in the JSON.
-    #[serde(skip)]
-    pub jobs: usize,
 }
 
 /// The spec of `--spec FILE`, or the built-in default.
@@ -114,20 +82,6 @@ pub fn run(req: &CampaignRequest<'_>) -> anyhow::Result<CampaignReport> {
     let mut report = report(&spec, req.seed, rows);
     (report.wall_s, report.jobs) = (wall_s, jobs);
     Ok(report)
-}
-
-/// The report of `rows` of the campaign of `spec` with seed `seed` (from any split of the
-/// runs: the Python package's Dask campaign builds its summary here too).
-pub fn report(spec: &Spec, seed: u64, mut rows: Vec<Row>) -> CampaignReport {
-    rows.sort_by_key(|r| r.run);
-    CampaignReport {
-        header: Header::new("campaign", SCHEMA_VERSION),
-        spec_origin: spec.origin.clone(),
-        summary: campaign::summarize(&spec.name, seed, &rows),
-        rows,
-        wall_s: 0.0,
-        jobs: 0,
-    }
 }
 
 /// Run `index` alone.

@@ -1,11 +1,6 @@
-//! `absrig open-loop`: constant-duty braking of the simulated rig.
-//!
-//! JSON keys (schema 1): `version`, `schema_version`, `command` = "open-loop", `scenario`,
-//! `duty`, `stop_reason` ("below-stop-speed", "locked", "time-limit"), `stop_time_s` and
-//! `stop_distance_m` (brake onset to the stop speed), `final_slip`, `max_slip`, `locked_s`
-//! (time locked), `lock_onset_s` (null if it never locked), `steps` (ticks), `period_s`,
-//! `initial_kinetic_energy_j`, `energy_balance_rel` (kinetic energy lost minus integrated
-//! dissipation, relative to the loss).
+//! `absrig open-loop`: constant-duty braking of the simulated rig (`studies::open_loop`,
+//! whose module docs list the JSON keys); this module says the warnings on stderr before the
+//! run, streams the trajectory to `--csv` and prints.
 //!
 //! CSV columns (`--csv`, one row per tick; `rig_loop::fields`): `time_s`, `duty_applied`,
 //! the wheel speeds, `road_speed_m_s`, `slip`, `mu`, `normal_force_n`, `brake_capacity_nm`,
@@ -18,50 +13,30 @@ use std::path::Path;
 use anyhow::Context;
 use rig_loop::csv::CsvSink;
 use rig_loop::fields::Columns;
-use rig_loop::{OpenLoopSummary, run_open_loop};
 use rig_sim::Scenario;
-use serde::Serialize;
+use studies::open_loop::OpenLoopRun;
 
 use crate::commands::run::create_csv;
-use crate::report::{Header, fmt_number};
+use crate::report::fmt_number;
 
-/// Schema version of the `open-loop` report.
-pub const SCHEMA_VERSION: u32 = 1;
-
-/// The `open-loop` report.
-#[derive(Debug, Clone, Serialize)]
-pub struct OpenLoopReport {
-    /// Common header.
-    #[serde(flatten)]
-    pub header: Header,
-    /// Scenario name.
-    pub scenario: String,
-    /// Control period (s).
-    pub period_s: f64,
-    /// The run's summary.
-    #[serde(flatten)]
-    pub summary: OpenLoopSummary,
-}
+pub use studies::open_loop::{OpenLoopReport, SCHEMA_VERSION};
 
 /// Run a scenario (built-in name or TOML file) at a constant duty; stream the CSV if asked.
 pub fn run(scenario_name: &str, duty: f64, csv: Option<&Path>) -> anyhow::Result<OpenLoopReport> {
     let scenario = Scenario::resolve(scenario_name)?;
-    crate::commands::run::check_work(&scenario, 0.0)?;
-    let summary = match csv {
+    let study = OpenLoopRun::new(&scenario, duty)?;
+    for warning in study.warnings() {
+        let _ = writeln!(io::stderr(), "warning: {warning}");
+    }
+    Ok(match csv {
         Some(path) => {
             let mut sink = CsvSink::new(create_csv(path)?, Columns::open_loop());
-            let summary = run_open_loop(&scenario, duty, &mut sink);
+            let report = study.run(&mut sink);
             sink.finish()
                 .with_context(|| format!("--csv {}", path.display()))?;
-            summary
+            report
         }
-        None => run_open_loop(&scenario, duty, &mut ()),
-    };
-    Ok(OpenLoopReport {
-        header: Header::new("open-loop", SCHEMA_VERSION),
-        scenario: scenario.name.clone(),
-        period_s: scenario.plant.period_s,
-        summary,
+        None => study.run(&mut ()),
     })
 }
 

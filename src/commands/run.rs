@@ -3,24 +3,9 @@
 //!
 //! ## Summary keys (`--json`, schema 1)
 //!
-//! * `version`, `schema_version`, `command` = "run", then the keys of
-//!   [`rig_loop::RunSummary`], defined in `rig_loop::metrics::RunMetrics`: `scenario`,
-//!   `controller`, `seed`, `period_s`, `stop_distance_m`, `stop_time_s`, `slip_target`,
-//!   `slip_rmse`, `slip_within_002`, `max_slip`, `wheel_lock_s`, `recovery_s`,
-//!   `alpha_true_final`, `alpha_hat_final`, `alpha_settle_s`, `mu_hat_abs_err_rms`, `steps`,
-//!   `step_ns_p50`, `step_ns_p99`, `step_ns_max` (wall time of `Controller::step`),
-//!   `saturated_frac`, `faults`.
-//! * `realtime`: with `--realtime`, the pacing report (`jitter_us_p99`, `jitter_us_max`,
-//!   `deadline_misses`).
-//! * `stop_reason` (`below-stop-speed`, `locked`, `time-limit`), `stop_speed_kmh`,
-//!   `slip_window_ticks` (0: the stop ended before the window of `slip_rmse` began, which is
-//!   then `null`), `mismatches` (where the controller's model differs from the plant).
-//! * `warnings`: caveats found before the run (outside the design box, a stop speed below the
-//!   cut-off, a long run) and what the scenario asked for and the run never did (a road
-//!   change scheduled after the stop); omitted when there is none. Each is also printed on
-//!   stderr.
-//! * `log_path` (the MCAP log, `null` with `--no-log`), `log_dropped` (records a paced run
-//!   could not queue), `log_lost` (records lost to a write error).
+//! The keys of `studies::run::RunReport` (its module docs list them). Each of the summary's
+//! `warnings` is also printed on stderr: the caveats found before the run before it starts,
+//! the rest after it.
 //!
 //! ## The log
 //!
@@ -49,56 +34,10 @@ use rig_loop::fields::Columns;
 use rig_loop::metrics::{CHANGE_EXCLUSION_S, SETTLE_WINDOW_S};
 use rig_loop::{ClosedLoop, Pacing, RunOptions, RunSummary};
 use rig_sim::Scenario;
-use serde::Serialize;
 
-use crate::report::{Header, Interrupted, LogIncomplete, NonFiniteFigures, fmt_fixed, fmt_number};
+use crate::report::{Interrupted, LogIncomplete, NonFiniteFigures, fmt_fixed, fmt_number};
 
-/// Schema version of the `run` report.
-pub const SCHEMA_VERSION: u32 = 1;
-
-/// The `run` summary: the header and the engine's summary.
-#[derive(Debug, Clone, Serialize)]
-pub struct RunReport {
-    /// Common header.
-    #[serde(flatten)]
-    pub header: Header,
-    /// The run's figures.
-    #[serde(flatten)]
-    pub summary: RunSummary,
-    /// The MCAP log.
-    #[serde(flatten)]
-    pub log: LogFields,
-    /// How many of the summary's warnings were printed before the run.
-    #[serde(skip)]
-    pub warned_before_run: usize,
-    /// What went wrong with the log (its report), if it is incomplete.
-    #[serde(skip)]
-    pub log_problem: Option<String>,
-}
-
-/// The log's keys of the `run` summary.
-#[derive(Debug, Clone, Default, PartialEq, Eq, Serialize)]
-pub struct LogFields {
-    /// Where the MCAP log is (`None` with `--no-log`).
-    pub log_path: Option<String>,
-    /// Records a paced run could not queue for the log (the queue was full).
-    pub log_dropped: u64,
-    /// Records lost to a write error.
-    pub log_lost: u64,
-}
-
-impl RunReport {
-    /// The report of a run.
-    pub fn new(summary: RunSummary) -> Self {
-        Self {
-            header: Header::new("run", SCHEMA_VERSION),
-            summary,
-            log: LogFields::default(),
-            warned_before_run: 0,
-            log_problem: None,
-        }
-    }
-}
+pub use studies::run::{LogFields, RunReport, SCHEMA_VERSION};
 
 /// What `absrig run` needs: the scenario (name or file), the controller flag, pacing, and
 /// where the trajectory and the log go.
@@ -261,16 +200,6 @@ pub fn check_figures(report: &RunReport) -> Result<(), NonFiniteFigures> {
     } else {
         Err(NonFiniteFigures(bad))
     }
-}
-
-/// The work budget of an open-loop run (`rig_loop::envelope::check_work`): refused above
-/// the limit, a warning on stderr above the warning level.
-pub fn check_work(scenario: &Scenario, per_tick_s: f64) -> anyhow::Result<()> {
-    let stop = scenario.stop_conditions();
-    if let Some(warning) = rig_loop::envelope::check_work(scenario, &stop, per_tick_s)? {
-        let _ = writeln!(io::stderr(), "warning: {warning}");
-    }
-    Ok(())
 }
 
 /// Create the `--csv` file (and its missing directories), naming the flag on failure.
