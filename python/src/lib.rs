@@ -3,8 +3,8 @@
 //! Thin wrappers over the workspace's crates, with nothing of pyo3 in them: a closed-loop
 //! run is `rig_loop::ClosedLoop` with an observer that gathers every column of
 //! `rig_loop::fields::FIELDS`, its summary is the `absrig run --json` report
-//! (`absrig::commands::run::RunReport`), the open-loop estimation is
-//! `absrig::commands::estimate::run_scenario`, the scorecard `absrig::commands::compare`, the
+//! (`studies::run::RunReport`), the open-loop estimation is `studies::estimate`, the
+//! scorecard `studies::compare`, the
 //! friction curve `lugre::steady_state_mu` and `lugre::find_peak`. The Python layer
 //! (`python/absrig/*.py`) checks argument types, broadcasts arrays and merges overrides; this
 //! module checks values again, so nothing invalid reaches the engine either way.
@@ -19,9 +19,6 @@ mod convert;
 mod failure;
 
 use abs_rt::controller::ControllerKind;
-use absrig::cli::{MeasureArg, ModelArg, SPEED_KMH_MAX, SPEED_KMH_MIN};
-use absrig::commands::estimate::EstimateSettings;
-use absrig::commands::run::RunReport;
 use lugre::{ALPHA_MAX, ALPHA_MIN, LugreParams, RoadPreset};
 use numpy::{PyArray1, PyReadonlyArray1};
 use pyo3::prelude::*;
@@ -29,6 +26,9 @@ use pyo3::types::{PyDict, PyList};
 use rig_loop::fields::{FIELDS, FieldType, Group};
 use rig_loop::{ClosedLoop, RunOptions};
 use rig_sim::{BUILTIN_SCENARIOS, Scenario};
+use studies::estimate::EstimateSettings;
+use studies::run::RunReport;
+use studies::{MeasureArg, ModelArg, SPEED_KMH_MAX, SPEED_KMH_MIN};
 
 use crate::columns::ColumnSink;
 use crate::convert::{scenario_spec, toml_table_to_py};
@@ -145,7 +145,7 @@ fn simulate<'py>(
 /// `[estimator]` table, else the defaults (both, lumped, 0.5).
 ///
 /// Returns `(columns, report, events, warnings)` as `simulate` does; the report is the
-/// `absrig estimate --json` object.
+/// `absrig estimate --json` object, the warnings those `absrig estimate` says on stderr.
 #[pyfunction]
 #[pyo3(signature = (scenario, duty, measure=None, model=None, initial_alpha=None))]
 fn estimate<'py>(
@@ -187,21 +187,18 @@ fn estimate<'py>(
                 .transpose()?,
         })
     })?;
-    let (report, sink) =
-        guarded_detached(py, move || {
-            let scenario = spec.resolve()?;
-            let (report, sink) =
-                absrig::commands::estimate::run_scenario(&scenario, &settings, || {
-                    Ok(ColumnSink::new())
-                })
-                .map_err(|e| Failure::Value(format!("{e:#}")))?;
-            let report = serde_json::to_string(&report)
-                .map_err(|e| Failure::Runtime(format!("the estimate's report: {e}")))?;
-            Ok((report, sink))
-        })?;
+    let (report, sink, warnings) = guarded_detached(py, move || {
+        let scenario = spec.resolve()?;
+        let mut sink = ColumnSink::new();
+        let report = studies::estimate::run_scenario(&scenario, &settings, &mut sink)
+            .map_err(|e| Failure::Value(studies::error_chain(&e)))?;
+        let json = serde_json::to_string(&report)
+            .map_err(|e| Failure::Runtime(format!("the estimate's report: {e}")))?;
+        Ok((json, sink, report.warnings))
+    })?;
     guarded(|| {
         let (columns, events) = sink.into_py(py)?;
-        Ok((columns, report, events, Vec::new()))
+        Ok((columns, report, events, warnings))
     })
 }
 
@@ -221,16 +218,16 @@ fn compare<'py>(py: Python<'py>, scenarios: Option<Vec<Bound<'py, PyAny>>>) -> P
     })?;
     let report = guarded_detached(py, move || {
         let report = match specs {
-            None => absrig::commands::compare::run_builtin(),
+            None => studies::compare::run_builtin(),
             Some(specs) => {
                 let scenarios = specs
                     .into_iter()
                     .map(ScenarioSpec::resolve)
                     .collect::<Result<Vec<_>, _>>()?;
-                absrig::commands::compare::run(&scenarios)
+                studies::compare::run(&scenarios, &studies::Contender::builtins())
             }
         }
-        .map_err(|e| Failure::Value(format!("{e:#}")))?;
+        .map_err(|e| Failure::Value(studies::error_chain(&e)))?;
         serde_json::to_string(&report)
             .map_err(|e| Failure::Runtime(format!("the scorecard's report: {e}")))
     })?;
@@ -337,7 +334,7 @@ fn steady_state_mu<'py>(
         let params = LugreParams::RIG;
         Ok((0..n)
             .map(|i| {
-                let v = at(&speed, i) * absrig::KMH_TO_M_S;
+                let v = at(&speed, i) * studies::KMH_TO_M_S;
                 lugre::steady_state_mu(&params, at(&alpha, i), at(&slip, i), v)
             })
             .collect::<Vec<f64>>())
@@ -366,7 +363,7 @@ fn peak<'py>(
         let mut slip = Vec::with_capacity(n);
         let mut mu = Vec::with_capacity(n);
         for i in 0..n {
-            let (a, v) = (at(&alpha, i), at(&speed, i) * absrig::KMH_TO_M_S);
+            let (a, v) = (at(&alpha, i), at(&speed, i) * studies::KMH_TO_M_S);
             let p = lugre::find_peak(&params, a, v).ok_or_else(|| {
                 Failure::Runtime(format!("the curve at alpha = {a} is not finite"))
             })?;
@@ -493,7 +490,7 @@ fn campaign_summary(
             .map_err(|e| Failure::Value(e.to_string()))?;
         let rows =
             campaign::rows_from_jsonl(&rows_jsonl).map_err(|e| Failure::Value(e.to_string()))?;
-        let report = absrig::commands::campaign::report(&spec, seed, rows);
+        let report = studies::campaign::report(&spec, seed, rows);
         serde_json::to_string(&report)
             .map_err(|e| Failure::Runtime(format!("the campaign's report: {e}")))
     })
@@ -511,8 +508,8 @@ fn _panic_for_tests(py: Python<'_>) -> PyResult<()> {
 /// The compiled half of the Python package `absrig`: thin wrappers over the Rust crates.
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add("VERSION", absrig::VERSION)?;
-    m.add("PERIOD_S", absrig::DEFAULT_CONTROL_PERIOD_S)?;
+    m.add("VERSION", studies::VERSION)?;
+    m.add("PERIOD_S", studies::DEFAULT_CONTROL_PERIOD_S)?;
     m.add("ALPHA_MIN", ALPHA_MIN)?;
     m.add("ALPHA_MAX", ALPHA_MAX)?;
     m.add("SPEED_KMH_MIN", SPEED_KMH_MIN)?;
