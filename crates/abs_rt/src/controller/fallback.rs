@@ -66,7 +66,8 @@ impl Core {
         reference: &SlipReference,
         out: Outputs,
     ) -> Outputs {
-        let ctx = self.law_context(est, reference, f64::NAN);
+        let tick = self.last_tick.unwrap_or(0);
+        let ctx = self.law_context(est, reference, tick, f64::NAN);
         let (mut schedule, mut integral) = (self.fallback_schedule, self.fallback_integral);
         let scheduling = schedule.schedule(&ctx);
         let cmd = lq_torque_nm(&ctx, &scheduling, self.fixed_gain, integral.value_s);

@@ -33,6 +33,8 @@ use rig_model::{BrakeActuator, RigMechanics};
 /// range and rate-limited (`ControllerParams::mu_rate_limit_per_s`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LawContext<'a> {
+    /// The tick of the inputs (`Inputs::tick`).
+    pub tick: u64,
     /// Control period T (s).
     pub period_s: f64,
     /// Braking ticks of this brake application, this one included (1 on the first).

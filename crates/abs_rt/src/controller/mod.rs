@@ -284,7 +284,8 @@ impl<L: SlipLaw> Controller<L> {
             phase: Phase::Braking,
             ..out
         };
-        let command = law.command(&core.law_context(&est, &reference, inputs.true_mu));
+        let ctx = core.law_context(&est, &reference, inputs.tick, inputs.true_mu);
+        let command = law.command(&ctx);
         core.apply_law(&est, &reference, &command, out)
     }
 }
@@ -349,10 +350,12 @@ impl Core {
         &'a self,
         est: &'a EstimatorOutput,
         reference: &SlipReference,
+        tick: u64,
         true_mu: f64,
     ) -> LawContext<'a> {
         let period_s = self.p.estimator.period_s;
         LawContext {
+            tick,
             period_s,
             braking_ticks: self.braking_ticks,
             time_since_onset_s: self.braking_ticks as f64 * period_s,
