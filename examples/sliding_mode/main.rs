@@ -39,7 +39,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     let spec = campaign::Spec::default_spec()?;
     let indices: Vec<u64> = (0..draws).collect();
-    let rows = campaign::run_indices_with(&spec, 1, &indices, 2, &[sliding], &|_| {})?;
+    let rows = campaign::run_indices_with(&spec, 1, &indices, 2, &[Contender::Law(sliding)], &|_| {})?;
     let summary = campaign::summarize(&spec.name, 1, &rows);
     println!("{}", serde_json::to_string_pretty(&summary)?);
     Ok(())

@@ -62,13 +62,13 @@ pub fn run_indices(
     run_indices_with(spec, seed, indices, jobs, &[], progress)
 }
 
-/// [`run_indices`] with user laws compared too ([`run_draw_with`]).
+/// [`run_indices`] with `extra` compared too ([`run_draw_with`]).
 pub fn run_indices_with(
     spec: &Spec,
     seed: u64,
     indices: &[u64],
     jobs: usize,
-    laws: &[rig_loop::LawFactory],
+    extra: &[rig_loop::Contender],
     progress: &(dyn Fn(&Row) + Sync),
 ) -> Result<Vec<Row>, CampaignError> {
     if jobs == 0 || jobs > MAX_JOBS {
@@ -87,7 +87,7 @@ pub fn run_indices_with(
         indices
             .par_iter()
             .map(|&index| {
-                let row = run_draw_with(spec, seed, index, laws);
+                let row = run_draw_with(spec, seed, index, extra);
                 progress(&row);
                 row
             })

@@ -6,7 +6,7 @@ use std::collections::BTreeMap;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
 use rig_loop::reachability::target_slip_reachability;
-use rig_loop::{ClosedLoop, Contender, LawFactory, Observer, RunOptions, RunSummary, TickRecord};
+use rig_loop::{ClosedLoop, Contender, Observer, RunOptions, RunSummary, TickRecord};
 use rig_sim::Scenario;
 use serde::{Deserialize, Serialize};
 
@@ -265,9 +265,10 @@ pub fn run_draw(spec: &Spec, seed: u64, index: u64) -> Row {
     run_draw_with(spec, seed, index, &[])
 }
 
-/// [`run_draw`] with user laws compared too: after the spec's controllers, before `oracle`
-/// and `none` (each law made fresh for its run; its row is named by its factory).
-pub fn run_draw_with(spec: &Spec, seed: u64, index: u64, laws: &[LawFactory]) -> Row {
+/// [`run_draw`] with `extra` compared too: after the spec's controllers, before `oracle` and
+/// `none` ([`Spec::contenders`]; a user law is made fresh for each run and its row named by
+/// its factory).
+pub fn run_draw_with(spec: &Spec, seed: u64, index: u64, extra: &[Contender]) -> Row {
     let draw = spec.draw(seed, index);
     let mut row = Row {
         run: index,
@@ -292,7 +293,7 @@ pub fn run_draw_with(spec: &Spec, seed: u64, index: u64, laws: &[LawFactory]) ->
     row.reachable = Some(target_slip_reachability(&scenario, target).reachable);
     row.road_changes = scenario.road.changes.len() as u64;
     row.results = spec
-        .contenders(laws)
+        .contenders(extra)
         .iter()
         .map(|c| run_controller(&scenario, c))
         .collect();

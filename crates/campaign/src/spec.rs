@@ -428,17 +428,22 @@ impl Spec {
         Ok(())
     }
 
-    /// Every controller a draw runs with `laws` compared too: the spec's, then the laws,
-    /// then `oracle` and `none` ([`Spec::all_kinds`]).
-    pub fn contenders(&self, laws: &[rig_loop::LawFactory]) -> Vec<rig_loop::Contender> {
-        let kinds = self.all_kinds();
-        let (compared, references) = kinds.split_at(self.controllers.len());
-        compared
+    /// Every controller a draw runs with `extra` compared too: the spec's, then `extra`,
+    /// then `oracle` and `none` (for the stop-distance ratios and the bound) unless among
+    /// them already.
+    pub fn contenders(&self, extra: &[rig_loop::Contender]) -> Vec<rig_loop::Contender> {
+        let mut all: Vec<rig_loop::Contender> = self
+            .controllers
             .iter()
             .map(|k| rig_loop::Contender::Builtin(*k))
-            .chain(laws.iter().cloned().map(rig_loop::Contender::Law))
-            .chain(references.iter().map(|k| rig_loop::Contender::Builtin(*k)))
-            .collect()
+            .chain(extra.iter().cloned())
+            .collect();
+        for k in [ControllerKind::Oracle, ControllerKind::None] {
+            if !all.iter().any(|c| c.kind() == Some(k)) {
+                all.push(rig_loop::Contender::Builtin(k));
+            }
+        }
+        all
     }
 
     /// Every controller a draw runs: the compared ones, then `oracle` and `none` (for the

@@ -114,10 +114,7 @@ impl Contender {
     /// The options of its run on `scenario` (as [`RunOptions::new`], with this built-in's
     /// kind; a user law gets the controller parameters of `gs`).
     pub fn options(&self, scenario: &Scenario) -> Result<RunOptions, SetupError> {
-        let options = RunOptions::with_controller(
-            scenario.clone(),
-            crate::config::controller_params(ControllerKind::GainScheduled, scenario)?,
-        );
+        let options = RunOptions::for_law(scenario.clone())?;
         match self {
             Self::Builtin(kind) => options.kind(*kind),
             Self::Law(_) => Ok(options),

@@ -42,6 +42,13 @@ impl RunOptions {
         Ok(Self::with_controller(scenario, params))
     }
 
+    /// The run of a user law on `scenario`: the controller around it configured as for `gs`
+    /// (for the rig, with the scenario's `[estimator]` overrides).
+    pub fn for_law(scenario: Scenario) -> Result<Self, SetupError> {
+        let params = controller_params(ControllerKind::GainScheduled, &scenario)?;
+        Ok(Self::with_controller(scenario, params))
+    }
+
     /// `scenario` run by a controller with exactly these parameters (nothing of the
     /// scenario's `controller` key or `[estimator]` table is applied).
     pub fn with_controller(scenario: Scenario, controller: ControllerParams) -> Self {

@@ -20,6 +20,7 @@
 
 pub mod campaign;
 pub mod compare;
+pub mod conformance;
 pub mod curves;
 pub mod estimate;
 pub mod log_info;

@@ -12,7 +12,9 @@
 
 use std::path::Path;
 
-use abs_rt::controller::{Controller, ControllerError, ControllerParams, Inputs};
+use abs_rt::controller::{
+    BrakeController, Controller, ControllerError, ControllerParams, Inputs, SlipLaw,
+};
 use rig_log::metadata::{keys, names};
 use rig_log::{FieldError, Log, LogError, LoggedChannel, decode_real, read_log};
 use rig_loop::TickRecord;
@@ -145,14 +147,32 @@ pub fn replay_file(path: &Path) -> Result<ReplayReport, ReplayError> {
     Ok(ReplayReport { file, ..outcome })
 }
 
-/// Replay a log read into memory (the file name left empty).
+/// Replay a log read into memory (the file name left empty) with the built-in controller
+/// of its parameters.
 pub fn replay_log(log: &Log) -> Result<ReplayReport, ReplayError> {
+    replay_controller(log, &mut Controller::new(logged_params(log)?)?)
+}
+
+/// Replay a log read into memory with `law` in the controller the log's parameters
+/// configure (a deterministic law replays its own run's outputs bit for bit).
+pub fn replay_log_with_law<L: SlipLaw>(log: &Log, law: L) -> Result<ReplayReport, ReplayError> {
+    replay_controller(log, &mut Controller::with_law(logged_params(log)?, law)?)
+}
+
+/// The controller's parameters a log holds.
+pub fn logged_params(log: &Log) -> Result<ControllerParams, ReplayError> {
     let params_json = log
         .metadata_value(names::CONTROLLER, keys::PARAMS_JSON)
         .ok_or(ReplayError::NoParams)?;
-    let params: ControllerParams =
-        serde_json::from_str(params_json).map_err(ReplayError::Params)?;
-    let mut controller = Controller::new(params)?;
+    serde_json::from_str(params_json).map_err(ReplayError::Params)
+}
+
+/// Replay a log with `controller` (reset first; left as the replay ends).
+pub fn replay_controller<C: BrakeController>(
+    log: &Log,
+    controller: &mut C,
+) -> Result<ReplayReport, ReplayError> {
+    controller.reset();
     let channel = |topic: &str| {
         log.channel(topic)
             .ok_or_else(|| ReplayError::NoChannel(topic.to_string()))
@@ -173,7 +193,7 @@ pub fn replay_log(log: &Log) -> Result<ReplayReport, ReplayError> {
             .metadata_value(names::RUN, keys::SCENARIO_NAME)
             .unwrap_or_default()
             .to_string(),
-        controller: params.kind.name().to_string(),
+        controller: controller.name().to_string(),
         finalized: log.finalized(),
         gain_table_matches: log.metadata_value(names::RUN, keys::GAIN_TABLE_FNV1A64)
             == Some(rig_log::metadata::gain_table_hash().as_str()),
@@ -190,7 +210,7 @@ pub fn replay_log(log: &Log) -> Result<ReplayReport, ReplayError> {
         if v["delivered"].as_bool() == Some(true) {
             let inputs = logged_inputs(v)?;
             record.outputs = controller.step(&inputs);
-            record.estimator = Some(*controller.estimator().last_output());
+            record.estimator = controller.last_estimate().copied();
             record.delivered = Some(inputs);
             report.steps += 1;
         } else {
