@@ -219,6 +219,9 @@ fn context<'a>(params: &'a ControllerParams, est: &'a EstimatorOutput, k: u64) -
     }
 }
 
+/// An edge input: its name, the estimate, and what changes in the context.
+type EdgeCase = (&'static str, EstimatorOutput, fn(&mut LawContext<'_>));
+
 /// The law's commands on edge inputs the controller can hand it.
 fn edge_checks(
     factory: &LawFactory,
@@ -233,7 +236,7 @@ fn edge_checks(
     standstill.slip = 0.0;
     let mut saturated = *base;
     saturated.state.brake_torque_nm = max_nm;
-    let cases: [(&str, EstimatorOutput, fn(&mut LawContext<'_>)); 4] = [
+    let cases: [EdgeCase; 4] = [
         ("edge: non-finite parts of the estimate", *base, |c| {
             c.mu_hat = f64::NAN;
             c.alpha_hat = f64::NAN;
