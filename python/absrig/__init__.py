@@ -5,7 +5,9 @@ every controller (:func:`simulate`), the open-loop road estimation (:func:`estim
 scorecard (:func:`compare`), robustness campaigns, on a Dask cluster if given one
 (:func:`campaign`), the LuGre friction curve (:func:`steady_state_mu`,
 :func:`peak_slip`), MCAP telemetry logs (:func:`read_log`) and the paper's figures
-(``python -m absrig.figures --out DIR``). Results are numpy arrays over 1 ms ticks, SI
+(``python -m absrig.figures --out DIR``), and your own controllers: any object with
+``command(obs)`` runs in the same controller, on the same rig, scorecard and campaign as the
+built-ins (:class:`SlipLaw`, :func:`check_law`, :func:`replay`). Results are numpy arrays over 1 ms ticks, SI
 units, and the summaries are the command line's ``--json`` reports.
 
 >>> import absrig
@@ -19,6 +21,7 @@ True
 from ._api import (
     Scorecard,
     compare,
+    replay,
     controllers,
     estimate,
     fields,
@@ -31,6 +34,7 @@ from ._api import (
     steady_state_mu,
 )
 from ._campaign import CampaignResult, campaign
+from ._law import LawCheck, Observation, SlipLaw, check_law
 from ._log import CHANNEL_TOPICS, EVENTS_TOPIC, Log, read_log
 from ._native import PERIOD_S, VERSION
 from ._result import Run
@@ -43,11 +47,15 @@ __all__ = [
     "CampaignResult",
     "EVENTS_TOPIC",
     "PERIOD_S",
+    "LawCheck",
     "Log",
+    "Observation",
     "Run",
     "Scorecard",
+    "SlipLaw",
     "__version__",
     "campaign",
+    "check_law",
     "compare",
     "controllers",
     "estimate",
@@ -56,6 +64,7 @@ __all__ = [
     "load_scenario",
     "peak_slip",
     "read_log",
+    "replay",
     "road_presets",
     "scenarios",
     "simulate",

@@ -125,14 +125,41 @@ def load_scenario(scenario: str | os.PathLike[str]) -> dict[str, Any]:
     return dict(_native.scenario_table(scenario))
 
 
-def simulate(scenario: ScenarioLike, controller: str | None = None, **overrides: Any) -> Run:
+def _controller_arg(name: str, value: object) -> Any:
+    """A controller argument as the native side takes it: ``None``, a name, or a law (any
+    object with a callable ``command``); a ``TypeError`` naming the argument otherwise."""
+    if value is None or isinstance(value, str):
+        return value
+    if callable(getattr(value, "command", None)):
+        return value
+    raise TypeError(
+        f"{name} = {_describe(value)}: expected a controller name ({', '.join(controllers())}) "
+        "or an object with a command(obs) method (absrig.SlipLaw)"
+    )
+
+
+def simulate(
+    scenario: ScenarioLike,
+    controller: Any = None,
+    *,
+    mcap: str | os.PathLike[str] | None = None,
+    realtime: bool = False,
+    **overrides: Any,
+) -> Run:
     """One closed-loop ABS stop of the simulated rig, as ``absrig run`` runs it.
 
     Args:
         scenario: a built-in name (:func:`scenarios`), a path to a scenario TOML file, or a
             dict with the TOML schema (``crates/rig_sim/src/scenario.rs``).
         controller: a name of :func:`controllers`; ``None`` takes the scenario's
-            ``controller`` key, else ``"gs"`` (as ``absrig run`` without ``--controller``).
+            ``controller`` key, else ``"gs"`` (as ``absrig run`` without ``--controller``);
+            or your own slip law: any object with ``command(obs) -> float`` (see
+            :class:`absrig.SlipLaw`), run by the same controller (estimator, supervision,
+            fallback, cut-off) on its braking ticks.
+        mcap: a path for the run's MCAP log (``None``: no log); ``summary["log_path"]``.
+        realtime: pace the run to the wall clock, one tick per 1 ms (as ``absrig run
+            --realtime``); ``summary["realtime"]["deadline_misses"]`` counts the ticks that
+            overran the period, a slow law's among them.
         **overrides: top-level keys of the scenario's TOML table, merged into it nested as
             in TOML: ``initial_speed_kmh=40`` (km/h), ``road={"initial_alpha": 1.0}``,
             ``stop={"speed_kmh": 20}``, ``plant={"rig": {"upper_inertia_kg_m2": 0.008}}``
@@ -148,12 +175,22 @@ def simulate(scenario: ScenarioLike, controller: str | None = None, **overrides:
         TypeError: an argument or a scenario value of the wrong type.
         ValueError: an unknown scenario or controller, a value out of range (NaN included),
             an unknown scenario key; the message names it and the value.
+        Exception: whatever a law's ``command`` or ``reset`` raised, with a note naming the
+            tick and the time: the run stops after that tick (the log, if any, is complete
+            up to it and readable).
 
-    The GIL is released while the rig runs, so threads run simulations in parallel.
+    The GIL is released while the rig runs (a Python law takes it for each call), so
+    threads run simulations in parallel.
     """
     spec = _scenario_spec(scenario, overrides)
-    controller = _optional_str("controller", controller)
-    columns, report, events, warnings = _native.simulate(spec, controller)
+    controller = _controller_arg("controller", controller)
+    if mcap is not None:
+        if not isinstance(mcap, (str, os.PathLike)):
+            raise TypeError(f"mcap = {_describe(mcap)}: expected a path or None")
+        mcap = os.fspath(mcap)
+    if not isinstance(realtime, bool):
+        raise TypeError(f"realtime = {_describe(realtime)}: expected a bool")
+    columns, report, events, warnings = _native.simulate(spec, controller, mcap, realtime)
     return Run(columns, json.loads(report), list(events), list(warnings))
 
 
@@ -225,11 +262,30 @@ class Scorecard(list):  # type: ignore[type-arg]
 _HEADER_KEYS = ("version", "schema_version", "schema_minor", "command")
 
 
-def compare(scenarios: Sequence[ScenarioLike] | None = None) -> Scorecard:
+def _controller_list(controllers: Sequence[Any] | None) -> list[Any] | None:
+    if controllers is None:
+        return None
+    if isinstance(controllers, (str, bytes)) or not isinstance(controllers, Sequence):
+        raise TypeError(
+            f"controllers = {_describe(controllers)}: expected a list of controller names "
+            "and laws, or None"
+        )
+    return [_controller_arg(f"controllers[{i}]", c) for i, c in enumerate(controllers)]
+
+
+def compare(
+    scenarios: Sequence[ScenarioLike] | None = None,
+    controllers: Sequence[Any] | None = None,
+) -> Scorecard:
     """Every controller on every built-in scenario (or on the scenarios given: names, paths
-    or dicts), as ``absrig compare`` scores them. Takes a few seconds; the GIL is released
+    or dicts), as ``absrig compare`` scores them. ``controllers``: names and your own laws
+    mixed (``None``: the six built-ins); a law is copied (``copy.deepcopy``) for each run.
+    Each row has ``rank`` (1 = the smallest slip RMSE among the supervised laws on the
+    estimated friction; ``None`` where the scorecard does not rank, e.g. on ``dry`` where
+    the target slip is out of the brake's reach). Takes a few seconds; the GIL is released
     meanwhile. Returns a :class:`Scorecard` (a list of dicts; ``to_dataframe()`` if pandas
     is installed)."""
+    laws = _controller_list(controllers)
     specs = None
     if scenarios is not None:
         if isinstance(scenarios, (str, bytes, Mapping, os.PathLike)):
@@ -237,23 +293,40 @@ def compare(scenarios: Sequence[ScenarioLike] | None = None) -> Scorecard:
                 f"scenarios = {_describe(scenarios)}: expected a list of scenarios or None"
             )
         specs = [_scenario_spec(s, {}, name=f"scenarios[{i}]") for i, s in enumerate(scenarios)]
-    report = json.loads(_native.compare(specs))
+    report = json.loads(_native.compare(specs, laws))
     rows = Scorecard()
     for score in report["scenarios"]:
         ideal = score["ideal_stop_distance_m"]
-        for run in score["runs"]:
+        for run, ranked in zip(score["runs"], score["ranking"]):
             row: dict[str, Any] = {
                 "scenario": score["scenario"],
                 "controller": run["controller"],
                 "ideal_stop_distance_m": ideal,
                 "vs_ideal": run["stop_distance_m"] / ideal - 1.0,
                 "reachable": score["reachability"]["reachable"],
+                "rank": ranked["rank"],
             }
             row.update((k, v) for k, v in run.items() if k not in _HEADER_KEYS and k not in row)
             rows.append(row)
     rows.checks = report["checks"]
     rows.report = report
     return rows
+
+
+def replay(path: str | os.PathLike[str], controller: Any = None) -> dict[str, Any]:
+    """Re-run a controller on the inputs an MCAP log holds (the samples as they reached the
+    controller) and compare every output the log holds, bit for bit, as ``absrig replay``
+    does. ``controller``: ``None`` for the built-in the log was run with, or your law (its
+    run in the controller the log's parameters configure; a deterministic law reproduces
+    its own run's outputs).
+
+    Returns the dict of ``absrig replay --json``: ``steps`` (controller steps replayed),
+    ``compared`` (values), ``mismatches`` and ``first_mismatch`` (``{tick, channel, field,
+    logged, replayed}`` or ``None``)."""
+    if not isinstance(path, (str, os.PathLike)):
+        raise TypeError(f"path = {_describe(path)}: expected a path")
+    law = _controller_arg("controller", controller)
+    return dict(json.loads(_native.replay(os.fspath(path), law)))
 
 
 def _real_array(name: str, value: object) -> npt.NDArray[np.float64]:

@@ -60,10 +60,37 @@ def _whole(name: str, value: object, lo: int, hi: int) -> int:
     return value
 
 
-def _run_chunk(spec_text: str, origin: str, seed: int, indices: list[int], jobs: int) -> str:
-    """One chunk of run indices, in Rust (the GIL released): its rows as JSON lines. A
-    module-level function, so that Dask ships it to the workers by reference."""
-    return _native.campaign_rows(spec_text, origin, seed, indices, jobs)
+def _run_chunk(
+    spec_text: str,
+    origin: str,
+    seed: int,
+    indices: list[int],
+    jobs: int,
+    controllers: list[Any] | None = None,
+) -> str:
+    """One chunk of run indices, in Rust (the GIL released but for a Python law's calls):
+    its rows as JSON lines. A module-level function, so that Dask ships it to the workers by
+    reference (and the laws in ``controllers`` by pickle)."""
+    return _native.campaign_rows(spec_text, origin, seed, indices, jobs, controllers)
+
+
+def _picklable(controllers: list[Any]) -> None:
+    """Every law of a Dask campaign travels to the workers by pickle (cloudpickle, as Dask
+    sends it): a ``TypeError`` names the one that does not."""
+    try:
+        import cloudpickle as pickler
+    except ImportError:  # pragma: no cover - distributed depends on cloudpickle
+        import pickle as pickler
+    for i, law in enumerate(controllers):
+        if isinstance(law, str):
+            continue
+        try:
+            pickler.dumps(law)
+        except Exception as e:
+            raise TypeError(
+                f"controllers[{i}] = {law!r} ({type(law).__name__}): a law in a Dask campaign "
+                f"must be picklable, to reach the workers: {type(e).__name__}: {e}"
+            ) from e
 
 
 def campaign(
@@ -74,6 +101,7 @@ def campaign(
     *,
     chunk_size: int | None = None,
     jobs: int = 1,
+    controllers: Any = None,
 ) -> CampaignResult:
     """Run ``runs`` randomized closed-loop stops (run indices ``0 .. runs - 1``) of the
     campaign ``spec`` with seed ``seed``; the same rows and summary as
@@ -84,8 +112,16 @@ def campaign(
     ``distributed.Client``; the indices go to it in chunks of ``chunk_size`` runs (default:
     about four chunks per worker thread, at most 1000 runs each), each chunk one task.
     ``None`` runs the chunks in this process. ``jobs``: threads per chunk (Rust's own pool,
-    1 by default: Dask gives the parallelism).
+    1 by default: Dask gives the parallelism). ``controllers``: the controllers compared,
+    names and your own laws mixed, in place of the spec's (``oracle`` and ``none`` run on
+    every draw all the same, for the ratios); each law is copied (``copy.deepcopy``) for each
+    run, and must be picklable to go to a cluster.
     """
+    from ._api import _controller_list
+
+    laws = _controller_list(controllers)
+    if client is not None and laws is not None:
+        _picklable(laws)
     runs = _whole("runs", runs, 1, 10**9)
     seed = _whole("seed", seed, 0, 2**64 - 1)
     jobs = _whole("jobs", jobs, 1, 1024)
@@ -98,7 +134,7 @@ def campaign(
     chunk_size = _whole("chunk_size", chunk_size, 1, 10**9)
     chunks = [list(range(i, min(i + chunk_size, runs))) for i in range(0, runs, chunk_size)]
     if client is None:
-        parts = [_run_chunk(text, origin, seed, c, jobs) for c in chunks]
+        parts = [_run_chunk(text, origin, seed, c, jobs, laws) for c in chunks]
     else:
         futures = client.map(
             _run_chunk,
@@ -107,6 +143,7 @@ def campaign(
             [seed] * len(chunks),
             chunks,
             [jobs] * len(chunks),
+            [laws] * len(chunks),
             pure=False,
         )
         parts = client.gather(futures)

@@ -159,6 +159,8 @@ class Run:
     """released below the cut-off speed [1] (abs/control)."""
     gain_held: BoolArray
     """the schedule failed: last gain held [1] (abs/control)."""
+    law_invalid: BoolArray
+    """the law's command was invalid: the safe action ran [1] (abs/control)."""
     fault: BoolArray
     """any fault flag (Flags::fault) [1] (abs/control)."""
     theta1: Float64Array

@@ -15,22 +15,22 @@
 #![deny(missing_docs)]
 
 mod columns;
+mod contenders;
 mod convert;
 mod failure;
+mod law;
 
-use abs_rt::controller::ControllerKind;
 use lugre::{ALPHA_MAX, ALPHA_MIN, LugreParams, RoadPreset};
 use numpy::{PyArray1, PyReadonlyArray1};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use rig_loop::fields::{FIELDS, FieldType, Group};
-use rig_loop::{ClosedLoop, RunOptions};
 use rig_sim::{BUILTIN_SCENARIOS, Scenario};
 use studies::estimate::EstimateSettings;
-use studies::run::RunReport;
 use studies::{MeasureArg, ModelArg, SPEED_KMH_MAX, SPEED_KMH_MIN};
 
 use crate::columns::ColumnSink;
+use crate::contenders::ControllerArg;
 use crate::convert::{scenario_spec, toml_table_to_py};
 use crate::failure::{Failure, guarded, guarded_detached};
 
@@ -86,17 +86,6 @@ fn in_range(name: &str, value: f64, lo: f64, hi: f64) -> Result<f64, Failure> {
     }
 }
 
-/// A known controller name, else a `ValueError` listing them.
-fn controller_name(name: Option<String>) -> Result<Option<String>, Failure> {
-    match name {
-        Some(n) if ControllerKind::from_name(&n).is_none() => Err(Failure::Value(format!(
-            "controller = {n:?}: unknown controller (use one of {})",
-            rig_loop::config::controller_names().join(", ")
-        ))),
-        other => Ok(other),
-    }
-}
-
 /// What a run hands back to Python: the columns, the report (JSON text, exactly as the
 /// command line prints it with `--json`), the events, the warnings.
 type RunOutput<'py> = (Bound<'py, PyDict>, String, Bound<'py, PyList>, Vec<String>);
@@ -104,33 +93,47 @@ type RunOutput<'py> = (Bound<'py, PyDict>, String, Bound<'py, PyList>, Vec<Strin
 /// Run one closed-loop stop, as `absrig run` does, and gather every telemetry column.
 ///
 /// `scenario`: a built-in name, a TOML path or a dict with the TOML schema; `controller`:
-/// a controller name, or `None` for the scenario's `controller` key, else `gs`.
+/// a controller name, `None` for the scenario's `controller` key, else `gs`, or a Python law
+/// (an object with `command(obs)`, module `law`); `mcap`: a path for the run's MCAP log;
+/// `realtime`: pace the run to the wall clock (the summary's `realtime` counts the deadline
+/// misses, a law that overruns the period among them).
 ///
 /// Returns `(columns, summary, events, warnings)`: a dict of 1-D numpy arrays, one per field
-/// of `fields()` (one element per 1 ms tick), the `absrig run --json` report as a dict, the
-/// run's events (dicts), and the caveats found before the run. The report is the JSON text
-/// of `absrig run --json` (`json.loads` gives the dict, keys in the command line's order).
+/// of `fields()` (one element per 1 ms tick), the `absrig run --json` report as JSON text,
+/// the run's events (dicts), and the caveats found before the run. An exception raised by a
+/// law stops the run after its tick (the log finished) and is raised here with a note naming
+/// the tick.
 #[pyfunction]
-#[pyo3(signature = (scenario, controller=None))]
+#[pyo3(signature = (scenario, controller=None, mcap=None, realtime=false))]
 fn simulate<'py>(
     py: Python<'py>,
     scenario: &Bound<'py, PyAny>,
-    controller: Option<String>,
+    controller: Option<&Bound<'py, PyAny>>,
+    mcap: Option<std::path::PathBuf>,
+    realtime: bool,
 ) -> PyResult<RunOutput<'py>> {
     let spec = guarded(|| scenario_spec(scenario))?;
-    let controller = controller_name(controller)?;
-    let (report, sink, warnings) = guarded_detached(py, move || {
+    let controller = guarded(|| ControllerArg::of(controller, "controller"))?;
+    let origin = match &spec {
+        ScenarioSpec::Name(n) => Some(n.clone()),
+        ScenarioSpec::Table(_) => None,
+    };
+    let pacing = if realtime {
+        rig_loop::Pacing::WallClock
+    } else {
+        rig_loop::Pacing::AsFastAsPossible
+    };
+    let (report, sink, warnings, failure) = guarded_detached(py, move || {
         let scenario = spec.resolve()?;
-        let options = RunOptions::from_scenario(scenario, controller.as_deref())
-            .map_err(|e| Failure::Value(e.to_string()))?;
-        let mut engine = ClosedLoop::new(options).map_err(|e| Failure::Value(e.to_string()))?;
-        let warnings = engine.warnings().to_vec();
-        let mut sink = ColumnSink::new();
-        let summary = engine.run(&mut sink);
-        let report = serde_json::to_string(&RunReport::new(summary))
+        let log = mcap.map(|path| contenders::LogRequest { path, origin });
+        let (report, sink, warnings, failure) = contenders::run(scenario, controller, pacing, log)?;
+        let report = serde_json::to_string(&report)
             .map_err(|e| Failure::Runtime(format!("the run's report: {e}")))?;
-        Ok((report, sink, warnings))
+        Ok((report, sink, warnings, failure))
     })?;
+    if let Some(e) = failure {
+        return Err(e);
+    }
     guarded(|| {
         let (columns, events) = sink.into_py(py)?;
         Ok((columns, report, events, warnings))
@@ -203,10 +206,15 @@ fn estimate<'py>(
 }
 
 /// The scorecard of `absrig compare --json` (JSON text): every controller on each scenario
-/// (a list of names, paths or dicts; `None` for the five built-in scenarios).
+/// (a list of names, paths or dicts; `None` for the five built-in scenarios). `controllers`:
+/// names and Python laws mixed (`None`: the six built-ins); each law is copied for each run.
 #[pyfunction]
-#[pyo3(signature = (scenarios=None))]
-fn compare<'py>(py: Python<'py>, scenarios: Option<Vec<Bound<'py, PyAny>>>) -> PyResult<String> {
+#[pyo3(signature = (scenarios=None, controllers=None))]
+fn compare<'py>(
+    py: Python<'py>,
+    scenarios: Option<Vec<Bound<'py, PyAny>>>,
+    controllers: Option<Vec<Bound<'py, PyAny>>>,
+) -> PyResult<String> {
     let specs = guarded(|| {
         scenarios
             .map(|list| {
@@ -216,21 +224,125 @@ fn compare<'py>(py: Python<'py>, scenarios: Option<Vec<Bound<'py, PyAny>>>) -> P
             })
             .transpose()
     })?;
+    let failures = law::FailureSlot::default();
+    let contenders = guarded(|| contender_list(py, controllers.as_deref(), &failures))?;
     let report = guarded_detached(py, move || {
-        let report = match specs {
-            None => studies::compare::run_builtin(),
-            Some(specs) => {
-                let scenarios = specs
-                    .into_iter()
-                    .map(ScenarioSpec::resolve)
-                    .collect::<Result<Vec<_>, _>>()?;
-                studies::compare::run(&scenarios, &studies::Contender::builtins())
-            }
-        }
-        .map_err(|e| Failure::Value(studies::error_chain(&e)))?;
+        let scenarios = match specs {
+            None => studies::compare::builtin_scenarios(),
+            Some(specs) => specs
+                .into_iter()
+                .map(ScenarioSpec::resolve)
+                .collect::<Result<Vec<_>, _>>()?,
+        };
+        let contenders = contenders.unwrap_or_else(studies::Contender::builtins);
+        let report = studies::compare::run(&scenarios, &contenders)
+            .map_err(|e| Failure::Value(studies::error_chain(&e)))?;
         serde_json::to_string(&report)
             .map_err(|e| Failure::Runtime(format!("the scorecard's report: {e}")))
     })?;
+    raise_first(&failures)?;
+    Ok(report)
+}
+
+/// The contenders of a `controllers` list (names and laws), `None` for `None`.
+fn contender_list(
+    py: Python<'_>,
+    controllers: Option<&[Bound<'_, PyAny>]>,
+    failures: &law::FailureSlot,
+) -> Result<Option<Vec<studies::Contender>>, Failure> {
+    controllers
+        .map(|list| {
+            list.iter()
+                .enumerate()
+                .map(|(i, c)| {
+                    ControllerArg::of(Some(c), &format!("controllers[{i}]"))?
+                        .contender(py, failures)
+                })
+                .collect::<Result<Vec<_>, _>>()
+        })
+        .transpose()
+}
+
+/// The first exception a law's copies raised, raised here.
+fn raise_first(failures: &law::FailureSlot) -> PyResult<()> {
+    let first = failures
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner)
+        .take();
+    first.map_or(Ok(()), Err)
+}
+
+/// The conformance check of a Python law (`studies::conformance`): the report as JSON text.
+/// The law is copied (`copy.deepcopy`) for each run and each check.
+#[pyfunction]
+fn check_law<'py>(py: Python<'py>, law: &Bound<'py, PyAny>) -> PyResult<String> {
+    let failures = law::FailureSlot::default();
+    let contender = guarded(|| ControllerArg::of(Some(law), "law")?.contender(py, &failures))?;
+    let report = guarded_detached(py, move || {
+        let studies::Contender::Law(factory) = contender else {
+            return Err(Failure::Value(
+                "law: a built-in's name; the conformance check takes a law object".into(),
+            ));
+        };
+        let report =
+            studies::conformance::check_law(&factory).map_err(|e| Failure::Value(e.to_string()))?;
+        serde_json::to_string(&report)
+            .map_err(|e| Failure::Runtime(format!("the conformance report: {e}")))
+    })?;
+    raise_first(&failures)?;
+    Ok(report)
+}
+
+/// Re-run a controller on the inputs an MCAP log holds and compare every output it holds,
+/// bit for bit (`absrig replay FILE`): the report as JSON text. `controller`: `None` for
+/// the built-in of the log's parameters, or a Python law (run in the controller the log's
+/// parameters configure).
+#[pyfunction]
+#[pyo3(signature = (path, controller=None))]
+fn replay<'py>(
+    py: Python<'py>,
+    path: std::path::PathBuf,
+    controller: Option<&Bound<'py, PyAny>>,
+) -> PyResult<String> {
+    let controller = guarded(|| ControllerArg::of(controller, "controller"))?;
+    let (report, failure) = guarded_detached(py, move || {
+        let file = path.display().to_string();
+        let log = rig_log::read_log(&path)
+            .map_err(|e| Failure::Value(format!("path = {file:?}: {e}")))?;
+        let in_file = |e: studies::replay::ReplayError| {
+            Failure::Value(format!("path = {file:?}: {}", studies::error_chain(&e)))
+        };
+        let (report, failure) = match controller {
+            ControllerArg::Name(None) => {
+                (studies::replay::replay_log(&log).map_err(in_file)?, None)
+            }
+            ControllerArg::Name(Some(name)) => {
+                return Err(Failure::Value(format!(
+                    "controller = {name:?}: a log replays with the built-in it was run with \
+                     (controller=None) or with a Python law"
+                )));
+            }
+            ControllerArg::Law(law, spec) => {
+                let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+                let params = studies::replay::logged_params(&log).map_err(in_file)?;
+                let mut controller = abs_rt::controller::Controller::with_law(
+                    params,
+                    law::PyLaw::new(law, spec, stop),
+                )
+                .map_err(|e| Failure::Value(format!("path = {file:?}: {e}")))?;
+                let report =
+                    studies::replay::replay_controller(&log, &mut controller).map_err(in_file)?;
+                (report, controller.law_mut().take_failure())
+            }
+        };
+        let report = studies::replay::ReplayReport { file, ..report };
+        let text = serde_json::to_string(&report)
+            .map_err(|e| Failure::Runtime(format!("the replay's report: {e}")))?;
+        Ok((text, failure))
+    })?;
+    if let Some(e) = failure {
+        return Err(e);
+    }
     Ok(report)
 }
 
@@ -455,24 +567,38 @@ fn campaign_spec(py: Python<'_>, path: Option<String>) -> PyResult<(String, Stri
 
 /// Run `indices` of the campaign of the spec `spec_text` (from `origin`) with seed `seed`
 /// on `jobs` threads, the GIL released. Returns the rows as JSON lines, each exactly the
-/// line of `absrig campaign --out DIR`'s `rows.jsonl` for that run.
+/// line of `absrig campaign --out DIR`'s `rows.jsonl` for that run. `controllers`: names
+/// and Python laws mixed, compared in place of the spec's (`None`: the spec's); each law is
+/// copied for each run.
 #[pyfunction]
-#[pyo3(signature = (spec_text, origin, seed, indices, jobs=1))]
-fn campaign_rows(
-    py: Python<'_>,
+#[pyo3(signature = (spec_text, origin, seed, indices, jobs=1, controllers=None))]
+fn campaign_rows<'py>(
+    py: Python<'py>,
     spec_text: String,
     origin: String,
     seed: u64,
     indices: Vec<u64>,
     jobs: usize,
+    controllers: Option<Vec<Bound<'py, PyAny>>>,
 ) -> PyResult<String> {
-    guarded_detached(py, move || {
-        let spec = campaign::Spec::parse(&spec_text, &origin)
+    let failures = law::FailureSlot::default();
+    let contenders = guarded(|| contender_list(py, controllers.as_deref(), &failures))?;
+    let rows = guarded_detached(py, move || {
+        let mut spec = campaign::Spec::parse(&spec_text, &origin)
             .map_err(|e| Failure::Value(e.to_string()))?;
-        let rows = campaign::run_indices(&spec, seed, &indices, jobs, &|_| {})
+        let extra = match contenders {
+            Some(list) => {
+                spec.controllers.clear();
+                list
+            }
+            None => Vec::new(),
+        };
+        let rows = campaign::run_indices_with(&spec, seed, &indices, jobs, &extra, &|_| {})
             .map_err(|e| Failure::Value(e.to_string()))?;
         Ok(campaign::rows_jsonl(&rows))
-    })
+    })?;
+    raise_first(&failures)?;
+    Ok(rows)
 }
 
 /// The summary of rows (JSON lines, any order) of the campaign of `spec_text` with seed
@@ -517,6 +643,9 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
     m.add_function(wrap_pyfunction!(estimate, m)?)?;
     m.add_function(wrap_pyfunction!(compare, m)?)?;
+    m.add_function(wrap_pyfunction!(replay, m)?)?;
+    m.add_function(wrap_pyfunction!(check_law, m)?)?;
+    m.add_class::<law::Observation>()?;
     m.add_function(wrap_pyfunction!(scenario_table, m)?)?;
     m.add_function(wrap_pyfunction!(friction_params, m)?)?;
     m.add_function(wrap_pyfunction!(steady_state_mu, m)?)?;
@@ -536,6 +665,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use rig_loop::{ClosedLoop, RunOptions};
 
     #[test]
     fn ranges_name_the_argument_and_the_value() {
@@ -560,15 +690,6 @@ mod tests {
             panic!("lengths 2 and 3 accepted")
         };
         assert!(m.contains("alpha: length 2"), "{m}");
-    }
-
-    #[test]
-    fn controllers_are_checked_by_name() {
-        assert!(controller_name(Some("pi".into())).is_ok());
-        assert!(controller_name(None).is_ok());
-        assert!(
-            matches!(controller_name(Some("fuzzy".into())), Err(Failure::Value(m)) if m.contains("\"fuzzy\""))
-        );
     }
 
     #[test]

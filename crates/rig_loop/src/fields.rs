@@ -579,6 +579,12 @@ pub static FIELDS: &[Field] = &[
         "the schedule failed: last gain held",
         |r| r.outputs.flags.gain_held,
     ),
+    flag(
+        "law_invalid",
+        Control,
+        "the law's command was invalid: the safe action ran",
+        |r| r.outputs.flags.law_invalid,
+    ),
     flag("fault", Control, "any fault flag (Flags::fault)", |r| {
         r.outputs.flags.fault()
     }),
