@@ -4,7 +4,9 @@
 //! sliding-mode law brakes every built-in scenario without locking.
 
 #[path = "../examples/sliding_mode/law.rs"]
-mod sliding_mode;
+mod law;
+#[path = "../examples/sliding_mode/report.rs"]
+mod report;
 
 use abs_rt::controller::torque_law::{
     LqSchedule, OnsetGovernor, SlipIntegral, SlipRiseGuard, lq_torque_nm, vertex_gain,
@@ -134,7 +136,7 @@ fn a_non_finite_command_gets_the_safe_action_counted_and_the_run_completes() {
 fn the_sliding_mode_example_law_stops_every_scenario_without_locking() {
     for name in BUILTIN_SCENARIOS {
         let options = RunOptions::new(Scenario::builtin(name).unwrap()).unwrap();
-        let s = ClosedLoop::with_law(options, sliding_mode::SlidingMode::default())
+        let s = ClosedLoop::with_law(options, law::SlidingMode::default())
             .unwrap()
             .run(&mut ());
         assert_eq!(s.controller, "sliding-mode");
@@ -143,4 +145,25 @@ fn the_sliding_mode_example_law_stops_every_scenario_without_locking() {
         assert_eq!(s.law_invalid_ticks, 0, "{name}");
         assert!(s.supervised);
     }
+}
+
+#[test]
+fn the_sliding_mode_example_prints_the_scorecard_and_the_campaign() {
+    let mut out = Vec::new();
+    report::print(&mut out, 20).unwrap();
+    let text = String::from_utf8(out).unwrap();
+    for scenario in BUILTIN_SCENARIOS {
+        assert!(
+            text.contains(&format!("| {scenario} | sliding-mode | ")),
+            "{scenario}:\n{text}"
+        );
+    }
+    assert!(text.contains("| dry | not ranked"), "{text}");
+    let wet = text
+        .lines()
+        .find(|l| l.starts_with("| wet | 1 gs"))
+        .unwrap();
+    assert!(wet.contains("sliding-mode"), "{wet}");
+    assert!(text.contains("Campaign: 20 draws"), "{text}");
+    assert!(text.contains("| sliding-mode | 20 | "), "{text}");
 }
