@@ -62,6 +62,33 @@ impl ClosedLoop<Direct> {
 impl<S: SlipLaw> ClosedLoop<Direct, Controller<S>> {
     /// A run of `options` whose controller runs `law` on its braking ticks (everything else
     /// as [`ClosedLoop::new`]: `options.controller` configures the controller around it).
+    ///
+    /// ```
+    /// use abs_rt::controller::{LawContext, LawOutput, SlipLaw};
+    /// use rig_loop::{ClosedLoop, RunOptions};
+    ///
+    /// /// A constant brake torque, below the largest.
+    /// struct HoldTorque(f64);
+    ///
+    /// impl SlipLaw for HoldTorque {
+    ///     fn name(&self) -> &str {
+    ///         "hold"
+    ///     }
+    ///     fn reset(&mut self) {}
+    ///     fn command(&mut self, ctx: &LawContext<'_>) -> LawOutput {
+    ///         LawOutput::torque(self.0.min(ctx.max_torque_nm()))
+    ///     }
+    /// }
+    ///
+    /// # fn main() -> Result<(), Box<dyn std::error::Error>> {
+    /// let scenario = rig_sim::Scenario::resolve("wet")?;
+    /// let summary = ClosedLoop::with_law(RunOptions::for_law(scenario)?, HoldTorque(3.0))?
+    ///     .run(&mut ());
+    /// assert_eq!(summary.controller, "hold");
+    /// assert!(summary.supervised && summary.law_invalid_ticks == 0);
+    /// # Ok(())
+    /// # }
+    /// ```
     pub fn with_law(options: RunOptions, law: S) -> Result<Self, SetupError> {
         options.scenario.validate()?;
         let controller = Controller::with_law(options.controller, law)?;
