@@ -167,3 +167,42 @@ fn the_sliding_mode_example_prints_the_scorecard_and_the_campaign() {
     assert!(text.contains("Campaign: 20 draws"), "{text}");
     assert!(text.contains("| sliding-mode | 20 | "), "{text}");
 }
+
+#[test]
+fn the_sliding_mode_example_law_passes_the_conformance_check() {
+    let factory = rig_loop::LawFactory::new("sliding-mode", law::SlidingMode::default);
+    let report = studies::conformance::check_law(&factory).unwrap();
+    assert!(report.passed(), "{:#?}", report.checks);
+    assert_eq!(report.law, "sliding-mode");
+}
+
+/// Releases the brake after 0.2 s: a law's own choice, named in the summary.
+struct LetsGo;
+
+impl SlipLaw for LetsGo {
+    fn name(&self) -> &str {
+        "lets-go"
+    }
+    fn reset(&mut self) {}
+    fn command(&mut self, ctx: &LawContext<'_>) -> LawOutput {
+        LawOutput::torque(if ctx.time_since_onset_s < 0.2 {
+            3.0
+        } else {
+            0.0
+        })
+    }
+}
+
+#[test]
+fn a_law_that_coasts_is_counted_and_named_in_the_summary() {
+    let options = RunOptions::for_law(Scenario::builtin("wet").unwrap()).unwrap();
+    let s = ClosedLoop::with_law(options, LetsGo).unwrap().run(&mut ());
+    assert!(s.longest_release_s >= rig_loop::metrics::COAST_S, "{s:?}");
+    assert!(
+        s.warnings
+            .iter()
+            .any(|w| w.starts_with("coasting: lets-go released the brake")),
+        "{:?}",
+        s.warnings
+    );
+}

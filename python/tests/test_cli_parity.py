@@ -131,3 +131,18 @@ def test_compare_equals_absrig_compare(cli: Cli) -> None:
 
 def test_version_is_the_binary_version(cli: Cli) -> None:
     assert cli.run("--version").stdout.split() == ["absrig", absrig.__version__]
+
+
+def test_estimate_returns_the_warnings_absrig_estimate_prints(cli: Cli, tmp_path: Path) -> None:
+    # a stop of a few seconds whose 600 s time limit of 300 sub-steps a tick would take
+    # over a minute: the work budget's warning, on stderr for the command line
+    scenario = tmp_path / "long.toml"
+    scenario.write_text(
+        'name = "long"\n[road]\ninitial_alpha = 1.0\n[stop]\ntime_limit_s = 600\n'
+        "[plant]\nsubsteps = 300\n"
+    )
+    done = cli.run("estimate", "--scenario", str(scenario), "--duty", "0.44", "--json")
+    printed = [line.removeprefix("warning: ") for line in done.stderr.splitlines()]
+    assert printed and all("time_limit_s = 600" in w for w in printed), done.stderr
+    run = absrig.estimate(scenario, 0.44)
+    assert run.warnings == printed

@@ -190,6 +190,7 @@ impl RunMetrics {
                 .iter()
                 .cloned()
                 .chain(self.unreached_changes(&t))
+                .chain(self.coasting())
                 .collect(),
         }
     }
@@ -228,6 +229,19 @@ impl RunMetrics {
             realtime,
             warnings: self.warnings.clone(),
         }
+    }
+
+    /// The brake released for good under the request ([`COAST_S`] or more): the law's
+    /// choice, named.
+    fn coasting(&self) -> Option<String> {
+        let released_s = self.longest_release as f64 * self.period_s;
+        (released_s >= COAST_S - 1e-9).then(|| {
+            format!(
+                "coasting: {} released the brake for {released_s:.3} s under the brake request \
+                 while the road moved (longest_release_s; {COAST_S} s counts as coasting)",
+                self.controller
+            )
+        })
     }
 
     /// The scenario's road changes that the run never reached (scheduled after its stop).
