@@ -18,10 +18,42 @@ ALPHA_MAX: float
 SPEED_KMH_MIN: float
 SPEED_KMH_MAX: float
 
+class Observation:
+    """What a Python slip law sees on a braking tick (SI units)."""
+
+    tick: int
+    time_s: float
+    period_s: float
+    braking_ticks: int
+    time_since_onset_s: float
+    slip_hat: float
+    slip_ref: float
+    target_slip: float
+    ramp: float
+    est_upper_omega_rad_s: float
+    est_lower_omega_rad_s: float
+    road_speed_hat_m_s: float
+    est_lower_accel_rad_s2: float
+    alpha_hat: float
+    mu_hat: float
+    est_mu_inst: float
+    est_brake_torque_nm: float
+    est_normal_force_n: float
+    duty_applied: float
+    torque_least_nm: float
+    torque_largest_nm: float
+    pending_impulse_nm_s: float
+    max_torque_nm: float
+    in_true_mu: float
+
 def simulate(
-    scenario: str | dict[str, Any], controller: str | None = None
+    scenario: str | dict[str, Any],
+    controller: Any = None,
+    mcap: str | None = None,
+    realtime: bool = False,
 ) -> tuple[dict[str, npt.NDArray[Any]], str, list[dict[str, Any]], list[str]]:
-    """One closed-loop stop: (columns, ``absrig run --json`` text, events, warnings)."""
+    """One closed-loop stop: (columns, ``absrig run --json`` text, events, warnings).
+    ``controller``: a name, ``None``, or a law (an object with ``command(obs)``)."""
 
 def estimate(
     scenario: str | dict[str, Any],
@@ -32,8 +64,16 @@ def estimate(
 ) -> tuple[dict[str, npt.NDArray[Any]], str, list[dict[str, Any]], list[str]]:
     """Open-loop estimation: (columns, ``absrig estimate --json`` text, events, warnings)."""
 
-def compare(scenarios: list[str | dict[str, Any]] | None = None) -> str:
-    """The ``absrig compare --json`` text."""
+def compare(
+    scenarios: list[str | dict[str, Any]] | None = None, controllers: list[Any] | None = None
+) -> str:
+    """The ``absrig compare --json`` text; ``controllers``: names and laws mixed."""
+
+def replay(path: str, controller: Any = None) -> str:
+    """The ``absrig replay --json`` text of a log, with its built-in or a law."""
+
+def check_law(law: Any) -> str:
+    """The conformance report of a law as JSON text."""
 
 def scenario_table(scenario: str) -> dict[str, Any]:
     """The TOML table of a built-in scenario or a scenario file."""
@@ -74,7 +114,12 @@ def _panic_for_tests() -> None:
 def campaign_spec(path: str | None = None) -> tuple[str, str]:
     """The spec's text and origin (the built-in default for ``None``), checked."""
 def campaign_rows(
-    spec_text: str, origin: str, seed: int, indices: list[int], jobs: int = 1
+    spec_text: str,
+    origin: str,
+    seed: int,
+    indices: list[int],
+    jobs: int = 1,
+    controllers: list[Any] | None = None,
 ) -> str:
     """Runs these indices; their rows as JSON lines (GIL released)."""
 def campaign_summary(spec_text: str, origin: str, seed: int, rows_jsonl: str) -> str:
