@@ -20,8 +20,8 @@ from . import _native
 #: start shaping's fraction, 0 to 1), ``est_upper_omega_rad_s``, ``est_lower_omega_rad_s``
 #: (rad/s), ``road_speed_hat_m_s`` (m/s), ``est_lower_accel_rad_s2`` (rad/s^2),
 #: ``alpha_hat``, ``mu_hat`` (the controller's scheduling friction), ``est_mu_inst``,
-#: ``est_brake_torque_nm`` (N m), ``est_normal_force_n`` (N), ``duty_applied`` (the last
-#: duty), ``torque_least_nm``, ``torque_largest_nm`` (N m: the brake torque the actuator
+#: ``est_brake_torque_nm`` (N m), ``est_normal_force_n`` (N), ``last_duty`` (the duty the
+#: controller commanded on the last tick), ``torque_least_nm``, ``torque_largest_nm`` (N m: the brake torque the actuator
 #: models hold now), ``pending_impulse_nm_s`` (N m s), ``max_torque_nm`` (N m) and
 #: ``in_true_mu`` (the plant's true scheduling friction; simulation only).
 Observation = _native.Observation
@@ -37,8 +37,10 @@ class SlipLaw(Protocol):
     in [0, 1] if ``command_unit = "duty"``. A non-finite command (or a duty outside [0, 1]) is
     answered with the controller's safe action for that tick, the fixed-gain LQ law of its
     fallback, flagged ``law_invalid`` and counted in ``summary["law_invalid_ticks"]``; the
-    run goes on. An exception stops the run after the tick and is raised by the call that
-    ran it, with a note naming the tick.
+    run goes on. An exception in :func:`absrig.simulate` stops the run after the tick and is
+    raised with a note naming the tick; in a scorecard, a campaign or :func:`check_law` the
+    law's runs go on with the safe action (without calling the law again) and the first
+    exception is raised when they are done.
 
     Optional:
         reset(): called before each run and at each brake onset; afterwards the law must

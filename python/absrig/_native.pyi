@@ -39,7 +39,7 @@ class Observation:
     est_mu_inst: float
     est_brake_torque_nm: float
     est_normal_force_n: float
-    duty_applied: float
+    last_duty: float
     torque_least_nm: float
     torque_largest_nm: float
     pending_impulse_nm_s: float

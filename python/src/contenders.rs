@@ -48,9 +48,10 @@ impl ControllerArg {
     }
 
     /// As a contender of the scorecard or the campaign: a law is copied for each run
-    /// (`copy.deepcopy`), so that runs on other threads share no state; the first exception
-    /// of any copy goes to `failures` (the runs go on with the safe action; the caller
-    /// raises it).
+    /// (`copy.deepcopy`; a law that cannot be copied fails here), so that runs on other
+    /// threads share no state. The first exception of any copy goes to `failures`: from then
+    /// on that law's runs answer every tick with the safe action without calling Python, and
+    /// the caller raises the exception when the runs are done.
     pub fn contender(&self, py: Python<'_>, failures: &FailureSlot) -> Result<Contender, Failure> {
         match self {
             Self::Name(name) => {
@@ -60,19 +61,23 @@ impl ControllerArg {
                 Ok(Contender::Builtin(kind))
             }
             Self::Law(law, spec) => {
+                // a law that cannot be copied fails here, before any run
+                let copy = py.import("copy")?.getattr("deepcopy")?.unbind();
+                copy.call1(py, (law.bind(py),))?;
                 let law = law.clone_ref(py);
                 let spec = spec.clone();
                 let name = spec.name.clone();
                 let failure = failures.clone();
                 Ok(Contender::Law(LawFactory::new(name, move || {
                     Python::attach(|py| {
-                        let copy = py
-                            .import("copy")
-                            .and_then(|m| m.call_method1("deepcopy", (law.bind(py),)))
-                            .map(Bound::unbind);
                         let stop = Arc::new(AtomicBool::new(false));
-                        let made = match copy {
-                            Ok(copy) => PyLaw::new(copy, spec.clone(), stop),
+                        // after a copy failed, the others answer with the safe action
+                        // without calling Python: the caller raises the first failure
+                        if failed(&failure) {
+                            return PyLaw::inert(law.clone_ref(py), spec.clone(), stop);
+                        }
+                        let made = match copy.call1(py, (law.bind(py),)) {
+                            Ok(c) => PyLaw::new(c, spec.clone(), stop),
                             Err(e) => PyLaw::failed(py, law.clone_ref(py), spec.clone(), stop, e),
                         };
                         made.sharing_failure(failure.clone())
@@ -81,6 +86,13 @@ impl ControllerArg {
             }
         }
     }
+}
+
+/// A copy of the law has failed already.
+fn failed(slot: &FailureSlot) -> bool {
+    slot.lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner)
+        .is_some()
 }
 
 /// Where the MCAP log of a run goes, and what the log says of it.
@@ -92,44 +104,61 @@ pub struct LogRequest {
     pub origin: Option<String>,
 }
 
-/// One closed-loop run with `controller` on `scenario`: the report, the columns, the
-/// warnings, and the exception that stopped a Python law, if one did. The GIL must not be
-/// held (a Python law takes it for each call).
+/// What one run hands back.
+#[derive(Debug)]
+pub struct RunResult {
+    /// The `absrig run --json` report.
+    pub report: RunReport,
+    /// Every column of every tick.
+    pub columns: ColumnSink,
+    /// The caveats found before the run.
+    pub warnings: Vec<String>,
+    /// The exception that stopped a Python law, if one did.
+    pub failure: Option<PyErr>,
+}
+
+/// One closed-loop run with `controller` on `scenario`. The GIL must not be held (a Python
+/// law takes it for each call).
 pub fn run(
     scenario: Scenario,
     controller: ControllerArg,
     pacing: Pacing,
     log: Option<LogRequest>,
-) -> Result<(RunReport, ColumnSink, Vec<String>, Option<PyErr>), Failure> {
+) -> Result<RunResult, Failure> {
     let setup = |e: rig_loop::SetupError| Failure::Value(e.to_string());
     match controller {
         ControllerArg::Name(name) => {
             let options = RunOptions::from_scenario(scenario, name.as_deref())
                 .map_err(setup)?
                 .pacing(pacing);
-            let engine = ClosedLoop::new(options).map_err(setup)?;
-            let (report, sink, warnings, _) = run_engine(engine, log)?;
-            Ok((report, sink, warnings, None))
+            let mut engine = ClosedLoop::new(options).map_err(setup)?;
+            run_engine(&mut engine, log)
         }
         ControllerArg::Law(law, spec) => {
             let stop = Arc::new(AtomicBool::new(false));
             let law = PyLaw::new(law, spec.clone(), stop.clone());
             let options = RunOptions::for_law(scenario).map_err(setup)?.pacing(pacing);
-            let engine = ClosedLoop::with_law(options, law)
+            let mut engine = ClosedLoop::with_law(options, law)
                 .map_err(setup)?
                 .with_interrupt(stop);
-            let (report, sink, warnings, mut engine) = run_engine(engine, log)?;
-            let failure = engine.controller_mut().law_mut().take_failure();
-            Ok((report, sink, warnings, failure))
+            let result = run_engine(&mut engine, log);
+            // the law's exception first: a log that could not be finished is the lesser news
+            match engine.controller_mut().law_mut().take_failure() {
+                Some(failure) => Ok(RunResult {
+                    failure: Some(failure),
+                    ..result?
+                }),
+                None => result,
+            }
         }
     }
 }
 
 /// Run `engine` once into the columns (and the log).
 fn run_engine<C: BrakeController>(
-    mut engine: ClosedLoop<Direct, C>,
+    engine: &mut ClosedLoop<Direct, C>,
     log: Option<LogRequest>,
-) -> Result<(RunReport, ColumnSink, Vec<String>, ClosedLoop<Direct, C>), Failure> {
+) -> Result<RunResult, Failure> {
     let warnings = engine.warnings().to_vec();
     let pacing = engine.options().pacing;
     let mut sink = ColumnSink::new();
@@ -162,5 +191,10 @@ fn run_engine<C: BrakeController>(
             log_lost: log_report.lost.total(),
         };
     }
-    Ok((report, sink, warnings, engine))
+    Ok(RunResult {
+        report,
+        columns: sink,
+        warnings,
+        failure: None,
+    })
 }

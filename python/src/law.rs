@@ -68,8 +68,8 @@ pub struct Observation {
     pub est_brake_torque_nm: f64,
     /// Normal force of the estimated state (N).
     pub est_normal_force_n: f64,
-    /// The duty commanded on the last tick, held during this one.
-    pub duty_applied: f64,
+    /// The duty the controller commanded on the last tick (in force during this one).
+    pub last_duty: f64,
     /// The least brake torque the actuator models give for the duties commanded (N m).
     pub torque_least_nm: f64,
     /// The largest (N m).
@@ -113,7 +113,7 @@ impl Observation {
             est_mu_inst: ctx.instantaneous_mu,
             est_brake_torque_nm: ctx.brake_torque_hat_nm,
             est_normal_force_n: ctx.normal_force_n,
-            duty_applied: ctx.last_duty,
+            last_duty: ctx.last_duty,
             torque_least_nm: ctx.torque_least_nm,
             torque_largest_nm: ctx.torque_largest_nm,
             pending_impulse_nm_s: ctx.pending_impulse_nm_s,
@@ -259,6 +259,16 @@ impl PyLaw {
     ) -> Self {
         let mut made = Self::new(law, spec, stop);
         made.fail(py, err, "__deepcopy__", None);
+        made
+    }
+
+    /// A law that is not called: every command is answered by the safe action (another copy
+    /// failed; its failure is the one raised).
+    pub fn inert(law: Py<PyAny>, spec: LawSpec, stop: Arc<AtomicBool>) -> Self {
+        let mut made = Self::new(law, spec, stop);
+        made.failure = Some(pyo3::exceptions::PyRuntimeError::new_err(
+            "another copy of the law failed",
+        ));
         made
     }
 

@@ -126,10 +126,10 @@ fn simulate<'py>(
     let (report, sink, warnings, failure) = guarded_detached(py, move || {
         let scenario = spec.resolve()?;
         let log = mcap.map(|path| contenders::LogRequest { path, origin });
-        let (report, sink, warnings, failure) = contenders::run(scenario, controller, pacing, log)?;
-        let report = serde_json::to_string(&report)
+        let run = contenders::run(scenario, controller, pacing, log)?;
+        let report = serde_json::to_string(&run.report)
             .map_err(|e| Failure::Runtime(format!("the run's report: {e}")))?;
-        Ok((report, sink, warnings, failure))
+        Ok((report, run.columns, run.warnings, run.failure))
     })?;
     if let Some(e) = failure {
         return Err(e);

@@ -137,10 +137,15 @@ def test_a_paced_run_counts_a_law_that_overruns_the_period() -> None:
 def test_a_dask_campaign_of_names_and_a_python_law_equals_the_serial_run() -> None:
     controllers = ["gs", laws.PiLaw()]
     serial = absrig.campaign(runs=200, seed=5, controllers=controllers)
+    # worker processes: the law travels by pickle (by value: the workers need not import
+    # this test's module)
+    cloudpickle.register_pickle_by_value(laws)
     with distributed.LocalCluster(
-        n_workers=2, threads_per_worker=1, processes=False, dashboard_address=None
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
     ) as cluster, distributed.Client(cluster) as client:
         on_dask = absrig.campaign(runs=200, seed=5, controllers=controllers, client=client)
+        with pytest.raises(TypeError, match=r"controllers\[1\] = .*Unpicklable.*must be picklable"):
+            absrig.campaign(runs=3, controllers=["gs", laws.Unpicklable()], client=client)
     assert on_dask.rows_jsonl == serial.rows_jsonl
     assert [r["controller"] for r in serial.rows[0]["results"]] == ["gs", "py-pi", "oracle", "none"]
     assert on_dask.summary == serial.summary
@@ -150,13 +155,19 @@ def test_a_dask_campaign_of_names_and_a_python_law_equals_the_serial_run() -> No
         assert json.dumps(a["results"][1] | {"controller": "pi"}) == json.dumps(b["results"][1])
 
 
-def test_a_law_travels_to_worker_processes_and_an_unpicklable_one_is_named() -> None:
-    cloudpickle.register_pickle_by_value(laws)
-    with distributed.LocalCluster(
-        n_workers=1, threads_per_worker=1, processes=True, dashboard_address=None
-    ) as cluster, distributed.Client(cluster) as client:
-        remote = absrig.campaign(runs=3, seed=2, controllers=[laws.PiLaw()], client=client)
-        with pytest.raises(TypeError, match=r"controllers\[1\] = .*Unpicklable.*must be picklable"):
-            absrig.campaign(runs=3, controllers=["gs", laws.Unpicklable()], client=client)
-    local = absrig.campaign(runs=3, seed=2, controllers=[laws.PiLaw()])
-    assert remote.rows_jsonl == local.rows_jsonl
+def test_a_campaign_refuses_two_controllers_of_one_name_and_a_law_that_cannot_be_copied() -> None:
+    with pytest.raises(ValueError, match='controllers: "py-pi" twice'):
+        absrig.campaign(runs=2, controllers=[laws.PiLaw(), laws.PiLaw(kp_nm=90.0)])
+
+    class NoCopy(laws.PiLaw):
+        def __deepcopy__(self, memo: object) -> None:
+            raise RuntimeError("not copyable")
+
+    with pytest.raises(RuntimeError, match="not copyable"):
+        absrig.campaign(runs=2, controllers=[NoCopy()])
+
+
+def test_a_law_failing_in_a_scorecard_is_raised_after_the_runs() -> None:
+    with pytest.raises(ZeroDivisionError, match="the law's own bug") as info:
+        absrig.compare(["wet", "frozen"], controllers=["gs", laws.RaisesAt(700)])
+    assert "at tick 700" in info.value.__notes__[0]

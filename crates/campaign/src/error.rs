@@ -67,6 +67,12 @@ pub enum CampaignError {
     /// The thread pool could not be built.
     #[error("thread pool: {0}")]
     Pool(String),
+    /// Two compared controllers with one name: the rows and the summary know them by name.
+    #[error(
+        "controllers: {0:?} twice (the rows and the summary know each controller by its name; \
+         give each law a name of its own)"
+    )]
+    DuplicateController(String),
     /// Rows given to the summary that do not belong together.
     #[error("rows: {0}")]
     Rows(String),

@@ -78,6 +78,18 @@ pub fn run_indices_with(
             message: format!("use 1 to {MAX_JOBS} threads"),
         });
     }
+    let names: Vec<String> = spec
+        .contenders(extra)
+        .iter()
+        .map(|c| c.name().to_string())
+        .collect();
+    if let Some(twice) = names
+        .iter()
+        .enumerate()
+        .find_map(|(i, n)| names[..i].contains(n).then_some(n))
+    {
+        return Err(CampaignError::DuplicateController(twice.clone()));
+    }
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(jobs)
         .thread_name(|i| format!("campaign-{i}"))

@@ -5,7 +5,7 @@
 use serde::Serialize;
 use serde::ser::{SerializeMap, Serializer};
 
-use crate::row::{COAST_S, Row, RunResult, Status};
+use crate::row::{Row, RunResult, Status};
 
 /// Median, 95th percentile and largest value of a figure over the runs where it is
 /// defined, by the nearest rank (`rig_loop::metrics::percentile`); `null`s when `count` is 0.
@@ -139,7 +139,7 @@ fn controller(rows: &[&Row], name: &str) -> ControllerSummary {
         fault_runs: count(&|r| r.faults > 0),
         degraded_runs: count(&|r| r.degraded_ticks > 0),
         time_limit_runs: count(&|r| r.stop_reason.as_deref() == Some("time-limit")),
-        coast_runs: count(&|r| r.longest_release_s.is_some_and(|s| s >= COAST_S - 1e-9)),
+        coast_runs: count(&|r| r.longest_release_s.is_some_and(rig_loop::metrics::coasts)),
         slip_rmse: dist(&|_, r| r.slip_rmse),
         slip_rmse_reachable: dist(&|row, r| r.slip_rmse.filter(|_| row.reachable == Some(true))),
         max_slip: dist(&|_, r| r.max_slip),

@@ -130,7 +130,7 @@ fn scenario_checks(
         ),
         check(
             format!("{name}: no coasting under the brake request"),
-            (coast >= COAST_S - 1e-9).then_some(violation::COASTING),
+            rig_loop::metrics::coasts(coast).then_some(violation::COASTING),
             format!(
                 "longest release {coast:.3} s (coasting from {COAST_S} s), stop {:.3} m, {}",
                 s.stop_distance_m, s.stop_reason
@@ -183,7 +183,10 @@ fn recorded_context() -> Result<(EstimatorOutput, Vec<EstimatorOutput>), rig_loo
         .filter(|r| r.brake_request)
         .filter_map(|r| r.estimator)
         .collect();
-    let base = braking[braking.len().min(300) - 1];
+    // the wet stop brakes for over 2 s: a missing tick is the engine's bug, not the law's
+    let base = *braking
+        .get(braking.len().min(300).saturating_sub(1))
+        .expect("the wet stop of gs brakes");
     Ok((base, braking))
 }
 

@@ -2,7 +2,7 @@
 //! a log holds (`/abs/input`, the samples as they reached the controller, after any link)
 //! with the parameters it holds (`absrig.controller` / `params_json`), and checks that every
 //! output the log holds (`/abs/control`, `/abs/schedule`, `/abs/estimator`: every field of
-//! the telemetry table in those channels) is the same, bit for bit.
+//! the telemetry table in those channels that the log has) is the same, bit for bit.
 //!
 //! JSON (schema 1): `version`, `schema_version`, `schema_minor`, `command` = "replay",
 //! `file`, `scenario`, `controller`, `finalized` (the log has its summary and footer),
@@ -181,8 +181,21 @@ pub fn replay_controller<C: BrakeController>(
     let checked: Vec<(&LoggedChannel, Vec<&'static Field>)> = CHECKED
         .iter()
         .map(|g| {
-            let fields = FIELDS.iter().filter(|f| f.group == *g).collect();
-            channel(&format!("/{}", g.name())).map(|c| (c, fields))
+            channel(&format!("/{}", g.name())).map(|c| {
+                // a field the log's first message lacks was added to the table after the log
+                // was written: it is not compared (one missing later is a mismatch)
+                let logged = |f: &&Field| {
+                    c.messages
+                        .first()
+                        .is_none_or(|m| m.value.get(f.name).is_some())
+                };
+                let fields = FIELDS
+                    .iter()
+                    .filter(|f| f.group == *g)
+                    .filter(logged)
+                    .collect();
+                (c, fields)
+            })
         })
         .collect::<Result<_, ReplayError>>()?;
     let mut record = blank_record();

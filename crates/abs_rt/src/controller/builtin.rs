@@ -256,7 +256,11 @@ impl SlipLaw for BuiltinLaw {
     }
 
     // compiled here, not inlined into callers (see `SlipLaw::step_controller`)
-    fn step_controller(controller: &mut Controller<Self>, inputs: &Inputs) -> Outputs {
+    fn step_controller(
+        controller: &mut Controller<Self>,
+        inputs: &Inputs,
+        _: super::law::sealed::Token,
+    ) -> Outputs {
         controller.step_with_law(inputs)
     }
 

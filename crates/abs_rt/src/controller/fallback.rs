@@ -32,10 +32,14 @@ impl Core {
             out.flags.law_invalid = true;
             return self.fixed_gain_lq(est, reference, out);
         }
+        // the fallback continues from what the law reports, where it is a number: a law's
+        // report cannot make the fallback's command non-finite
         if let Some(theta) = &law.theta {
             self.fallback_schedule.continue_from(theta);
         }
-        self.fallback_integral.value_s = law.integral_s;
+        if law.integral_s.is_finite() {
+            self.fallback_integral.value_s = law.integral_s;
+        }
         let tau_max = self.p.estimator.actuator.max_torque_nm();
         let (duty, saturated) = match law.command {
             BrakeCommand::TorqueNm(t) => {
@@ -89,7 +93,7 @@ impl Core {
     }
 
     /// The fallback of a braking tick after a supervision check tripped (`Phase::Fallback`),
-    /// for every kind but `None`; `mu_hat` is held at its last value (the estimate is not
+    /// for every supervised law; `mu_hat` is held at its last value (the estimate is not
     /// trusted) and no cut-off applies:
     /// * the slip is measured (`Flags::work_implausible`: the speeds' scale, not their ratio,
     ///   is in doubt): the LQ law with the fixed gain of `lqr_vertex` and the feedforward at

@@ -237,15 +237,17 @@ pub trait SlipLaw {
     fn command(&mut self, ctx: &LawContext<'_>) -> LawOutput;
 
     /// How [`Controller::step`](super::Controller::step) runs a controller with this law.
-    /// Not to be overridden: [`super::BuiltinLaw`] overrides it only so that the built-in
-    /// controller's step is compiled in this crate, with its stages inlined into one
-    /// function, rather than in the crate that calls it (a generic step compiled elsewhere
-    /// cannot inline this crate's private stages, and costs about 2% more instructions).
+    /// It cannot be overridden outside this crate (its `sealed::Token` cannot be named
+    /// there): [`super::BuiltinLaw`] overrides it only so that the built-in controller's step
+    /// is compiled in this crate, with its stages inlined into one function, rather than in
+    /// the crate that calls it (a generic step compiled elsewhere cannot inline this crate's
+    /// private stages, and costs about 2% more instructions).
     #[doc(hidden)]
     #[inline]
     fn step_controller(
         controller: &mut super::Controller<Self>,
         inputs: &super::Inputs,
+        _: sealed::Token,
     ) -> super::Outputs
     where
         Self: Sized,
@@ -281,4 +283,11 @@ pub trait BrakeController {
     fn last_estimate(&self) -> Option<&EstimatorOutput> {
         None
     }
+}
+
+pub(super) mod sealed {
+    /// Only this crate can name it (the module is private), so only this crate can override
+    /// `SlipLaw::step_controller`.
+    #[derive(Debug, Clone, Copy)]
+    pub struct Token;
 }

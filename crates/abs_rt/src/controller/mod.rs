@@ -215,7 +215,7 @@ impl<L: SlipLaw> Controller<L> {
     /// One control tick.
     #[inline]
     pub fn step(&mut self, inputs: &Inputs) -> Outputs {
-        L::step_controller(self, inputs)
+        L::step_controller(self, inputs, law::sealed::Token)
     }
 
     /// [`Controller::step`] for any law (what [`SlipLaw::step_controller`] runs).

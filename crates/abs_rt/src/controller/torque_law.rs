@@ -116,11 +116,15 @@ impl LqSchedule {
         self.last_s
     }
 
-    /// Continue from a schedule computed elsewhere (its theta2 and theta3): the fallback law
-    /// takes over from the law's schedule.
+    /// Continue from a schedule computed elsewhere (its theta2 and theta3, each where it is
+    /// finite): the fallback law takes over from the law's schedule.
     pub fn continue_from(&mut self, theta: &[f64; 6]) {
-        self.last_s = theta[1];
-        self.last_theta3 = theta[2];
+        if theta[1].is_finite() {
+            self.last_s = theta[1];
+        }
+        if theta[2].is_finite() {
+            self.last_theta3 = theta[2];
+        }
     }
 
     /// The gain `K = Y1 X11^-1` from the decision matrices interpolated at theta (clamped into

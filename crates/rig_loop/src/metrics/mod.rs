@@ -16,7 +16,7 @@ mod timing;
 pub use estimator_metrics::{EstimatorFigures, EstimatorMetrics};
 pub use recovery::{BandSample, RECOVERY_HOLD_S, RECOVERY_WINDOW_S, recovery_time};
 pub use road_changes::{RoadChange, RoadChangeDetector};
-pub use run_metrics::{COAST_S, RELEASED_TORQUE_NM, RunMetrics};
+pub use run_metrics::{COAST_S, RELEASED_TORQUE_NM, RunMetrics, coasts};
 pub use slip_window::SlipWindow;
 pub use timing::{StepTimes, StepTiming};
 

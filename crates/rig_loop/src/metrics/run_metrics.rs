@@ -45,6 +45,12 @@ pub const RELEASED_TORQUE_NM: f64 = 0.05;
 /// the law conformance check).
 pub const COAST_S: f64 = 1.0;
 
+/// A release of `released_s` (s, a whole number of ticks) under the request counts as
+/// coasting: at least [`COAST_S`] (up to the ticks' rounding).
+pub fn coasts(released_s: f64) -> bool {
+    released_s >= COAST_S - 1e-9
+}
+
 /// Brake onset: where the times and distances of the summary start.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Onset {
@@ -235,7 +241,7 @@ impl RunMetrics {
     /// choice, named.
     fn coasting(&self) -> Option<String> {
         let released_s = self.longest_release as f64 * self.period_s;
-        (released_s >= COAST_S - 1e-9).then(|| {
+        coasts(released_s).then(|| {
             format!(
                 "coasting: {} released the brake for {released_s:.3} s under the brake request \
                  while the road moved (longest_release_s; {COAST_S} s counts as coasting)",
