@@ -66,6 +66,8 @@ impl SlipLaw for LqLaw {
         *self = Self::new(self.name, self.gain, self.mu_source, self.initial_gain);
     }
 
+    // inlined on the host (see `Core::supervise`)
+    #[cfg_attr(not(target_arch = "arm"), inline(always))]
     fn command(&mut self, ctx: &LawContext<'_>) -> LawOutput {
         let scheduling = self.schedule.schedule(ctx);
         let at = match self.gain {
@@ -264,6 +266,8 @@ impl SlipLaw for BuiltinLaw {
         controller.step_with_law(inputs)
     }
 
+    // inlined on the host (see `Core::supervise`)
+    #[cfg_attr(not(target_arch = "arm"), inline(always))]
     fn command(&mut self, ctx: &LawContext<'_>) -> LawOutput {
         match self {
             Self::Lq(l) => l.command(ctx),

@@ -21,6 +21,8 @@ impl Core {
     /// the law's report in the outputs; the fallback's integral and schedule continue from
     /// it. An invalid command (`BrakeCommand::is_valid`) is answered by the safe action, the
     /// fixed-gain LQ law of the fallback for this tick, flagged `law_invalid`.
+    // inlined on the host (see `Core::supervise`)
+    #[cfg_attr(not(target_arch = "arm"), inline(always))]
     pub(super) fn apply_law(
         &mut self,
         est: &EstimatorOutput,

@@ -385,6 +385,9 @@ impl Core {
     /// Supervision stage (`supervision`): the checks restart at brake onset and see every
     /// accepted tick; the flags of those that tripped (none for a law that declares itself
     /// an unsupervised baseline, as `none` does: it brakes fully whatever the estimate).
+    // inlined into the step on the host, as it was before the law seam split the step in two
+    // (-90 instructions there); on the in-order 32-bit Arm core the call is cheaper
+    #[cfg_attr(not(target_arch = "arm"), inline(always))]
     fn supervise(&mut self, inputs: &Inputs, elapsed: u32, est: &EstimatorOutput) -> Flags {
         if inputs.brake_request && self.road_prior_pending {
             self.work_check.reset();
