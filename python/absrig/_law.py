@@ -16,14 +16,16 @@ from . import _native
 
 #: What a law sees on a braking tick (SI units; the names of :func:`absrig.fields` where a
 #: field exists): ``tick``, ``time_s`` (s), ``period_s`` (s), ``braking_ticks``,
-#: ``time_since_onset_s`` (s), ``slip_hat``, ``slip_ref``, ``target_slip``, ``ramp`` (the
+#: ``time_since_onset_s`` (s), ``onset`` (the estimated slip has not reached the target yet
+#: in this brake application), ``slip_hat``, ``slip_ref``, ``target_slip``, ``ramp`` (the
 #: start shaping's fraction, 0 to 1), ``est_upper_omega_rad_s``, ``est_lower_omega_rad_s``
 #: (rad/s), ``road_speed_hat_m_s`` (m/s), ``est_lower_accel_rad_s2`` (rad/s^2),
 #: ``alpha_hat``, ``mu_hat`` (the controller's scheduling friction), ``est_mu_inst``,
 #: ``est_brake_torque_nm`` (N m), ``est_normal_force_n`` (N), ``last_duty`` (the duty the
-#: controller commanded on the last tick), ``torque_least_nm``, ``torque_largest_nm`` (N m: the brake torque the actuator
-#: models hold now), ``pending_impulse_nm_s`` (N m s), ``max_torque_nm`` (N m) and
-#: ``in_true_mu`` (the plant's true scheduling friction; simulation only).
+#: controller commanded on the last tick), ``torque_least_nm``, ``torque_largest_nm`` (N m:
+#: the brake torque the actuator models hold now), ``pending_impulse_nm_s`` (N m s),
+#: ``max_torque_nm`` (N m) and ``in_true_mu`` (the plant's true scheduling friction;
+#: simulation only).
 Observation = _native.Observation
 
 

@@ -26,6 +26,7 @@ class Observation:
     period_s: float
     braking_ticks: int
     time_since_onset_s: float
+    onset: bool
     slip_hat: float
     slip_ref: float
     target_slip: float

@@ -42,6 +42,8 @@ pub struct Observation {
     pub braking_ticks: u64,
     /// Time since brake onset (s).
     pub time_since_onset_s: f64,
+    /// The estimated slip has not reached `target_slip` since the brake request.
+    pub onset: bool,
     /// Estimated slip.
     pub slip_hat: f64,
     /// Slip reference (ramped to `target_slip` after onset).
@@ -100,6 +102,7 @@ impl Observation {
             period_s: ctx.period_s,
             braking_ticks: ctx.braking_ticks,
             time_since_onset_s: ctx.time_since_onset_s,
+            onset: ctx.onset,
             slip_hat: ctx.slip,
             slip_ref: ctx.slip_ref,
             target_slip: ctx.target_slip,

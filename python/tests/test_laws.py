@@ -171,3 +171,27 @@ def test_a_law_failing_in_a_scorecard_is_raised_after_the_runs() -> None:
     with pytest.raises(ZeroDivisionError, match="the law's own bug") as info:
         absrig.compare(["wet", "frozen"], controllers=["gs", laws.RaisesAt(700)])
     assert "at tick 700" in info.value.__notes__[0]
+
+
+def test_the_observation_carries_the_tick_the_onset_and_the_estimate() -> None:
+    class Records(laws.PiLaw):
+        def __init__(self) -> None:
+            super().__init__()
+            self.seen: list[tuple[int, int, bool, float, float]] = []
+
+        def command(self, obs: object) -> float:
+            o: absrig.Observation = obs  # type: ignore[assignment]
+            self.seen.append((o.tick, o.braking_ticks, o.onset, o.slip_hat, o.target_slip))
+            return super().command(obs)
+
+    law = Records()
+    run = absrig.simulate("wet", controller=law)
+    ticks, braking, onset, slip, target = zip(*law.seen)
+    assert braking[:3] == (1, 2, 3) and onset[0]
+    # the onset ends at the first tick whose estimated slip reaches the target, for good
+    first = next(i for i, s in enumerate(slip) if s >= target[i])
+    assert all(onset[:first]) and not any(onset[first:])
+    # the law ran on the braking ticks, and saw the controller's estimate of them
+    braking_ticks = run.tick[run.phase == 1]
+    assert list(ticks) == braking_ticks.tolist()
+    assert list(slip) == run.slip_hat[run.phase == 1].tolist()

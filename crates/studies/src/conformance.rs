@@ -199,6 +199,7 @@ fn context<'a>(params: &'a ControllerParams, est: &'a EstimatorOutput, k: u64) -
         period_s,
         braking_ticks: k,
         time_since_onset_s: k as f64 * period_s,
+        onset: k < 20,
         slip: est.slip,
         slip_ref: params.target_slip * ramp,
         target_slip: params.target_slip,
@@ -262,6 +263,7 @@ fn edge_checks(
         ("edge: first tick of an application", *base, |c| {
             c.braking_ticks = 1;
             c.time_since_onset_s = c.period_s;
+            c.onset = true;
             c.ramp = c.period_s / c.params.slip_ramp_s;
             c.slip_ref = c.target_slip * c.ramp;
         }),

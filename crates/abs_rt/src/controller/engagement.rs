@@ -89,6 +89,7 @@ impl Core {
             self.road_prior_pending = true;
             self.phase = Phase::Idle;
             self.braking_ticks = 0;
+            self.onset = true;
             self.fallback_integral = SlipIntegral::default();
             return Engagement::Idle;
         }
@@ -112,6 +113,7 @@ impl Core {
     pub(super) fn begin_braking_tick(&mut self, slip_hat: f64) -> SlipReference {
         self.phase = Phase::Braking;
         self.braking_ticks += 1;
+        self.onset &= slip_hat < self.p.target_slip;
         let t_brake = self.braking_ticks as f64 * self.p.estimator.period_s;
         let ramp = (t_brake / self.p.slip_ramp_s).min(1.0);
         let slip = self.p.target_slip * ramp;

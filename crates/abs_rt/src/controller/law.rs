@@ -41,6 +41,10 @@ pub struct LawContext<'a> {
     pub braking_ticks: u64,
     /// `braking_ticks * period_s` (s): time since brake onset, at the end of this tick.
     pub time_since_onset_s: f64,
+    /// The onset of the brake application: the estimated slip has not reached `target_slip`
+    /// since the brake request, this tick included (what the LQ laws' onset governor
+    /// watches, without its time limit).
+    pub onset: bool,
     /// Estimated slip `lambda_hat` (Eq. 7).
     pub slip: f64,
     /// Slip reference `lambda_ref` (ramped from 0 to `target_slip` over

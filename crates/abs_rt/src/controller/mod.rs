@@ -130,6 +130,8 @@ struct Core {
     stale_ticks: u32,
     phase: Phase,
     braking_ticks: u64,
+    /// The onset of the brake application: the estimated slip has not reached lambda* yet.
+    onset: bool,
     /// The next brake request starts the road estimate from its prior (set while idle).
     road_prior_pending: bool,
     mu_hat: f64,
@@ -328,6 +330,7 @@ impl Core {
             stale_ticks: 0,
             phase: Phase::Idle,
             braking_ticks: 0,
+            onset: true,
             road_prior_pending: true,
             mu_hat: initial_mu(),
             fixed_gain,
@@ -359,6 +362,7 @@ impl Core {
             period_s,
             braking_ticks: self.braking_ticks,
             time_since_onset_s: self.braking_ticks as f64 * period_s,
+            onset: self.onset,
             slip: est.slip,
             slip_ref: reference.slip,
             target_slip: self.p.target_slip,
