@@ -182,13 +182,10 @@ pub fn replay_controller<C: BrakeController>(
         .iter()
         .map(|g| {
             channel(&format!("/{}", g.name())).map(|c| {
-                // a field the log's first message lacks was added to the table after the log
-                // was written: it is not compared (one missing later is a mismatch)
-                let logged = |f: &&Field| {
-                    c.messages
-                        .first()
-                        .is_none_or(|m| m.value.get(f.name).is_some())
-                };
+                // a field the log's schema lacks was added to the table after the log was
+                // written: it is not compared (one missing from a message is a mismatch)
+                let properties = c.schema.get("properties").and_then(|p| p.as_object());
+                let logged = |f: &&Field| properties.is_none_or(|p| p.contains_key(f.name));
                 let fields = FIELDS
                     .iter()
                     .filter(|f| f.group == *g)
