@@ -49,12 +49,23 @@ def _merge(base: dict[str, Any], overrides: Mapping[str, Any]) -> dict[str, Any]
     return base
 
 
-def _plain(value: Any) -> Any:
-    """Mappings as dicts and tuples as lists, all the way down (what the native side reads)."""
+#: How deep a scenario table may nest (a scenario file nests 4 levels at most: the limit
+#: only stops unbounded input before it costs a deep recursion; the native side has the same).
+MAX_DEPTH = 64
+
+
+def _plain(value: Any, path: str = "scenario", depth: int = 0) -> Any:
+    """Mappings as dicts and tuples as lists, all the way down (what the native side reads);
+    a ``ValueError`` naming the path for a value nested deeper than :data:`MAX_DEPTH`."""
+    nests = isinstance(value, (Mapping, list, tuple))
+    if nests and depth >= MAX_DEPTH:
+        raise ValueError(
+            f"{path}: nested deeper than {MAX_DEPTH} levels (a scenario table nests 4 at most)"
+        )
     if isinstance(value, Mapping):
-        return {k: _plain(v) for k, v in value.items()}
+        return {k: _plain(v, f"{path}[{k!r}]", depth + 1) for k, v in value.items()}
     if isinstance(value, (list, tuple)):
-        return [_plain(v) for v in value]
+        return [_plain(v, f"{path}[{i}]", depth + 1) for i, v in enumerate(value)]
     return value
 
 
@@ -67,13 +78,14 @@ def _scenario_spec(scenario: object, overrides: Mapping[str, Any], name: str = "
             f"{name} = {_describe(scenario)}: expected a built-in scenario name "
             f"({', '.join(scenarios())}), a path to a TOML file or a dict"
         )
+    plain_overrides = {k: _plain(v, k, 1) for k, v in overrides.items()}
     if isinstance(scenario, str):
         if not overrides:
             return scenario
         base = load_scenario(scenario)
     else:
-        base = _plain(scenario)
-    return _merge(base, _plain(overrides))
+        base = _plain(scenario, name)
+    return _merge(base, plain_overrides)
 
 
 def _optional_str(name: str, value: object) -> str | None:

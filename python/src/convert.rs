@@ -51,8 +51,13 @@ fn describe(obj: &Bound<'_, PyAny>) -> String {
     format!("{repr} ({ty})")
 }
 
-/// A Python value of a scenario table as TOML, `path` naming it (`scenario['road']`).
-fn py_to_toml(obj: &Bound<'_, PyAny>, path: &str) -> Result<toml::Value, Failure> {
+/// How deep a scenario table may nest (a scenario file nests 4 levels at most: the limit
+/// only stops unbounded input before it costs a deep recursion).
+pub const MAX_DEPTH: usize = 64;
+
+/// A Python value of a scenario table as TOML, `path` naming it (`scenario['road']`),
+/// `depth` levels below the table's top.
+fn py_to_toml(obj: &Bound<'_, PyAny>, path: &str, depth: usize) -> Result<toml::Value, Failure> {
     if obj.is_instance_of::<PyBool>() {
         return Ok(toml::Value::Boolean(obj.extract()?));
     }
@@ -67,13 +72,21 @@ fn py_to_toml(obj: &Bound<'_, PyAny>, path: &str) -> Result<toml::Value, Failure
     if obj.is_instance_of::<PyString>() {
         return Ok(toml::Value::String(obj.extract()?));
     }
+    let nests = obj.is_instance_of::<PyDict>()
+        || obj.is_instance_of::<PyList>()
+        || obj.is_instance_of::<PyTuple>();
+    if nests && depth >= MAX_DEPTH {
+        return Err(Failure::Value(format!(
+            "{path}: nested deeper than {MAX_DEPTH} levels (a scenario table nests 4 at most)"
+        )));
+    }
     if let Ok(d) = obj.cast::<PyDict>() {
-        return py_dict_to_toml(d, path).map(toml::Value::Table);
+        return py_dict_to_toml(d, path, depth + 1).map(toml::Value::Table);
     }
     if obj.is_instance_of::<PyList>() || obj.is_instance_of::<PyTuple>() {
         let mut items = Vec::new();
         for (i, item) in obj.try_iter()?.enumerate() {
-            items.push(py_to_toml(&item?, &format!("{path}[{i}]"))?);
+            items.push(py_to_toml(&item?, &format!("{path}[{i}]"), depth + 1)?);
         }
         return Ok(toml::Value::Array(items));
     }
@@ -94,14 +107,19 @@ fn py_to_toml(obj: &Bound<'_, PyAny>, path: &str) -> Result<toml::Value, Failure
     )))
 }
 
-/// A dict of a scenario table as a TOML table; keys must be strings.
-fn py_dict_to_toml(d: &Bound<'_, PyDict>, path: &str) -> Result<toml::Table, Failure> {
+/// A dict of a scenario table as a TOML table (`depth` levels below the top); keys must be
+/// strings.
+fn py_dict_to_toml(
+    d: &Bound<'_, PyDict>,
+    path: &str,
+    depth: usize,
+) -> Result<toml::Table, Failure> {
     let mut table = toml::Table::new();
     for (k, v) in d.iter() {
         let key: String = k
             .extract()
             .map_err(|_| Failure::Type(format!("{path}: key {} is not a string", describe(&k))))?;
-        let value = py_to_toml(&v, &format!("{path}[{key:?}]"))?;
+        let value = py_to_toml(&v, &format!("{path}[{key:?}]"), depth)?;
         table.insert(key, value);
     }
     Ok(table)
@@ -114,7 +132,7 @@ pub fn scenario_spec(scenario: &Bound<'_, PyAny>) -> Result<ScenarioSpec, Failur
         return Ok(ScenarioSpec::Name(name.to_str()?.to_string()));
     }
     if let Ok(d) = scenario.cast::<PyDict>() {
-        return py_dict_to_toml(d, "scenario").map(ScenarioSpec::Table);
+        return py_dict_to_toml(d, "scenario", 0).map(ScenarioSpec::Table);
     }
     Err(Failure::Type(format!(
         "scenario = {}: expected a built-in scenario name, a path to a TOML file or a dict",
