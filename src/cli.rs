@@ -48,7 +48,8 @@ pub enum Command {
 
 /// Most runs of one `absrig campaign` (beyond, split the indices over machines: Dask, from
 /// Python).
-pub const CAMPAIGN_RUNS_MAX: u32 = 10_000_000;
+pub const CAMPAIGN_RUNS_MAX: u32 = campaign::MAX_RUNS as u32;
+const _: () = assert!(campaign::MAX_RUNS <= u32::MAX as u64);
 
 /// Arguments of `absrig campaign`.
 #[derive(Debug, Args)]

@@ -95,9 +95,19 @@ def _optional_str(name: str, value: object) -> str | None:
 
 
 def _real(name: str, value: object) -> float:
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+    """A real number: a Python or numpy scalar, or a 0-d numpy array of one (not a bool)."""
+    if isinstance(value, np.ndarray) and value.ndim == 0 and value.dtype.kind in "iuf":
+        return float(value)
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real):
         raise TypeError(f"{name} = {_describe(value)}: expected a real number")
     return float(value)
+
+
+def _bool(name: str, value: object) -> bool:
+    """A bool (Python's or numpy's): not an int, a string or None that happens to be truthy."""
+    if isinstance(value, (bool, np.bool_)):
+        return bool(value)
+    raise TypeError(f"{name} = {_describe(value)}: expected a bool")
 
 
 def scenarios() -> list[str]:
@@ -200,8 +210,7 @@ def simulate(
         if not isinstance(mcap, (str, os.PathLike)):
             raise TypeError(f"mcap = {_describe(mcap)}: expected a path or None")
         mcap = os.fspath(mcap)
-    if not isinstance(realtime, bool):
-        raise TypeError(f"realtime = {_describe(realtime)}: expected a bool")
+    realtime = _bool("realtime", realtime)
     columns, report, events, warnings = _native.simulate(spec, controller, mcap, realtime)
     return Run(columns, json.loads(report), list(events), list(warnings))
 
@@ -300,7 +309,9 @@ def compare(
     laws = _controller_list(controllers)
     specs = None
     if scenarios is not None:
-        if isinstance(scenarios, (str, bytes, Mapping, os.PathLike)):
+        if isinstance(scenarios, (str, bytes, Mapping, os.PathLike)) or not isinstance(
+            scenarios, Sequence
+        ):
             raise TypeError(
                 f"scenarios = {_describe(scenarios)}: expected a list of scenarios or None"
             )
@@ -342,7 +353,13 @@ def replay(path: str | os.PathLike[str], controller: Any = None) -> dict[str, An
 
 
 def _real_array(name: str, value: object) -> npt.NDArray[np.float64]:
-    arr = np.asarray(value)
+    try:
+        arr = np.asarray(value)
+    except ValueError:
+        # numpy's "inhomogeneous shape": a ragged nesting of lists
+        raise ValueError(
+            f"{name} = {_describe(value)}: not a rectangular array (its rows differ in length)"
+        ) from None
     if arr.dtype.kind not in "iuf":
         raise TypeError(
             f"{name} = {_describe(value)}: expected a real number or an array of real numbers"
@@ -416,6 +433,7 @@ def peak_slip(alpha: ArrayLike, speed_kmh: ArrayLike, *, return_mu: bool = False
     do. With ``return_mu=True``, returns ``(slip, mu)``, mu the peak friction coefficient
     (``peak_mu``).
     """
+    return_mu = _bool("return_mu", return_mu)
     named = _curve_args(alpha, speed_kmh, None)
     shape, flat = _broadcast(named)
     if int(np.prod(shape)) == 0:

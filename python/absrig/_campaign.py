@@ -11,9 +11,12 @@ the command line computes it. Without a client the chunks run here, one after th
 from __future__ import annotations
 
 import json
+import numbers
 import os
 from dataclasses import dataclass, field
 from typing import Any, Union
+
+import numpy as np
 
 from . import _native
 
@@ -53,25 +56,53 @@ def _spec(spec: SpecLike) -> tuple[str, str]:
 
 
 def _whole(name: str, value: object, lo: int, hi: int) -> int:
-    if isinstance(value, bool) or not isinstance(value, int):
-        raise TypeError(f"{name} = {value!r} ({type(value).__name__}): expected an integer")
+    """An integer in ``[lo, hi]``: a Python or numpy integer, or a 0-d numpy array of one
+    (not a bool)."""
+    if isinstance(value, np.ndarray) and value.ndim == 0 and value.dtype.kind in "iu":
+        value = value.item()
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Integral):
+        raise TypeError(f"{name} = {_shown(value)}: expected an integer")
+    value = int(value)
     if not lo <= value <= hi:
         raise ValueError(f"{name} = {value}: must be in [{lo}, {hi}]")
     return value
+
+
+def _shown(value: object) -> str:
+    text = repr(value)
+    if len(text) > 80:
+        text = text[:77] + "..."
+    return f"{text} ({type(value).__name__})"
+
+
+def _client(client: Any) -> Any:
+    """``None`` or a ``distributed.Client`` (a ``TypeError`` naming the argument otherwise)."""
+    if client is None:
+        return None
+    try:
+        import distributed
+    except ImportError:
+        raise TypeError(
+            f"client = {_shown(client)}: a Dask campaign needs the distributed package "
+            "(pip install distributed)"
+        ) from None
+    if not isinstance(client, distributed.Client):
+        raise TypeError(f"client = {_shown(client)}: expected a distributed.Client or None")
+    return client
 
 
 def _run_chunk(
     spec_text: str,
     origin: str,
     seed: int,
-    indices: list[int],
+    indices: range | list[int],
     jobs: int,
     controllers: list[Any] | None = None,
 ) -> str:
     """One chunk of run indices, in Rust (the GIL released but for a Python law's calls):
     its rows as JSON lines. A module-level function, so that Dask ships it to the workers by
     reference (and the laws in ``controllers`` by pickle)."""
-    return _native.campaign_rows(spec_text, origin, seed, indices, jobs, controllers)
+    return _native.campaign_rows(spec_text, origin, seed, list(indices), jobs, controllers)
 
 
 def _picklable(controllers: list[Any]) -> None:
@@ -122,7 +153,8 @@ def campaign(
     laws = _controller_list(controllers)
     if client is not None and laws is not None:
         _picklable(laws)
-    runs = _whole("runs", runs, 1, 10**9)
+    client = _client(client)
+    runs = _whole("runs", runs, 1, _native.MAX_RUNS)
     seed = _whole("seed", seed, 0, 2**64 - 1)
     jobs = _whole("jobs", jobs, 1, 1024)
     text, origin = _spec(spec)
@@ -131,8 +163,9 @@ def campaign(
         if client is not None:
             threads = max(1, sum(client.nthreads().values()))
         chunk_size = min(1000, max(1, -(-runs // (4 * threads))))
-    chunk_size = _whole("chunk_size", chunk_size, 1, 10**9)
-    chunks = [list(range(i, min(i + chunk_size, runs))) for i in range(0, runs, chunk_size)]
+    chunk_size = _whole("chunk_size", chunk_size, 1, _native.MAX_RUNS)
+    # a chunk is its range: its indices are made where it runs
+    chunks = [range(i, min(i + chunk_size, runs)) for i in range(0, runs, chunk_size)]
     if client is None:
         parts = [_run_chunk(text, origin, seed, c, jobs, laws) for c in chunks]
     else:

@@ -640,6 +640,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("ALPHA_MAX", ALPHA_MAX)?;
     m.add("SPEED_KMH_MIN", SPEED_KMH_MIN)?;
     m.add("SPEED_KMH_MAX", SPEED_KMH_MAX)?;
+    m.add("MAX_RUNS", campaign::MAX_RUNS)?;
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
     m.add_function(wrap_pyfunction!(estimate, m)?)?;
     m.add_function(wrap_pyfunction!(compare, m)?)?;

@@ -46,6 +46,10 @@ pub use summary::{ControllerSummary, Distribution, Summary, summarize};
 
 use rayon::prelude::*;
 
+/// Most runs a campaign takes (the command line's `--runs`, Python's `runs`): checked before
+/// anything is allocated for them.
+pub const MAX_RUNS: u64 = 10_000_000;
+
 /// Most threads [`run_indices`] takes.
 pub const MAX_JOBS: usize = 1024;
 
