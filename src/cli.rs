@@ -22,8 +22,8 @@ pub struct Cli {
 pub const MAIN_JOB_HELP: &str = "\
 Without a command, absrig runs the main job: a closed-loop ABS stop of the simulated rig
 on the built-in scenario 'wet' (50 -> 10 km/h) with the gain-scheduled controller 'gs'.
-It prints the summary and writes the trajectory to out/run-wet-gs.csv, as
-`absrig run --scenario wet --csv out/run-wet-gs.csv` does.";
+It prints the summary and writes the run's MCAP log to out/run-wet-gs.mcap, as
+`absrig run --scenario wet` does.";
 
 /// The subcommands.
 #[derive(Debug, Subcommand)]
@@ -46,8 +46,14 @@ pub enum Command {
     Campaign(CampaignArgs),
 }
 
-/// Most runs of one `absrig campaign` (beyond, split the indices over machines: Dask, from
-/// Python).
+/// The controllers' names as the parser's possible values of `--controller`: a name outside
+/// them is a usage error (status 2), as any other flag value the parser checks.
+fn controller_names() -> clap::builder::PossibleValuesParser {
+    clap::builder::PossibleValuesParser::new(rig_loop::config::controller_names())
+}
+
+/// Most runs of one `absrig campaign` (`campaign::MAX_RUNS`, Python's cap too; beyond, split
+/// the indices over machines: Dask, from Python).
 pub const CAMPAIGN_RUNS_MAX: u32 = campaign::MAX_RUNS as u32;
 const _: () = assert!(campaign::MAX_RUNS <= u32::MAX as u64);
 
@@ -110,7 +116,7 @@ pub struct RunArgs {
     #[arg(long, default_value = "wet")]
     pub scenario: String,
     /// Controller: gs, oracle, lqr-fixed, pi, bang-bang, none (default: the scenario's, else gs).
-    #[arg(long)]
+    #[arg(long, value_parser = controller_names())]
     pub controller: Option<String>,
     /// Print one JSON object instead of the text summary.
     #[arg(long)]

@@ -1,10 +1,13 @@
 //! The `absrig` command-line program. See the README for the subcommands.
 //!
-//! Exit status: 0 on success, and also when the reader of stdout goes away before the output
-//! is written (`absrig ... | head -c 1`), which ends the program quietly; 1 for a runtime
-//! error (a scenario or CSV file, a full disk on stdout: `error: stdout: <reason>`); 2 for a
-//! usage error (clap's); 3 for a run whose figures are incomplete (its report is printed
-//! first). Writing to stdout or stderr never panics.
+//! Exit status (the README's table, checked by `tests/cli_exit_codes.rs`): 0 on success, and
+//! also when the reader of stdout goes away before the output is written (`absrig ... | head
+//! -c 1`), which ends the program quietly; 1 for a bad value found after parsing (a scenario
+//! name or file, a TOML key, a CSV or log path, a full disk on stdout: `error: stdout:
+//! <reason>`); 2 for a usage error the argument parser finds (clap's: a flag, a missing value,
+//! a value outside a flag's type or list, `--controller` among them); 3 for a run whose log or
+//! figures are incomplete (its report is printed first); 130 for Ctrl-C. Writing to stdout or
+//! stderr never panics.
 
 use absrig::cli::{CampaignArgs, Cli, Command, RunArgs};
 use absrig::commands::{campaign, compare, curves, estimate, log_info, open_loop, replay, run};

@@ -55,7 +55,7 @@ fn the_top_level_help_says_what_runs_without_a_subcommand() {
             help.contains("Without a command, absrig runs the main job"),
             "{help}"
         );
-        assert!(help.contains("out/run-wet-gs.csv"), "{help}");
+        assert!(help.contains("out/run-wet-gs.mcap"), "{help}");
     }
 }
 

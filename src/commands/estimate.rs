@@ -37,7 +37,8 @@ impl EstimateArgs {
 /// Run the estimation for validated arguments; the trajectory is streamed to `--csv` (the
 /// file is only created for a run that starts).
 pub fn run(args: &EstimateArgs) -> anyhow::Result<EstimateReport> {
-    let scenario = Scenario::resolve(&args.scenario)?;
+    let scenario = Scenario::resolve(&args.scenario)
+        .with_context(|| format!("--scenario {}", args.scenario))?;
     let study = Estimate::new(&scenario, &args.settings())?;
     // a long run is said before the wait, not after
     for warning in study.warnings() {

@@ -23,7 +23,8 @@ pub use studies::open_loop::{OpenLoopReport, SCHEMA_VERSION};
 
 /// Run a scenario (built-in name or TOML file) at a constant duty; stream the CSV if asked.
 pub fn run(scenario_name: &str, duty: f64, csv: Option<&Path>) -> anyhow::Result<OpenLoopReport> {
-    let scenario = Scenario::resolve(scenario_name)?;
+    let scenario =
+        Scenario::resolve(scenario_name).with_context(|| format!("--scenario {scenario_name}"))?;
     let study = OpenLoopRun::new(&scenario, duty)?;
     for warning in study.warnings() {
         let _ = writeln!(io::stderr(), "warning: {warning}");

@@ -126,7 +126,8 @@ fn open_log(
 /// Resolve and run one closed-loop stop; the trajectory is streamed to the CSV file if one
 /// is given.
 pub fn run(request: &RunRequest<'_>) -> anyhow::Result<RunReport> {
-    let scenario = Scenario::resolve(request.scenario)?;
+    let scenario = Scenario::resolve(request.scenario)
+        .with_context(|| format!("--scenario {}", request.scenario))?;
     let pacing = if request.realtime {
         Pacing::WallClock
     } else {
