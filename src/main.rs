@@ -44,7 +44,11 @@ fn main() -> ExitCode {
         {
             continue;
         }
-        let _ = writeln!(io::stderr(), "error: {err:#}");
+        let _ = writeln!(
+            io::stderr(),
+            "error: {}",
+            studies::error_chain(err.as_ref())
+        );
         if code == 0 {
             code = if err.is::<NonFiniteFigures>() || err.is::<LogIncomplete>() {
                 EXIT_INCOMPLETE

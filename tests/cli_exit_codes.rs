@@ -35,7 +35,7 @@ fn every_documented_status_is_what_its_example_gives() {
     for (status, example) in rows {
         let mut words = example.split_whitespace();
         assert_eq!(words.next(), Some("absrig"));
-        let mut child = Command::new(env!("CARGO_BIN_EXE_absrig"))
+        let child = Command::new(env!("CARGO_BIN_EXE_absrig"))
             .args(words)
             .current_dir(&dir)
             .stdout(Stdio::null())

@@ -21,10 +21,11 @@ pub fn run(path: &Path) -> anyhow::Result<LogInfoReport> {
 /// Human-readable summary.
 pub fn print_text(out: &mut impl Write, r: &LogInfoReport) -> io::Result<()> {
     writeln!(out, "{}", r.file)?;
-    match &r.truncated {
-        None if r.finalized => writeln!(out, "  finalized (summary and footer)")?,
-        None => writeln!(out, "  no summary section")?,
-        Some(why) => writeln!(out, "  truncated: {why}")?,
+    match (&r.damaged, &r.truncated) {
+        (Some(damage), _) => writeln!(out, "  damaged: {damage}")?,
+        (None, None) if r.finalized => writeln!(out, "  finalized (summary and footer)")?,
+        (None, None) => writeln!(out, "  no summary section")?,
+        (None, Some(why)) => writeln!(out, "  truncated (cut short): {why}")?,
     }
     writeln!(out, "  channels:")?;
     for c in &r.channels {

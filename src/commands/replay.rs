@@ -45,11 +45,16 @@ pub fn print_text(out: &mut impl Write, r: &ReplayReport) -> io::Result<()> {
             m.tick, m.channel, m.field, m.logged, m.replayed
         )?;
     }
-    if !r.finalized {
-        writeln!(
+    match &r.damaged {
+        Some(damage) => writeln!(
             out,
-            "  the log is not finalized (no summary or footer): replayed what it holds"
-        )?;
+            "  the log is damaged: {damage}; replayed the ticks before it"
+        )?,
+        None if !r.finalized => writeln!(
+            out,
+            "  the log is not finalized (cut short: no summary or footer): replayed what it holds"
+        )?,
+        None => {}
     }
     if !r.gain_table_matches {
         writeln!(out, "  the log's gain table is not this program's")?;

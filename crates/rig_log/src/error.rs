@@ -47,6 +47,9 @@ pub enum LogError {
     /// cannot be parsed.
     #[error("not an MCAP log: {}", with_sources(.0))]
     NotMcap(#[source] mcap::McapError),
+    /// The file holds no MCAP record at all (empty, or nothing after the magic).
+    #[error("not an MCAP log: the file holds no MCAP record (it is empty or ends after the magic)")]
+    Empty,
     /// A message's payload is not the JSON its channel declares.
     #[error("message {sequence} on {topic} is not valid JSON: {source}")]
     Decode {

@@ -112,6 +112,11 @@ pub struct Log {
     /// Why reading stopped before the end of the data section (a truncated or damaged file):
     /// the mcap reader's error. Everything before it was read.
     pub truncated: Option<String>,
+    /// The file is damaged, not merely cut short: what is wrong and where (bytes that are
+    /// there but wrong: a chunk's CRC or compression, a record's length, a footer or summary
+    /// that cannot be read in a file that ends with the MCAP magic). `None` for a complete
+    /// file and for one that was only cut short.
+    pub damaged: Option<String>,
 }
 
 impl Log {
@@ -133,6 +138,11 @@ impl Log {
     /// The file was read to its end and has its summary and footer.
     pub fn finalized(&self) -> bool {
         self.truncated.is_none() && self.summary.is_some()
+    }
+
+    /// Messages read, over every channel.
+    pub fn message_count(&self) -> usize {
+        self.channels.iter().map(LoggedChannel::message_count).sum()
     }
 }
 
@@ -167,6 +177,7 @@ pub fn read_log_bytes(bytes: &[u8]) -> Result<Log, LogError> {
         attachments: Vec::new(),
         summary: None,
         truncated: None,
+        damaged: None,
     };
     let mut schemas: BTreeMap<u16, (String, String, serde_json::Value)> = BTreeMap::new();
     let mut by_id: BTreeMap<u16, usize> = BTreeMap::new();
@@ -177,6 +188,10 @@ pub fn read_log_bytes(bytes: &[u8]) -> Result<Log, LogError> {
             Ok(r) => r,
             Err(e) if !seen_header => return Err(LogError::NotMcap(e)),
             Err(e) => {
+                // the end of what was written is a cut; anything else is bytes gone wrong
+                if !matches!(e, mcap::McapError::UnexpectedEof) {
+                    log.damaged = Some(format!("{e}, after {} messages", log.message_count()));
+                }
                 log.truncated = Some(e.to_string());
                 break;
             }
@@ -242,11 +257,27 @@ pub fn read_log_bytes(bytes: &[u8]) -> Result<Log, LogError> {
             _ => {}
         }
     }
+    if !seen_header {
+        return Err(LogError::Empty);
+    }
     if log.truncated.is_none() && !data_end {
         log.truncated = Some("the file ends before its data end record".into());
     }
     if log.truncated.is_none() {
         log.summary = read_summary(bytes);
+    }
+    // a file that ends with the magic was finished: a data section that stops early, or a
+    // summary that cannot be read, is damage there, not a cut
+    let ends_with_magic = bytes.len() >= 16 && bytes.ends_with(mcap::MAGIC);
+    if ends_with_magic && log.damaged.is_none() {
+        if let Some(why) = &log.truncated {
+            log.damaged = Some(format!(
+                "{why}, after {} messages, in a finished file",
+                log.message_count()
+            ));
+        } else if log.summary.is_none() {
+            log.damaged = Some("the summary section or the footer cannot be read".into());
+        }
     }
     Ok(log)
 }

@@ -76,13 +76,17 @@ pub enum ModelArg {
 }
 
 /// An error and its sources on one line, joined by `": "` (what the command line prints
-/// after `error: `).
+/// after `error: `). A source whose message already ends the text (an error that says its
+/// source in its own message) is not said twice.
 pub fn error_chain(error: &(dyn std::error::Error + 'static)) -> String {
     let mut text = error.to_string();
     let mut source = error.source();
     while let Some(e) = source {
-        text.push_str(": ");
-        text.push_str(&e.to_string());
+        let said = e.to_string();
+        if !text.ends_with(&said) {
+            text.push_str(": ");
+            text.push_str(&said);
+        }
         source = e.source();
     }
     text

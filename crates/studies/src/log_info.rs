@@ -59,6 +59,8 @@ pub struct LogInfoReport {
     pub finalized: bool,
     /// Why the data stops early, if it does.
     pub truncated: Option<String>,
+    /// The log is damaged, not merely cut short: what and where (`null` otherwise).
+    pub damaged: Option<String>,
     /// Channels, in the file's order.
     pub channels: Vec<ChannelInfo>,
     /// Metadata records.
@@ -84,6 +86,7 @@ pub fn describe(log: &Log, file: &str) -> LogInfoReport {
         file: file.to_string(),
         finalized: log.finalized(),
         truncated: log.truncated.clone(),
+        damaged: log.damaged.clone(),
         channels: log
             .channels
             .iter()

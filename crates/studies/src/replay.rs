@@ -6,6 +6,8 @@
 //!
 //! JSON (schema 1): `version`, `schema_version`, `schema_minor`, `command` = "replay",
 //! `file`, `scenario`, `controller`, `finalized` (the log has its summary and footer),
+//! `damaged` (what is wrong with a damaged log and where, `null` for one complete or only cut
+//! short; schema minor 1),
 //! `gain_table_matches` (the log's gain table is this program's), `ticks`, `steps` (controller
 //! steps replayed), `compared` (field values compared), `mismatches`, `first_mismatch`
 //! (`{tick, channel, field, logged, replayed}` or `null`).
@@ -119,6 +121,9 @@ pub struct ReplayReport {
     pub controller: String,
     /// The log has its summary and footer.
     pub finalized: bool,
+    /// The log is damaged, not merely cut short (`rig_log::Log::damaged`): what and where.
+    /// The ticks before the damage were replayed; the verdict is a failure.
+    pub damaged: Option<String>,
     /// The log's gain table is the one this program runs.
     pub gain_table_matches: bool,
     /// Ticks in the log.
@@ -205,6 +210,7 @@ pub fn replay_controller<C: BrakeController>(
             .to_string(),
         controller: controller.name().to_string(),
         finalized: log.finalized(),
+        damaged: log.damaged.clone(),
         gain_table_matches: log.metadata_value(names::RUN, keys::GAIN_TABLE_FNV1A64)
             == Some(rig_log::metadata::gain_table_hash().as_str()),
         ticks: 0,
@@ -213,7 +219,17 @@ pub fn replay_controller<C: BrakeController>(
         mismatches: 0,
         first_mismatch: None,
     };
-    for (i, message) in input.messages.iter().enumerate() {
+    // a log cut short may end with a tick that reached some channels and not the others:
+    // the replay stops before it (in a complete log a short channel is an error)
+    let readable = if log.truncated.is_some() {
+        checked
+            .iter()
+            .map(|(c, _)| c.messages.len())
+            .fold(input.messages.len(), usize::min)
+    } else {
+        input.messages.len()
+    };
+    for (i, message) in input.messages.iter().take(readable).enumerate() {
         let v = &message.value;
         record.tick = v["tick"].as_u64().ok_or(ReplayError::NoTick)?;
         record.estimator = None;
@@ -322,31 +338,49 @@ fn real_text(x: f64) -> String {
     format!("{} (0x{:016x})", crate::report::fmt_number(x), x.to_bits())
 }
 
-/// Replayed outputs that differ from the log.
+/// Why a replay's verdict is a failure.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error(
-    "{count} logged values differ from the replay, the first at tick {tick}: {channel}.{field} logged {logged}, replayed {replayed}"
-)]
-pub struct ReplayMismatch {
-    /// How many.
-    pub count: u64,
-    /// Where the first is.
-    pub tick: u64,
-    /// Its channel.
-    pub channel: String,
-    /// Its field.
-    pub field: &'static str,
-    /// Logged value.
-    pub logged: String,
-    /// Replayed value.
-    pub replayed: String,
+pub enum ReplayMismatch {
+    /// Replayed outputs differ from the log.
+    #[error(
+        "{count} logged values differ from the replay, the first at tick {tick}: {channel}.{field} logged {logged}, replayed {replayed}"
+    )]
+    Differs {
+        /// How many.
+        count: u64,
+        /// Where the first is.
+        tick: u64,
+        /// Its channel.
+        channel: String,
+        /// Its field.
+        field: &'static str,
+        /// Logged value.
+        logged: String,
+        /// Replayed value.
+        replayed: String,
+    },
+    /// The log is damaged: the ticks before the damage matched.
+    #[error("the log is damaged: {damage}; the {ticks} ticks before it replayed bit for bit")]
+    Damaged {
+        /// What and where.
+        damage: String,
+        /// Ticks replayed before it.
+        ticks: u64,
+    },
 }
 
-/// Every output matched, or the first mismatch as an error.
+/// Every output matched, or the first mismatch as an error; a damaged log is an error too
+/// (what was read before the damage matched, but the log is not what was written).
 pub fn check(report: &ReplayReport) -> Result<(), ReplayMismatch> {
     match &report.first_mismatch {
-        None => Ok(()),
-        Some(m) => Err(ReplayMismatch {
+        None => match &report.damaged {
+            None => Ok(()),
+            Some(damage) => Err(ReplayMismatch::Damaged {
+                damage: damage.clone(),
+                ticks: report.ticks,
+            }),
+        },
+        Some(m) => Err(ReplayMismatch::Differs {
             count: report.mismatches,
             tick: m.tick,
             channel: m.channel.clone(),

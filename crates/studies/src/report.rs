@@ -30,6 +30,7 @@ fn schema_minor(command: &str) -> u32 {
     match command {
         "run" => 3,
         "compare" => 3,
+        "replay" | "log-info" => 1,
         _ => 0,
     }
 }
