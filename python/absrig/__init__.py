@@ -35,7 +35,7 @@ from ._api import (
 )
 from ._campaign import CampaignResult, campaign
 from ._law import LawCheck, Observation, SlipLaw, check_law
-from ._log import CHANNEL_TOPICS, EVENTS_TOPIC, Log, read_log
+from ._log import CHANNEL_TOPICS, EVENTS_TOPIC, Log, LogError, read_log
 from ._native import PERIOD_S, VERSION
 from ._result import Run
 
@@ -49,6 +49,7 @@ __all__ = [
     "PERIOD_S",
     "LawCheck",
     "Log",
+    "LogError",
     "Observation",
     "Run",
     "Scorecard",
