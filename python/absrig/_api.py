@@ -69,6 +69,20 @@ def _plain(value: Any, path: str = "scenario", depth: int = 0) -> Any:
     return value
 
 
+#: The longest name or path an argument may be (Linux's PATH_MAX): a longer string cannot
+#: name a scenario or a file, and is refused before it reaches a message whole.
+MAX_PATH_CHARS = 4096
+
+
+def _not_too_long(name: str, value: str) -> str:
+    if len(value) > MAX_PATH_CHARS:
+        raise ValueError(
+            f"{name} = {_describe(value)}: {len(value)} characters, too long for a name or a "
+            f"path (at most {MAX_PATH_CHARS})"
+        )
+    return value
+
+
 def _scenario_spec(scenario: object, overrides: Mapping[str, Any], name: str = "scenario") -> Any:
     """What the native side takes: a name or path (str), or a dict with the TOML schema."""
     if isinstance(scenario, os.PathLike):
@@ -80,6 +94,7 @@ def _scenario_spec(scenario: object, overrides: Mapping[str, Any], name: str = "
         )
     plain_overrides = {k: _plain(v, k, 1) for k, v in overrides.items()}
     if isinstance(scenario, str):
+        _not_too_long(name, scenario)
         if not overrides:
             return scenario
         base = load_scenario(scenario)
@@ -144,7 +159,7 @@ def load_scenario(scenario: str | os.PathLike[str]) -> dict[str, Any]:
         raise TypeError(
             f"scenario = {_describe(scenario)}: expected a built-in scenario name or a path"
         )
-    return dict(_native.scenario_table(scenario))
+    return dict(_native.scenario_table(_not_too_long("scenario", scenario)))
 
 
 def _controller_arg(name: str, value: object) -> Any:
@@ -209,7 +224,7 @@ def simulate(
     if mcap is not None:
         if not isinstance(mcap, (str, os.PathLike)):
             raise TypeError(f"mcap = {_describe(mcap)}: expected a path or None")
-        mcap = os.fspath(mcap)
+        mcap = _not_too_long("mcap", os.fspath(mcap))
     realtime = _bool("realtime", realtime)
     columns, report, events, warnings = _native.simulate(spec, controller, mcap, realtime)
     return Run(columns, json.loads(report), list(events), list(warnings))
@@ -349,7 +364,7 @@ def replay(path: str | os.PathLike[str], controller: Any = None) -> dict[str, An
     if not isinstance(path, (str, os.PathLike)):
         raise TypeError(f"path = {_describe(path)}: expected a path")
     law = _controller_arg("controller", controller)
-    return dict(json.loads(_native.replay(os.fspath(path), law)))
+    return dict(json.loads(_native.replay(_not_too_long("path", os.fspath(path)), law)))
 
 
 def _real_array(name: str, value: object) -> npt.NDArray[np.float64]:

@@ -52,7 +52,9 @@ def _spec(spec: SpecLike) -> tuple[str, str]:
             f"spec = {spec!r} ({type(spec).__name__}): expected None (the default spec) or "
             "the path of a spec file"
         )
-    return _native.campaign_spec(spec)
+    from ._api import _not_too_long
+
+    return _native.campaign_spec(_not_too_long("spec", spec))
 
 
 def _whole(name: str, value: object, lo: int, hi: int) -> int:

@@ -116,3 +116,18 @@ def test_arguments_of_a_wrong_shape_are_named() -> None:
         absrig.compare(5)  # type: ignore[arg-type]
     with pytest.raises(ValueError, match=r"alpha = \[\[0.1\], \[0.2, 0.3\]\] \(list\): not a rectangular"):
         absrig.steady_state_mu([[0.1], [0.2, 0.3]], 50, 0.2)
+
+
+def test_a_ten_megabyte_string_is_refused_with_a_bounded_message() -> None:
+    huge = "x" * 10_000_000
+    calls = [
+        lambda: absrig.simulate(huge),
+        lambda: absrig.load_scenario(huge),
+        lambda: absrig.campaign(spec=huge, runs=1),
+        lambda: absrig.replay(huge),
+        lambda: absrig.simulate("wet", mcap=huge),
+    ]
+    for call in calls:
+        with pytest.raises(ValueError, match="10000000 characters, too long") as info:
+            call()
+        assert len(str(info.value)) < 300, len(str(info.value))
