@@ -83,6 +83,31 @@ def _not_too_long(name: str, value: str) -> str:
     return value
 
 
+def _readable_file(name: str, path: str) -> str:
+    """``path`` (given as the argument ``name``) names a file that can be opened, else the
+    operating system's exception for it, naming the argument and the path."""
+    import errno
+
+    if os.path.isdir(path):
+        raise IsADirectoryError(errno.EISDIR, f"{name}: is a directory", path)
+    if not os.path.exists(path):
+        raise FileNotFoundError(errno.ENOENT, f"{name}: no such file", path)
+    if not os.access(path, os.R_OK):
+        raise PermissionError(errno.EACCES, f"{name}: not readable", path)
+    return path
+
+
+def _scenario_file(name: str, scenario: str) -> str:
+    """A scenario argument that looks like a path (a ``.toml`` name or a directory part) is a
+    file: it must be readable. Any other string is a name (the native side says when it is
+    not a built-in one)."""
+    if scenario in _native.scenarios():
+        return scenario
+    if scenario.endswith(".toml") or os.sep in scenario or os.path.exists(scenario):
+        return _readable_file(name, scenario)
+    return scenario
+
+
 def _scenario_spec(scenario: object, overrides: Mapping[str, Any], name: str = "scenario") -> Any:
     """What the native side takes: a name or path (str), or a dict with the TOML schema."""
     if isinstance(scenario, os.PathLike):
@@ -94,7 +119,7 @@ def _scenario_spec(scenario: object, overrides: Mapping[str, Any], name: str = "
         )
     plain_overrides = {k: _plain(v, k, 1) for k, v in overrides.items()}
     if isinstance(scenario, str):
-        _not_too_long(name, scenario)
+        _scenario_file(name, _not_too_long(name, scenario))
         if not overrides:
             return scenario
         base = load_scenario(scenario)
@@ -159,7 +184,8 @@ def load_scenario(scenario: str | os.PathLike[str]) -> dict[str, Any]:
         raise TypeError(
             f"scenario = {_describe(scenario)}: expected a built-in scenario name or a path"
         )
-    return dict(_native.scenario_table(_not_too_long("scenario", scenario)))
+    path = _scenario_file("scenario", _not_too_long("scenario", scenario))
+    return dict(_native.scenario_table(path))
 
 
 def _controller_arg(name: str, value: object) -> Any:
@@ -364,7 +390,8 @@ def replay(path: str | os.PathLike[str], controller: Any = None) -> dict[str, An
     if not isinstance(path, (str, os.PathLike)):
         raise TypeError(f"path = {_describe(path)}: expected a path")
     law = _controller_arg("controller", controller)
-    return dict(json.loads(_native.replay(_not_too_long("path", os.fspath(path)), law)))
+    path = _readable_file("path", _not_too_long("path", os.fspath(path)))
+    return dict(json.loads(_native.replay(path, law)))
 
 
 def _real_array(name: str, value: object) -> npt.NDArray[np.float64]:

@@ -52,9 +52,9 @@ def _spec(spec: SpecLike) -> tuple[str, str]:
             f"spec = {spec!r} ({type(spec).__name__}): expected None (the default spec) or "
             "the path of a spec file"
         )
-    from ._api import _not_too_long
+    from ._api import _not_too_long, _readable_file
 
-    return _native.campaign_spec(_not_too_long("spec", spec))
+    return _native.campaign_spec(_readable_file("spec", _not_too_long("spec", spec)))
 
 
 def _whole(name: str, value: object, lo: int, hi: int) -> int:

@@ -63,5 +63,5 @@ def test_a_spec_file_and_the_errors(tmp_path: Path) -> None:
         absrig.campaign(runs=0)
     with pytest.raises(TypeError, match="spec = 3"):
         absrig.campaign(3)  # type: ignore[arg-type]
-    with pytest.raises(ValueError, match="no-such-file"):
+    with pytest.raises(FileNotFoundError, match="spec: no such file.*no-such-file"):
         absrig.campaign(tmp_path / "no-such-file.toml")
